@@ -1,0 +1,24 @@
+//! The one error type of the effects crate.
+
+/// Errors from building or running an effect. Messages name the file and carry the driver log.
+#[derive(Debug, thiserror::Error)]
+pub enum EffectError {
+    /// A GL-level failure (shader compile with `file:line`, incomplete framebuffer, ...).
+    #[error(transparent)]
+    Gl(#[from] gfx_gl::GlError),
+    /// A setting is out of its documented range.
+    #[error("{effect}: setting `{field}` = {value} is outside {range}")]
+    Setting {
+        /// The effect.
+        effect: &'static str,
+        /// The field.
+        field: &'static str,
+        /// The value given.
+        value: String,
+        /// The documented range.
+        range: &'static str,
+    },
+}
+
+/// Shorthand result type.
+pub type Result<T, E = EffectError> = std::result::Result<T, E>;

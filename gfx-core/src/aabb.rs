@@ -1,0 +1,125 @@
+//! Axis-aligned bounding boxes.
+
+use glam::{Mat4, Vec3};
+
+/// An axis-aligned box. The empty box has `min = +inf`, `max = -inf`, so
+/// extending it by any point gives that point; its [`center`](Aabb::center),
+/// [`extent`](Aabb::extent) and [`corners`](Aabb::corners) are zero (never NaN).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    /// Minimum corner.
+    pub min: Vec3,
+    /// Maximum corner.
+    pub max: Vec3,
+}
+
+impl Default for Aabb {
+    /// The empty box.
+    fn default() -> Self {
+        Aabb::empty()
+    }
+}
+
+impl Aabb {
+    /// The empty box (contains nothing).
+    pub fn empty() -> Aabb {
+        Aabb {
+            min: Vec3::INFINITY,
+            max: Vec3::NEG_INFINITY,
+        }
+    }
+
+    /// A box from two corners (sorted per axis).
+    pub fn new(a: Vec3, b: Vec3) -> Aabb {
+        Aabb::from_points([a, b])
+    }
+
+    /// The smallest box holding every finite point; non-finite points are ignored.
+    pub fn from_points<I: IntoIterator<Item = Vec3>>(points: I) -> Aabb {
+        let mut b = Aabb::empty();
+        for p in points {
+            b.extend(p);
+        }
+        b
+    }
+
+    /// Grows the box to hold `point` (ignored if it is not finite).
+    pub fn extend(&mut self, point: Vec3) {
+        if point.is_finite() {
+            self.min = self.min.min(point);
+            self.max = self.max.max(point);
+        }
+    }
+
+    /// The smallest box holding both boxes.
+    pub fn union(&self, other: &Aabb) -> Aabb {
+        if other.is_empty() {
+            return *self;
+        }
+        if self.is_empty() {
+            return *other;
+        }
+        Aabb {
+            min: self.min.min(other.min),
+            max: self.max.max(other.max),
+        }
+    }
+
+    /// True when the box holds no point.
+    pub fn is_empty(&self) -> bool {
+        !(self.min.x <= self.max.x && self.min.y <= self.max.y && self.min.z <= self.max.z)
+    }
+
+    /// The 8 corners; bit 0 of the index selects max x, bit 1 max y, bit 2 max z.
+    /// All zero for an empty box.
+    pub fn corners(&self) -> [Vec3; 8] {
+        if self.is_empty() {
+            return [Vec3::ZERO; 8];
+        }
+        std::array::from_fn(|i| {
+            Vec3::new(
+                if i & 1 != 0 { self.max.x } else { self.min.x },
+                if i & 2 != 0 { self.max.y } else { self.min.y },
+                if i & 4 != 0 { self.max.z } else { self.min.z },
+            )
+        })
+    }
+
+    /// Centre of the box (zero when empty).
+    pub fn center(&self) -> Vec3 {
+        if self.is_empty() {
+            Vec3::ZERO
+        } else {
+            (self.min + self.max) * 0.5
+        }
+    }
+
+    /// Full size `max - min` (zero when empty).
+    pub fn extent(&self) -> Vec3 {
+        if self.is_empty() {
+            Vec3::ZERO
+        } else {
+            self.max - self.min
+        }
+    }
+
+    /// Half of [`extent`](Aabb::extent).
+    pub fn half_extent(&self) -> Vec3 {
+        self.extent() * 0.5
+    }
+
+    /// True when `p` is inside or on the boundary.
+    pub fn contains(&self, p: Vec3) -> bool {
+        p.cmpge(self.min).all() && p.cmple(self.max).all()
+    }
+
+    /// The box holding this box's corners after an affine transform
+    /// (`m` is applied with `transform_point3`, i.e. w is assumed to be 1).
+    /// Empty stays empty.
+    pub fn transformed(&self, m: &Mat4) -> Aabb {
+        if self.is_empty() {
+            return *self;
+        }
+        Aabb::from_points(self.corners().map(|c| m.transform_point3(c)))
+    }
+}

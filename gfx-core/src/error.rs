@@ -1,0 +1,79 @@
+//! The crate's single error type.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Every error that `gfx-core` returns.
+///
+/// Messages that come from a file name the file and, where known, the line
+/// (`path:line: message`), so a user can jump straight to the problem.
+#[derive(Debug, thiserror::Error)]
+pub enum CoreError {
+    /// An OBJ (or MTL) file could not be read or parsed.
+    #[error("{}", located(path, *line, message))]
+    Obj {
+        /// The file that failed.
+        path: PathBuf,
+        /// The 1-based line of the first bad statement, where it could be found.
+        line: Option<usize>,
+        /// What went wrong.
+        message: String,
+    },
+    /// A [`crate::MeshData`] is inconsistent (attribute lengths, indices out of range, ...).
+    #[error("invalid mesh{}: {message}", name_suffix(name))]
+    InvalidMesh {
+        /// The mesh's name or index, where known (may be empty).
+        name: String,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A [`crate::Scene`] refers to a handle that does not exist, or holds bad data.
+    #[error("invalid scene: {message}")]
+    InvalidScene {
+        /// What is wrong with it.
+        message: String,
+    },
+}
+
+impl CoreError {
+    /// Builds a [`CoreError::Obj`] for `path`.
+    pub fn obj(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
+        CoreError::Obj {
+            path: path.to_path_buf(),
+            line,
+            message: message.into(),
+        }
+    }
+
+    /// Builds an unnamed [`CoreError::InvalidMesh`].
+    pub fn mesh(message: impl Into<String>) -> Self {
+        CoreError::InvalidMesh {
+            name: String::new(),
+            message: message.into(),
+        }
+    }
+
+    /// Builds a [`CoreError::InvalidScene`].
+    pub fn scene(message: impl Into<String>) -> Self {
+        CoreError::InvalidScene {
+            message: message.into(),
+        }
+    }
+}
+
+fn located(path: &Path, line: Option<usize>, message: &str) -> String {
+    let mut s = path.display().to_string();
+    if let Some(line) = line {
+        let _ = write!(s, ":{line}");
+    }
+    let _ = write!(s, ": {message}");
+    s
+}
+
+fn name_suffix(name: &str) -> String {
+    if name.is_empty() {
+        String::new()
+    } else {
+        format!(" '{name}'")
+    }
+}

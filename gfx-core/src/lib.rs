@@ -1,0 +1,53 @@
+//! # gfx-core
+//!
+//! The backend-agnostic half of glfx: everything the renderer needs that is
+//! plain data and maths, with no OpenGL in it, so it can be unit-tested on any
+//! machine.
+//!
+//! - [`camera`]: a yaw/pitch fly camera with OpenGL clip-space projection
+//!   (depth -1..1) and frustum-slice corners for shadow cascades.
+//! - [`aabb`]: axis-aligned bounding boxes.
+//! - [`light`]: directional-light (sun) shadow matrices fitted tightly to a
+//!   box or a point set, optional texel snapping, cascade split distances.
+//! - [`mesh`], [`primitives`], [`tangents`]: CPU meshes, the interleaved
+//!   48-byte [`Vertex`], procedural plane/cube/sphere/cylinder with analytic
+//!   tangents, and robust smooth normals / tangent generation that never
+//!   produce NaN.
+//! - [`obj`]: Wavefront OBJ/MTL loading through `tobj`, with PBR MTL keys and
+//!   errors that name the file and line.
+//! - [`scene`]: the scene description (meshes, materials, textures, draw
+//!   items, sun, point lights, camera) addressed by typed handles.
+//! - [`brdf`]: a plain-Rust reference of the Cook-Torrance GGX BRDF the GLSL
+//!   shaders implement, used to check them.
+//!
+//! Conventions: right-handed world, +Y up, the camera looks down -Z at
+//! yaw = pitch = 0, triangles are counter-clockwise when front-facing, and
+//! tangents store the bitangent sign in `w` so that `B = w * cross(N, T)`.
+//! The maths types are [`glam`]'s, re-exported as `gfx_core::glam`.
+#![warn(missing_docs)]
+
+pub mod aabb;
+pub mod brdf;
+pub mod camera;
+pub mod error;
+pub mod light;
+pub mod mesh;
+pub mod obj;
+mod obj_scan;
+pub mod primitives;
+pub mod scene;
+mod scene_ops;
+pub mod tangents;
+pub mod texgen;
+
+pub use aabb::Aabb;
+pub use camera::Camera;
+pub use error::CoreError;
+pub use glam;
+pub use light::LightMatrices;
+pub use mesh::{MeshData, Vertex};
+pub use obj::{load_obj, ObjMesh, ObjModel};
+pub use scene::{
+    DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun,
+    TextureDesc, TextureId, TextureSource,
+};

@@ -1,0 +1,184 @@
+//! CPU-side triangle meshes and the interleaved GPU vertex.
+
+use crate::aabb::Aabb;
+use crate::error::CoreError;
+use crate::tangents;
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+
+/// One interleaved vertex as uploaded to the GPU (48 bytes, tightly packed).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Vertex {
+    /// Object-space position.
+    pub position: [f32; 3],
+    /// Unit normal.
+    pub normal: [f32; 3],
+    /// Texture coordinate.
+    pub uv: [f32; 2],
+    /// Unit tangent in xyz; w = ±1 with `B = w * cross(N, T)`.
+    pub tangent: [f32; 4],
+}
+
+impl Vertex {
+    /// Size of one vertex in bytes (48).
+    pub const STRIDE: usize = std::mem::size_of::<Vertex>();
+    /// Byte offset of `position` (0).
+    pub const OFFSET_POSITION: usize = std::mem::offset_of!(Vertex, position);
+    /// Byte offset of `normal` (12).
+    pub const OFFSET_NORMAL: usize = std::mem::offset_of!(Vertex, normal);
+    /// Byte offset of `uv` (24).
+    pub const OFFSET_UV: usize = std::mem::offset_of!(Vertex, uv);
+    /// Byte offset of `tangent` (32).
+    pub const OFFSET_TANGENT: usize = std::mem::offset_of!(Vertex, tangent);
+}
+
+const _: () = assert!(Vertex::STRIDE == 48);
+
+/// An indexed triangle list with per-vertex attributes (CCW front faces).
+///
+/// `normals`, `uvs` and `tangents` are either empty (absent) or exactly as
+/// long as `positions`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct MeshData {
+    /// Vertex positions.
+    pub positions: Vec<Vec3>,
+    /// Unit vertex normals.
+    pub normals: Vec<Vec3>,
+    /// Texture coordinates.
+    pub uvs: Vec<Vec2>,
+    /// Unit tangents (xyz) with handedness w = ±1 so that `B = w * cross(N, T)`.
+    pub tangents: Vec<Vec4>,
+    /// Triangle list indices into the vertex arrays.
+    pub indices: Vec<u32>,
+}
+
+impl MeshData {
+    /// Bounding box of the positions.
+    pub fn aabb(&self) -> Aabb {
+        Aabb::from_points(self.positions.iter().copied())
+    }
+
+    /// Number of whole triangles.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
+    /// Number of vertices.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// The triangles as index triples (a trailing partial triangle is ignored).
+    pub fn triangles(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
+        self.indices
+            .chunks_exact(3)
+            .map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
+    }
+
+    /// Checks attribute lengths, index count, index range and finiteness.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        let n = self.positions.len();
+        for (what, len) in [
+            ("normals", self.normals.len()),
+            ("uvs", self.uvs.len()),
+            ("tangents", self.tangents.len()),
+        ] {
+            if len != 0 && len != n {
+                return Err(CoreError::mesh(format!("{len} {what} for {n} positions")));
+            }
+        }
+        if self.triangle_count() * 3 != self.indices.len() {
+            return Err(CoreError::mesh(format!(
+                "{} indices is not a whole number of triangles",
+                self.indices.len()
+            )));
+        }
+        if let Some((i, &bad)) = self
+            .indices
+            .iter()
+            .enumerate()
+            .find(|(_, &ix)| ix as usize >= n)
+        {
+            return Err(CoreError::mesh(format!(
+                "index {i} is {bad} but there are only {n} vertices"
+            )));
+        }
+        if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
+            return Err(CoreError::mesh(format!("position {i} is not finite")));
+        }
+        Ok(())
+    }
+
+    /// Recomputes `normals` as area-weighted averages of the face normals.
+    /// Vertices with no usable face (unreferenced, or only zero-area faces)
+    /// get +Y.
+    pub fn compute_smooth_normals(&mut self) {
+        self.normals = tangents::smooth_normals(&self.positions, &self.indices);
+    }
+
+    /// Recomputes `tangents` from the UV derivatives (see [`tangents::compute_tangents`]).
+    /// Computes smooth normals first if the normals are missing.
+    pub fn compute_tangents(&mut self) {
+        if self.normals.len() != self.positions.len() {
+            self.compute_smooth_normals();
+        }
+        self.tangents =
+            tangents::compute_tangents(&self.positions, &self.normals, &self.uvs, &self.indices);
+    }
+
+    /// Interleaves the attributes. Missing ones are filled with defaults
+    /// (normal +Y, uv 0, tangent +X with w = 1).
+    pub fn interleaved(&self) -> Vec<Vertex> {
+        (0..self.positions.len())
+            .map(|i| Vertex {
+                position: self.positions[i].to_array(),
+                normal: self.normals.get(i).copied().unwrap_or(Vec3::Y).to_array(),
+                uv: self.uvs.get(i).copied().unwrap_or(Vec2::ZERO).to_array(),
+                tangent: self
+                    .tangents
+                    .get(i)
+                    .copied()
+                    .unwrap_or(Vec4::new(1.0, 0.0, 0.0, 1.0))
+                    .to_array(),
+            })
+            .collect()
+    }
+
+    /// Applies an affine transform: positions by `m`, normals by the cofactor
+    /// (inverse-transpose direction, valid even for singular `m`), tangents by
+    /// `m`'s 3x3 part, re-orthogonalised. A mirroring transform (negative
+    /// determinant) flips tangent w and reverses the winding so front faces
+    /// stay CCW.
+    pub fn transform(&mut self, m: &Mat4) {
+        for p in &mut self.positions {
+            *p = m.transform_point3(*p);
+        }
+        let linear = Mat3::from_mat4(*m);
+        let det = linear.determinant();
+        let mirrored = det < 0.0;
+        let cof = cofactor(linear) * if mirrored { -1.0 } else { 1.0 };
+        for n in &mut self.normals {
+            *n = tangents::unit_or(cof * *n, Vec3::Y);
+        }
+        let normals = &self.normals;
+        for (i, t) in self.tangents.iter_mut().enumerate() {
+            let n = normals.get(i).copied().unwrap_or(Vec3::Y);
+            let w = if mirrored { -t.w } else { t.w };
+            *t = tangents::orthonormal_tangent(linear * t.truncate(), n, w);
+        }
+        if mirrored {
+            for tri in self.indices.chunks_exact_mut(3) {
+                tri.swap(1, 2);
+            }
+        }
+    }
+}
+
+/// Cofactor matrix: columns `b×c, c×a, a×b` of `m = [a b c]`, i.e. `det(m)·m⁻ᵀ`.
+fn cofactor(m: Mat3) -> Mat3 {
+    Mat3::from_cols(
+        m.y_axis.cross(m.z_axis),
+        m.z_axis.cross(m.x_axis),
+        m.x_axis.cross(m.y_axis),
+    )
+}

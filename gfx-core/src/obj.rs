@@ -1,0 +1,195 @@
+//! Wavefront OBJ/MTL loading (through `tobj`).
+//!
+//! Faces are triangulated and attributes re-indexed to a single index
+//! buffer. Meshes without normals get smooth normals; every mesh gets
+//! tangents. MTL keys: `Kd` albedo, `map_Kd` albedo map, `Ke` emissive, and
+//! the PBR extension `Pr`/`map_Pr` (roughness), `Pm`/`map_Pm` (metallic),
+//! `norm`/`map_Bump`/`bump` (normal map). Texture paths are resolved
+//! relative to the MTL file's folder; leading options (`-bm 0.5 file.png`)
+//! are skipped. A missing or unreadable MTL file is a warning on stderr and
+//! its materials fall back to [`Material::default`].
+
+use crate::error::CoreError;
+use crate::mesh::MeshData;
+use crate::obj_scan::find_bad_line;
+use crate::scene::{Material, MaterialPaths};
+use crate::tangents::unit_or;
+use glam::{Vec2, Vec3};
+use std::cell::RefCell;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+/// One mesh (an `o`/`g` group with one material) of an OBJ file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjMesh {
+    /// The object or group name.
+    pub name: String,
+    /// Geometry with normals, UVs (empty if the file has none) and tangents.
+    pub data: MeshData,
+    /// Index into [`ObjModel::materials`], if the mesh uses a known material.
+    pub material: Option<usize>,
+}
+
+/// Everything loaded from one OBJ file.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ObjModel {
+    /// The meshes in file order.
+    pub meshes: Vec<ObjMesh>,
+    /// Materials from the MTL file(s); their texture handles are `None` (the
+    /// maps are paths, in `material_paths`, until [`crate::Scene::add_obj`]
+    /// registers them).
+    pub materials: Vec<Material>,
+    /// Texture paths of each material, parallel to `materials`.
+    pub material_paths: Vec<MaterialPaths>,
+}
+
+/// Loads an OBJ file and the MTL files it names.
+///
+/// Errors name the file and, for a parse error, the first bad line found
+/// by a scan of the file (`CoreError::Obj`).
+pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CoreError::obj(path, None, format!("cannot read OBJ file: {e}")))?;
+    let options = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let obj_dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
+    // The folder of each loaded material, in tobj's merge order.
+    let material_dirs: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
+    let loader = |mtl: &Path| {
+        let full = obj_dir.join(mtl);
+        let result = tobj::load_mtl(&full);
+        match &result {
+            Ok((mats, _)) => {
+                let dir = full.parent().unwrap_or(Path::new("")).to_path_buf();
+                let mut dirs = material_dirs.borrow_mut();
+                for _ in 0..mats.len() {
+                    dirs.push(dir.clone());
+                }
+            }
+            Err(e) => eprintln!(
+                "warning: {}: material library {} could not be loaded ({e}); using default materials",
+                path.display(),
+                full.display()
+            ),
+        }
+        result
+    };
+    let (models, materials) =
+        tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &options, loader)
+            .map_err(|e| parse_error(path, &text, e))?;
+    let materials = materials.unwrap_or_default();
+    let dirs = material_dirs.into_inner();
+    let mut model = ObjModel::default();
+    for (i, m) in materials.iter().enumerate() {
+        let dir = dirs.get(i).map(PathBuf::as_path).unwrap_or(&obj_dir);
+        let (material, paths) = convert_material(m, dir);
+        model.materials.push(material);
+        model.material_paths.push(paths);
+    }
+    for m in models {
+        let material = m.mesh.material_id.filter(|&id| id < model.materials.len());
+        let data = convert_mesh(&m.mesh)
+            .map_err(|msg| CoreError::obj(path, None, format!("mesh '{}': {msg}", m.name)))?;
+        model.meshes.push(ObjMesh {
+            name: m.name,
+            data,
+            material,
+        });
+    }
+    Ok(model)
+}
+
+fn parse_error(path: &Path, text: &str, e: tobj::LoadError) -> CoreError {
+    match find_bad_line(text) {
+        Some((line, detail)) => CoreError::obj(path, Some(line), format!("{e}: {detail}")),
+        None => CoreError::obj(path, None, e.to_string()),
+    }
+}
+
+fn convert_mesh(mesh: &tobj::Mesh) -> Result<MeshData, String> {
+    let positions: Vec<Vec3> = mesh
+        .positions
+        .chunks_exact(3)
+        .map(Vec3::from_slice)
+        .collect();
+    let n = positions.len();
+    let mut data = MeshData {
+        positions,
+        indices: mesh.indices.clone(),
+        ..Default::default()
+    };
+    if mesh.texcoords.len() == n * 2 {
+        data.uvs = mesh
+            .texcoords
+            .chunks_exact(2)
+            .map(Vec2::from_slice)
+            .collect();
+    }
+    data.validate().map_err(|e| e.to_string())?;
+    data.compute_smooth_normals();
+    if mesh.normals.len() == n * 3 {
+        // Keep the file's normals; replace zero or invalid ones by the smooth normal.
+        let smooth = std::mem::take(&mut data.normals);
+        data.normals = mesh
+            .normals
+            .chunks_exact(3)
+            .zip(smooth)
+            .map(|(v, s)| unit_or(Vec3::from_slice(v), s))
+            .collect();
+    }
+    data.compute_tangents();
+    Ok(data)
+}
+
+/// A texture statement's file name: the value without leading `-option args`.
+fn texture_path(value: &str, dir: &Path) -> Option<PathBuf> {
+    let value = value.trim();
+    let file = if value.starts_with('-') {
+        value.split_whitespace().last()?
+    } else {
+        value
+    };
+    (!file.is_empty()).then(|| dir.join(file))
+}
+
+fn scalar(m: &tobj::Material, key: &str) -> Option<f32> {
+    let v = m
+        .unknown_param
+        .get(key)?
+        .split_whitespace()
+        .next()?
+        .parse::<f32>()
+        .ok()?;
+    v.is_finite().then_some(v)
+}
+
+fn convert_material(m: &tobj::Material, dir: &Path) -> (Material, MaterialPaths) {
+    let d = Material::default();
+    let finite3 = |v: Option<[f32; 3]>| v.map(Vec3::from).filter(|v| v.is_finite());
+    let material = Material {
+        name: m.name.clone(),
+        albedo: finite3(m.diffuse).unwrap_or(d.albedo),
+        roughness: scalar(m, "Pr").unwrap_or(d.roughness).clamp(0.0, 1.0),
+        metallic: scalar(m, "Pm").unwrap_or(d.metallic).clamp(0.0, 1.0),
+        emissive: finite3(m.emissive).unwrap_or(d.emissive),
+        ..d
+    };
+    let param = |key: &str| m.unknown_param.get(key).and_then(|v| texture_path(v, dir));
+    let paths = MaterialPaths {
+        albedo: m
+            .diffuse_texture
+            .as_deref()
+            .and_then(|v| texture_path(v, dir)),
+        roughness: param("map_Pr"),
+        metallic: param("map_Pm"),
+        normal: param("norm").or_else(|| {
+            m.normal_texture
+                .as_deref()
+                .and_then(|v| texture_path(v, dir))
+        }),
+    };
+    (material, paths)
+}

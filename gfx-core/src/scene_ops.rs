@@ -1,0 +1,221 @@
+//! [`Scene`] construction, queries and validation.
+
+use crate::aabb::Aabb;
+use crate::error::CoreError;
+use crate::mesh::MeshData;
+use crate::obj::ObjModel;
+use crate::scene::{
+    DrawItem, Material, MaterialId, MeshId, Scene, SceneStats, TextureDesc, TextureId,
+    TextureSource,
+};
+use glam::Mat4;
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+fn id32(len: usize) -> u32 {
+    u32::try_from(len).unwrap_or(u32::MAX)
+}
+
+impl Scene {
+    /// An empty scene viewed by `camera`, with a dim ambient term (0.03).
+    pub fn new(camera: crate::camera::Camera) -> Scene {
+        Scene {
+            camera,
+            ambient: glam::Vec3::splat(0.03),
+            ..Default::default()
+        }
+    }
+
+    /// Adds a mesh and returns its handle.
+    pub fn add_mesh(&mut self, mesh: MeshData) -> MeshId {
+        self.meshes.push(mesh);
+        MeshId(id32(self.meshes.len() - 1))
+    }
+
+    /// Adds a material and returns its handle.
+    pub fn add_material(&mut self, material: Material) -> MaterialId {
+        self.materials.push(material);
+        MaterialId(id32(self.materials.len() - 1))
+    }
+
+    /// Adds a texture and returns its handle.
+    pub fn add_texture(&mut self, texture: TextureDesc) -> TextureId {
+        self.textures.push(texture);
+        TextureId(id32(self.textures.len() - 1))
+    }
+
+    /// Adds a draw item and returns its index in [`Scene::items`].
+    pub fn add_item(&mut self, item: DrawItem) -> usize {
+        self.items.push(item);
+        self.items.len() - 1
+    }
+
+    /// Shorthand for [`Scene::add_item`] from its parts.
+    pub fn add_draw(&mut self, mesh: MeshId, material: MaterialId, transform: Mat4) -> usize {
+        self.add_item(DrawItem {
+            mesh,
+            material,
+            transform,
+        })
+    }
+
+    /// The mesh of `id`, if it exists.
+    pub fn mesh(&self, id: MeshId) -> Option<&MeshData> {
+        self.meshes.get(id.0 as usize)
+    }
+
+    /// The material of `id`, if it exists.
+    pub fn material(&self, id: MaterialId) -> Option<&Material> {
+        self.materials.get(id.0 as usize)
+    }
+
+    /// The texture of `id`, if it exists.
+    pub fn texture(&self, id: TextureId) -> Option<&TextureDesc> {
+        self.textures.get(id.0 as usize)
+    }
+
+    /// Adds every mesh of an OBJ model as a draw item at the identity
+    /// transform. See [`Scene::add_obj_with_transform`].
+    pub fn add_obj(&mut self, model: ObjModel) -> Vec<usize> {
+        self.add_obj_with_transform(model, Mat4::IDENTITY)
+    }
+
+    /// Adds an OBJ model: registers its texture files (albedo as sRGB, the
+    /// rest linear; the same file is registered once), its materials, its
+    /// meshes, and one draw item per mesh at `transform`. Meshes without a
+    /// material get one shared [`Material::default`]. Returns the indices of
+    /// the new items in [`Scene::items`].
+    pub fn add_obj_with_transform(&mut self, model: ObjModel, transform: Mat4) -> Vec<usize> {
+        let mut cache: HashMap<(PathBuf, bool), TextureId> = HashMap::new();
+        let mut material_ids = Vec::with_capacity(model.materials.len());
+        for (i, mut material) in model.materials.into_iter().enumerate() {
+            let paths = model.material_paths.get(i).cloned().unwrap_or_default();
+            let mut tex = |path: Option<PathBuf>, srgb: bool, what: &str| {
+                let path = path?;
+                let label = format!("{}/{what}", material.name);
+                Some(*cache.entry((path.clone(), srgb)).or_insert_with(|| {
+                    self.add_texture(TextureDesc {
+                        source: TextureSource::File(path),
+                        srgb,
+                        label,
+                    })
+                }))
+            };
+            material.albedo_map = tex(paths.albedo, true, "albedo").or(material.albedo_map);
+            material.roughness_map =
+                tex(paths.roughness, false, "roughness").or(material.roughness_map);
+            material.metallic_map =
+                tex(paths.metallic, false, "metallic").or(material.metallic_map);
+            material.normal_map = tex(paths.normal, false, "normal").or(material.normal_map);
+            material_ids.push(self.add_material(material));
+        }
+        let mut fallback = None;
+        let mut items = Vec::with_capacity(model.meshes.len());
+        for mesh in model.meshes {
+            let material = match mesh.material.and_then(|m| material_ids.get(m).copied()) {
+                Some(id) => id,
+                None => *fallback.get_or_insert_with(|| self.add_material(Material::default())),
+            };
+            let mesh_id = self.add_mesh(mesh.data);
+            items.push(self.add_draw(mesh_id, material, transform));
+        }
+        items
+    }
+
+    /// World-space box of every item (empty if there are none; items with a
+    /// missing mesh are skipped).
+    pub fn bounds(&self) -> Aabb {
+        self.items
+            .iter()
+            .fold(Aabb::empty(), |acc, item| match self.mesh(item.mesh) {
+                Some(m) => acc.union(&m.aabb().transformed(&item.transform)),
+                None => acc,
+            })
+    }
+
+    /// Counts for a debug overlay.
+    pub fn stats(&self) -> SceneStats {
+        SceneStats {
+            items: self.items.len(),
+            triangles: self
+                .items
+                .iter()
+                .filter_map(|i| self.mesh(i.mesh))
+                .map(MeshData::triangle_count)
+                .sum(),
+            meshes: self.meshes.len(),
+            materials: self.materials.len(),
+            textures: self.textures.len(),
+            point_lights: self.point_lights.len(),
+        }
+    }
+
+    /// Checks that every handle is in range, every mesh is valid, every
+    /// RGBA8 texture has `width * height * 4` bytes, and transforms are finite.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        for (i, mesh) in self.meshes.iter().enumerate() {
+            mesh.validate()
+                .map_err(|e| CoreError::scene(format!("mesh {i}: {e}")))?;
+        }
+        for (i, t) in self.textures.iter().enumerate() {
+            if let TextureSource::Rgba8 {
+                width,
+                height,
+                pixels,
+            } = &t.source
+            {
+                let need = *width as u64 * *height as u64 * 4;
+                if pixels.len() as u64 != need || need == 0 {
+                    return Err(CoreError::scene(format!(
+                        "texture {i} '{}' is {width}x{height} but has {} bytes (need {need})",
+                        t.label,
+                        pixels.len()
+                    )));
+                }
+            }
+        }
+        for (i, m) in self.materials.iter().enumerate() {
+            for (what, map) in [
+                ("albedo", m.albedo_map),
+                ("roughness", m.roughness_map),
+                ("metallic", m.metallic_map),
+                ("normal", m.normal_map),
+            ] {
+                if let Some(id) = map.filter(|id| self.texture(*id).is_none()) {
+                    return Err(CoreError::scene(format!(
+                        "material {i} '{}' {what} map is texture {} but there are {} textures",
+                        m.name,
+                        id.0,
+                        self.textures.len()
+                    )));
+                }
+            }
+        }
+        self.validate_items()
+    }
+
+    fn validate_items(&self) -> Result<(), CoreError> {
+        for (i, item) in self.items.iter().enumerate() {
+            if self.mesh(item.mesh).is_none() {
+                return Err(CoreError::scene(format!(
+                    "item {i} uses mesh {} but there are {} meshes",
+                    item.mesh.0,
+                    self.meshes.len()
+                )));
+            }
+            if self.material(item.material).is_none() {
+                return Err(CoreError::scene(format!(
+                    "item {i} uses material {} but there are {} materials",
+                    item.material.0,
+                    self.materials.len()
+                )));
+            }
+            if !item.transform.is_finite() {
+                return Err(CoreError::scene(format!(
+                    "item {i} has a non-finite transform"
+                )));
+            }
+        }
+        Ok(())
+    }
+}

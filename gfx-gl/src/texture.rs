@@ -1,0 +1,332 @@
+//! 2-D textures: colour, float, sRGB and depth formats, with mips.
+
+use std::path::Path;
+
+use gl::types::{GLenum, GLuint};
+
+use crate::context::Context;
+use crate::debug;
+use crate::error::{GlError, Result};
+
+/// Internal formats glfx uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextureFormat {
+    /// `GL_RGBA8`, linear 8-bit (normal, roughness, metallic maps).
+    Rgba8,
+    /// `GL_SRGB8_ALPHA8`: decoded to linear by the sampler (albedo maps).
+    Srgb8Alpha8,
+    /// `GL_R8`.
+    R8,
+    /// `GL_RGBA16F`: the HDR target.
+    Rgba16f,
+    /// `GL_RGBA32F`: references and readbacks.
+    Rgba32f,
+    /// `GL_R11F_G11F_B10F`: the low-preset HDR target.
+    R11g11b10f,
+    /// `GL_R16F`.
+    R16f,
+    /// `GL_R32F`.
+    R32f,
+    /// `GL_RG16F`.
+    Rg16f,
+    /// `GL_DEPTH_COMPONENT24`.
+    Depth24,
+    /// `GL_DEPTH_COMPONENT32F`: shadow maps.
+    Depth32f,
+}
+
+impl TextureFormat {
+    /// `(internal format, pixel format, pixel type)` for storage and transfers.
+    pub fn gl(self) -> (GLenum, GLenum, GLenum) {
+        use TextureFormat::*;
+        match self {
+            Rgba8 => (gl::RGBA8, gl::RGBA, gl::UNSIGNED_BYTE),
+            Srgb8Alpha8 => (gl::SRGB8_ALPHA8, gl::RGBA, gl::UNSIGNED_BYTE),
+            R8 => (gl::R8, gl::RED, gl::UNSIGNED_BYTE),
+            Rgba16f => (gl::RGBA16F, gl::RGBA, gl::FLOAT),
+            Rgba32f => (gl::RGBA32F, gl::RGBA, gl::FLOAT),
+            R11g11b10f => (gl::R11F_G11F_B10F, gl::RGB, gl::FLOAT),
+            R16f => (gl::R16F, gl::RED, gl::FLOAT),
+            R32f => (gl::R32F, gl::RED, gl::FLOAT),
+            Rg16f => (gl::RG16F, gl::RG, gl::FLOAT),
+            Depth24 => (gl::DEPTH_COMPONENT24, gl::DEPTH_COMPONENT, gl::FLOAT),
+            Depth32f => (gl::DEPTH_COMPONENT32F, gl::DEPTH_COMPONENT, gl::FLOAT),
+        }
+    }
+
+    /// True for depth formats.
+    pub fn is_depth(self) -> bool {
+        matches!(self, TextureFormat::Depth24 | TextureFormat::Depth32f)
+    }
+}
+
+/// Minification/magnification filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    /// `GL_NEAREST` (and nearest mip).
+    Nearest,
+    /// `GL_LINEAR` (trilinear when the texture has mips).
+    Linear,
+}
+
+/// Wrap mode on both axes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Wrap {
+    /// `GL_REPEAT`.
+    Repeat,
+    /// `GL_CLAMP_TO_EDGE`.
+    Clamp,
+    /// `GL_CLAMP_TO_BORDER` with a border of 1.0 (lit outside a shadow map).
+    BorderOne,
+}
+
+/// A texture's description.
+#[derive(Clone, Debug)]
+pub struct TextureDesc {
+    /// Width in pixels, at least 1.
+    pub width: u32,
+    /// Height in pixels, at least 1.
+    pub height: u32,
+    /// Storage format.
+    pub format: TextureFormat,
+    /// Number of mip levels; 0 means the full chain.
+    pub mip_levels: u32,
+    /// Filter.
+    pub filter: Filter,
+    /// Wrap mode.
+    pub wrap: Wrap,
+    /// Debug label.
+    pub label: String,
+}
+
+impl TextureDesc {
+    /// A single-level, linear, clamped render target.
+    pub fn target(width: u32, height: u32, format: TextureFormat, label: &str) -> TextureDesc {
+        TextureDesc { width, height, format, mip_levels: 1, filter: Filter::Linear, wrap: Wrap::Clamp, label: label.into() }
+    }
+}
+
+/// Full mip chain length for a size.
+pub fn mip_count(width: u32, height: u32) -> u32 {
+    32 - width.max(height).max(1).leading_zeros()
+}
+
+/// A 2-D texture with immutable storage (`glTexStorage2D`). Deleted on drop.
+pub struct Texture2D {
+    ctx: Context,
+    id: GLuint,
+    desc: TextureDesc,
+}
+
+impl Texture2D {
+    /// Allocates storage.
+    pub fn new(ctx: &Context, desc: &TextureDesc) -> Result<Texture2D> {
+        if desc.width == 0 || desc.height == 0 || desc.width > 16384 || desc.height > 16384 {
+            return Err(GlError::Invalid {
+                what: format!("texture '{}'", desc.label),
+                message: format!("size {}x{} outside 1..=16384", desc.width, desc.height),
+            });
+        }
+        let full = mip_count(desc.width, desc.height);
+        let levels = if desc.mip_levels == 0 { full } else { desc.mip_levels.min(full) };
+        let mut id = 0;
+        let (internal, _, _) = desc.format.gl();
+        unsafe {
+            gl::GenTextures(1, &mut id);
+            gl::BindTexture(gl::TEXTURE_2D, id);
+            gl::TexStorage2D(gl::TEXTURE_2D, levels as i32, internal, desc.width as i32, desc.height as i32);
+        }
+        debug::label(gl::TEXTURE, id, &desc.label);
+        ctx.track(1);
+        let desc = TextureDesc { mip_levels: levels, ..desc.clone() };
+        let t = Texture2D { ctx: ctx.clone(), id, desc };
+        t.apply_sampling();
+        Ok(t)
+    }
+
+    fn apply_sampling(&self) {
+        let d = &self.desc;
+        let mips = d.mip_levels > 1;
+        let (min, mag) = match (d.filter, mips) {
+            (Filter::Nearest, false) => (gl::NEAREST, gl::NEAREST),
+            (Filter::Nearest, true) => (gl::NEAREST_MIPMAP_NEAREST, gl::NEAREST),
+            (Filter::Linear, false) => (gl::LINEAR, gl::LINEAR),
+            (Filter::Linear, true) => (gl::LINEAR_MIPMAP_LINEAR, gl::LINEAR),
+        };
+        let wrap = match d.wrap {
+            Wrap::Repeat => gl::REPEAT,
+            Wrap::Clamp => gl::CLAMP_TO_EDGE,
+            Wrap::BorderOne => gl::CLAMP_TO_BORDER,
+        };
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_MIN_FILTER, min as i32);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_MAG_FILTER, mag as i32);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_WRAP_S, wrap as i32);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_WRAP_T, wrap as i32);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_MAX_LEVEL, d.mip_levels as i32 - 1);
+            if d.wrap == Wrap::BorderOne {
+                gl::TexParameterfv(gl::TEXTURE_2D, gl::TEXTURE_BORDER_COLOR, [1.0f32; 4].as_ptr());
+            }
+        }
+    }
+
+    /// Creates a texture from RGBA8 pixels (row 0 = top of the image), with a full mip chain.
+    pub fn from_rgba8(ctx: &Context, width: u32, height: u32, pixels: &[u8], srgb: bool, label: &str) -> Result<Texture2D> {
+        if pixels.len() != (width * height * 4) as usize {
+            return Err(GlError::Invalid {
+                what: format!("texture '{label}'"),
+                message: format!("{} bytes for {width}x{height} RGBA8", pixels.len()),
+            });
+        }
+        let format = if srgb { TextureFormat::Srgb8Alpha8 } else { TextureFormat::Rgba8 };
+        let desc = TextureDesc { width, height, format, mip_levels: 0, filter: Filter::Linear, wrap: Wrap::Repeat, label: label.into() };
+        let t = Texture2D::new(ctx, &desc)?;
+        // GL's first row is the bottom one.
+        let row = (width * 4) as usize;
+        let flipped: Vec<u8> = pixels.chunks_exact(row).rev().flatten().copied().collect();
+        t.upload_bytes(0, &flipped);
+        t.generate_mips();
+        Ok(t)
+    }
+
+    /// Loads a PNG or JPEG file.
+    pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture2D> {
+        let img = image::open(path).map_err(|e| GlError::Image { path: path.display().to_string(), message: e.to_string() })?;
+        let rgba = img.to_rgba8();
+        let label = path.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+        Texture2D::from_rgba8(ctx, rgba.width(), rgba.height(), rgba.as_raw(), srgb, &label)
+    }
+
+    /// Loads a file, or on failure warns (naming the file and cause) and returns a 1x1 texture
+    /// of `fallback` (RGBA8).
+    pub fn load_or_default(ctx: &Context, path: &Path, srgb: bool, fallback: [u8; 4]) -> Result<Texture2D> {
+        match Texture2D::load(ctx, path, srgb) {
+            Ok(t) => Ok(t),
+            Err(e) => {
+                eprintln!("warning: {e}; using a 1-pixel default {fallback:?}");
+                Texture2D::from_rgba8(ctx, 1, 1, &fallback, srgb, "default")
+            }
+        }
+    }
+
+    /// Uploads tightly packed bytes for `level` in the format's pixel layout (bottom row first).
+    pub fn upload_bytes(&self, level: u32, bytes: &[u8]) {
+        let (_, format, _) = self.desc.format.gl();
+        let (w, h) = self.level_size(level);
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::PixelStorei(gl::UNPACK_ALIGNMENT, 1);
+            gl::TexSubImage2D(gl::TEXTURE_2D, level as i32, 0, 0, w as i32, h as i32, format, gl::UNSIGNED_BYTE, bytes.as_ptr() as *const _);
+        }
+    }
+
+    /// Uploads floats for `level` (bottom row first), as many channels as the format has.
+    pub fn upload_f32(&self, level: u32, data: &[f32]) {
+        let (_, format, _) = self.desc.format.gl();
+        let (w, h) = self.level_size(level);
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
+            gl::TexSubImage2D(gl::TEXTURE_2D, level as i32, 0, 0, w as i32, h as i32, format, gl::FLOAT, data.as_ptr() as *const _);
+        }
+    }
+
+    /// Reads `level` back as RGBA floats (bottom row first). Depth formats give depth in R.
+    pub fn read_rgba_f32(&self, level: u32) -> Vec<f32> {
+        let (w, h) = self.level_size(level);
+        let mut out = vec![0f32; (w * h * 4) as usize];
+        let format = if self.desc.format.is_depth() { gl::DEPTH_COMPONENT } else { gl::RGBA };
+        let mut tmp;
+        let buf: &mut [f32] = if format == gl::DEPTH_COMPONENT {
+            tmp = vec![0f32; (w * h) as usize];
+            &mut tmp
+        } else {
+            &mut out
+        };
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::PixelStorei(gl::PACK_ALIGNMENT, 4);
+            gl::GetTexImage(gl::TEXTURE_2D, level as i32, format, gl::FLOAT, buf.as_mut_ptr() as *mut _);
+        }
+        if format == gl::DEPTH_COMPONENT {
+            let depth = buf.to_vec();
+            for (i, d) in depth.iter().enumerate() {
+                out[i * 4..i * 4 + 4].copy_from_slice(&[*d, *d, *d, 1.0]);
+            }
+        }
+        out
+    }
+
+    /// Reads `level` back as RGBA8 (bottom row first).
+    pub fn read_rgba8(&self, level: u32) -> Vec<u8> {
+        let (w, h) = self.level_size(level);
+        let mut out = vec![0u8; (w * h * 4) as usize];
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::PixelStorei(gl::PACK_ALIGNMENT, 1);
+            gl::GetTexImage(gl::TEXTURE_2D, level as i32, gl::RGBA, gl::UNSIGNED_BYTE, out.as_mut_ptr() as *mut _);
+        }
+        out
+    }
+
+    /// Regenerates levels 1.. from level 0.
+    pub fn generate_mips(&self) {
+        if self.desc.mip_levels > 1 {
+            unsafe {
+                gl::BindTexture(gl::TEXTURE_2D, self.id);
+                gl::GenerateMipmap(gl::TEXTURE_2D);
+            }
+        }
+    }
+
+    /// Turns on depth comparison (`sampler2DShadow`, hardware 2x2 PCF with linear filtering).
+    pub fn set_depth_compare(&self, on: bool) {
+        let mode = if on { gl::COMPARE_REF_TO_TEXTURE } else { gl::NONE };
+        unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_MODE, mode as i32);
+            gl::TexParameteri(gl::TEXTURE_2D, gl::TEXTURE_COMPARE_FUNC, gl::LEQUAL as i32);
+        }
+    }
+
+    /// Binds to texture unit `unit`.
+    pub fn bind(&self, unit: u32) {
+        unsafe {
+            gl::ActiveTexture(gl::TEXTURE0 + unit);
+            gl::BindTexture(gl::TEXTURE_2D, self.id);
+        }
+    }
+
+    /// Size of mip `level`.
+    pub fn level_size(&self, level: u32) -> (u32, u32) {
+        ((self.desc.width >> level).max(1), (self.desc.height >> level).max(1))
+    }
+
+    /// Width and height of level 0.
+    pub fn size(&self) -> (u32, u32) {
+        (self.desc.width, self.desc.height)
+    }
+
+    /// The description (with the resolved mip count).
+    pub fn desc(&self) -> &TextureDesc {
+        &self.desc
+    }
+
+    /// The GL name.
+    pub fn id(&self) -> GLuint {
+        self.id
+    }
+
+    /// The context.
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+}
+
+impl Drop for Texture2D {
+    fn drop(&mut self) {
+        unsafe { gl::DeleteTextures(1, &self.id) };
+        self.ctx.track(-1);
+    }
+}

@@ -1,0 +1,110 @@
+//! Image comparison with explicit tolerances, as in Filament's renderdiff: a pixel fails when
+//! any channel differs by more than `max_abs`; the image fails when more than
+//! `max_fail_fraction` of its pixels fail. On failure `NAME-actual.png` and `NAME-diff.png` are
+//! written to `target/test-output/` and their paths printed.
+
+use std::path::PathBuf;
+
+/// Explicit tolerances.
+#[derive(Clone, Copy, Debug)]
+pub struct Tolerance {
+    /// Largest allowed absolute difference per channel (for 8-bit images, e.g. 5/255).
+    pub max_abs: f32,
+    /// Largest allowed fraction of failing pixels (0.001 = 0.1%).
+    pub max_fail_fraction: f64,
+}
+
+impl Tolerance {
+    /// Filament's renderdiff default: 5/255 per channel, 0.1% of pixels.
+    pub const FILAMENT: Tolerance = Tolerance { max_abs: 5.0 / 255.0, max_fail_fraction: 0.001 };
+
+    /// Every pixel within `max_abs`.
+    pub const fn all_within(max_abs: f32) -> Tolerance {
+        Tolerance { max_abs, max_fail_fraction: 0.0 }
+    }
+}
+
+/// What a comparison found.
+#[derive(Clone, Debug)]
+pub struct Report {
+    /// Largest channel difference over the image.
+    pub max_diff: f32,
+    /// Pixels over `max_abs`.
+    pub failing: usize,
+    /// Total pixels.
+    pub pixels: usize,
+    /// Where the failure images were written (empty when it passed).
+    pub written: Vec<PathBuf>,
+}
+
+/// Compares two RGBA float images (`w*h*4` values, bottom row first, as GL reads them). NaN in
+/// either image always fails. Returns `Err` with a readable message after writing the images.
+pub fn compare(name: &str, actual: &[f32], expected: &[f32], w: u32, h: u32, tol: Tolerance) -> Result<Report, String> {
+    assert_eq!(actual.len(), (w * h * 4) as usize, "{name}: actual has the wrong size");
+    assert_eq!(expected.len(), actual.len(), "{name}: expected has the wrong size");
+    let mut max_diff = 0f32;
+    let mut failing = 0;
+    let mut worst = (0, 0);
+    let mut diff_img = vec![0u8; (w * h * 4) as usize];
+    for i in 0..(w * h) as usize {
+        let mut d = 0f32;
+        for c in 0..4 {
+            let (a, e) = (actual[i * 4 + c], expected[i * 4 + c]);
+            let dc = if a.is_nan() || e.is_nan() { f32::INFINITY } else { (a - e).abs() };
+            d = d.max(dc);
+        }
+        if d > tol.max_abs {
+            failing += 1;
+            diff_img[i * 4] = 255;
+        } else {
+            diff_img[i * 4 + 1] = ((d / tol.max_abs.max(1e-9)) * 128.0) as u8;
+        }
+        diff_img[i * 4 + 3] = 255;
+        if d > max_diff {
+            max_diff = d;
+            worst = (i as u32 % w, i as u32 / w);
+        }
+    }
+    let pixels = (w * h) as usize;
+    let mut report = Report { max_diff, failing, pixels, written: Vec::new() };
+    if failing as f64 <= tol.max_fail_fraction * pixels as f64 {
+        return Ok(report);
+    }
+    let dir = crate::output_dir();
+    let actual_path = dir.join(format!("{name}-actual.png"));
+    let diff_path = dir.join(format!("{name}-diff.png"));
+    save_png(&actual_path, &to_rgba8(actual), w, h);
+    save_png(&diff_path, &diff_img, w, h);
+    report.written = vec![actual_path.clone(), diff_path.clone()];
+    let (x, y) = worst;
+    let i = ((y * w + x) * 4) as usize;
+    Err(format!(
+        "{name}: {failing}/{pixels} pixels ({:.3}%) differ by more than {} (allowed {:.3}%); max diff {max_diff} at ({x},{y}): actual {:?} expected {:?}\n  wrote {}\n  wrote {}",
+        100.0 * failing as f64 / pixels as f64,
+        tol.max_abs,
+        100.0 * tol.max_fail_fraction,
+        &actual[i..i + 4],
+        &expected[i..i + 4],
+        actual_path.display(),
+        diff_path.display()
+    ))
+}
+
+/// [`compare`] that panics on failure and returns the report otherwise.
+pub fn assert_close(name: &str, actual: &[f32], expected: &[f32], w: u32, h: u32, tol: Tolerance) -> Report {
+    compare(name, actual, expected, w, h, tol).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// Clamps floats to bytes (no encode) for viewing.
+pub fn to_rgba8(px: &[f32]) -> Vec<u8> {
+    px.iter().map(|v| if v.is_nan() { 255 } else { (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8 }).collect()
+}
+
+/// Writes RGBA8 pixels stored bottom row first as a PNG (top row first).
+pub fn save_png(path: &std::path::Path, rgba: &[u8], w: u32, h: u32) {
+    let row = (w * 4) as usize;
+    let flipped: Vec<u8> = rgba.chunks_exact(row).rev().flatten().copied().collect();
+    if let Err(e) = image::save_buffer(path, &flipped, w, h, image::ExtendedColorType::Rgba8) {
+        eprintln!("could not write {}: {e}", path.display());
+    }
+}

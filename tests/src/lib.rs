@@ -1,0 +1,49 @@
+//! Shared support for the glfx render tests.
+//!
+//! - [`with_gl`] runs a test body with a headless GL 4.3 context (SDL's `offscreen` driver) under
+//!   a process-wide lock, so plain `cargo test` with its parallel harness works. No context is a
+//!   test failure that says why, never a skip. After the body it asserts that no GL error was
+//!   reported.
+//! - [`compare`] checks pixels against a reference with explicit tolerances and, on failure,
+//!   writes `NAME-actual.png` and `NAME-diff.png` and prints their paths.
+#![warn(missing_docs)]
+
+pub mod compare;
+pub mod half;
+pub mod quad;
+
+use std::sync::Mutex;
+
+use gfx_gl::{Context, ContextConfig};
+
+pub use compare::{assert_close, compare, Tolerance};
+
+static GL_LOCK: Mutex<()> = Mutex::new(());
+
+/// Runs `f` with a fresh headless context of `width` x `height`, then asserts no GL errors.
+pub fn with_gl_sized<R>(width: u32, height: u32, f: impl FnOnce(&Context) -> R) -> R {
+    let _guard = GL_LOCK.lock().unwrap_or_else(|e| e.into_inner());
+    let ctx = match Context::new(&ContextConfig { debug: true, ..ContextConfig::headless(width, height) }) {
+        Ok(c) => c,
+        Err(e) => panic!(
+            "no headless OpenGL 4.3 context: {e}\n\
+             The render tests need Mesa (llvmpipe) and SDL2: apt-get install libsdl2-dev libgl1-mesa-dri libegl-mesa0"
+        ),
+    };
+    assert!(ctx.debug().enabled(), "render tests run with KHR_debug on");
+    let r = f(&ctx);
+    ctx.assert_no_gl_errors();
+    r
+}
+
+/// [`with_gl_sized`] with a 64x64 window (tests render into their own FBOs).
+pub fn with_gl<R>(f: impl FnOnce(&Context) -> R) -> R {
+    with_gl_sized(64, 64, f)
+}
+
+/// Where tests write their output images: `target/test-output/`.
+pub fn output_dir() -> std::path::PathBuf {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/test-output");
+    let _ = std::fs::create_dir_all(&dir);
+    dir
+}
