@@ -23,10 +23,7 @@ impl Default for Aabb {
 impl Aabb {
     /// The empty box (contains nothing).
     pub fn empty() -> Aabb {
-        Aabb {
-            min: Vec3::INFINITY,
-            max: Vec3::NEG_INFINITY,
-        }
+        Aabb { min: Vec3::INFINITY, max: Vec3::NEG_INFINITY }
     }
 
     /// A box from two corners (sorted per axis).
@@ -59,10 +56,7 @@ impl Aabb {
         if self.is_empty() {
             return *other;
         }
-        Aabb {
-            min: self.min.min(other.min),
-            max: self.max.max(other.max),
-        }
+        Aabb { min: self.min.min(other.min), max: self.max.max(other.max) }
     }
 
     /// True when the box holds no point.

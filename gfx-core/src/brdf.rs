@@ -122,19 +122,11 @@ pub fn evaluate(input: &BrdfInput) -> Vec3 {
         return Vec3::ZERO;
     }
     let nv = saturate(input.n_dot_v).max(MIN_N_DOT_V);
-    let r = if input.perceptual_roughness.is_nan() {
-        1.0
-    } else {
-        input.perceptual_roughness
-    };
+    let r = if input.perceptual_roughness.is_nan() { 1.0 } else { input.perceptual_roughness };
     let r = r.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let a = r * r;
     let metallic = saturate(input.metallic);
-    let albedo = if input.albedo.is_finite() {
-        input.albedo.clamp(Vec3::ZERO, Vec3::ONE)
-    } else {
-        Vec3::ZERO
-    };
+    let albedo = if input.albedo.is_finite() { input.albedo.clamp(Vec3::ZERO, Vec3::ONE) } else { Vec3::ZERO };
     let f0 = Vec3::splat(0.04).lerp(albedo, metallic);
     let f = f_schlick(f0, input.v_dot_h);
     let specular = f * (d_ggx(input.n_dot_h, a) * v_smith_ggx_correlated(nv, nl, a));
@@ -154,14 +146,7 @@ fn clamp_out(x: f32) -> f32 {
 /// [`evaluate`] from vectors: `n`, `v` (toward the viewer) and `l` (toward
 /// the light) are normalised (zero vectors fall back to +Z), and
 /// `h = normalize(v + l)` (falling back to `n` when `v = -l`).
-pub fn evaluate_vectors(
-    n: Vec3,
-    v: Vec3,
-    l: Vec3,
-    roughness: f32,
-    metallic: f32,
-    albedo: Vec3,
-) -> Vec3 {
+pub fn evaluate_vectors(n: Vec3, v: Vec3, l: Vec3, roughness: f32, metallic: f32, albedo: Vec3) -> Vec3 {
     let n = unit_or(n, Vec3::Z);
     let v = unit_or(v, Vec3::Z);
     let l = unit_or(l, Vec3::Z);

@@ -37,15 +37,7 @@ pub struct Camera {
 impl Default for Camera {
     /// A camera at (0, 1, 5) looking down -Z, 60° fov, 16:9, near 0.1, far 1000.
     fn default() -> Self {
-        Camera::new(
-            Vec3::new(0.0, 1.0, 5.0),
-            0.0,
-            0.0,
-            60f32.to_radians(),
-            16.0 / 9.0,
-            0.1,
-            1000.0,
-        )
+        Camera::new(Vec3::new(0.0, 1.0, 5.0), 0.0, 0.0, 60f32.to_radians(), 16.0 / 9.0, 0.1, 1000.0)
     }
 }
 
@@ -59,45 +51,18 @@ fn finite_or(x: f32, fallback: f32) -> f32 {
 
 impl Camera {
     /// Creates a camera; `pitch` is clamped to `±MAX_PITCH`.
-    pub fn new(
-        position: Vec3,
-        yaw: f32,
-        pitch: f32,
-        fov_y: f32,
-        aspect: f32,
-        near: f32,
-        far: f32,
-    ) -> Camera {
-        Camera {
-            position,
-            yaw,
-            pitch: finite_or(pitch, 0.0).clamp(-MAX_PITCH, MAX_PITCH),
-            fov_y,
-            aspect,
-            near,
-            far,
-        }
+    pub fn new(position: Vec3, yaw: f32, pitch: f32, fov_y: f32, aspect: f32, near: f32, far: f32) -> Camera {
+        Camera { position, yaw, pitch: finite_or(pitch, 0.0).clamp(-MAX_PITCH, MAX_PITCH), fov_y, aspect, near, far }
     }
 
     /// Creates a camera at `position` looking toward `target`.
     ///
     /// If `target == position` the camera looks down -Z; a target straight
     /// above or below gives pitch `±MAX_PITCH`.
-    pub fn looking_at(
-        position: Vec3,
-        target: Vec3,
-        fov_y: f32,
-        aspect: f32,
-        near: f32,
-        far: f32,
-    ) -> Camera {
+    pub fn looking_at(position: Vec3, target: Vec3, fov_y: f32, aspect: f32, near: f32, far: f32) -> Camera {
         let d = (target - position).normalize_or(Vec3::NEG_Z);
         let horizontal = (d.x * d.x + d.z * d.z).sqrt();
-        let yaw = if horizontal > 1e-12 {
-            d.x.atan2(-d.z)
-        } else {
-            0.0
-        };
+        let yaw = if horizontal > 1e-12 { d.x.atan2(-d.z) } else { 0.0 };
         let pitch = d.y.clamp(-1.0, 1.0).asin();
         Camera::new(position, yaw, pitch, fov_y, aspect, near, far)
     }
@@ -144,11 +109,7 @@ impl Camera {
         let aspect = if aspect > 1e-6 { aspect } else { 1.0 };
         let near = finite_or(self.near, 0.1).max(MIN_NEAR);
         let far = finite_or(self.far, near * 1000.0);
-        let far = if far > near * (1.0 + 1e-5) {
-            far
-        } else {
-            near * 2.0
-        };
+        let far = if far > near * (1.0 + 1e-5) { far } else { near * 2.0 };
         (fov, aspect, near, far)
     }
 
@@ -212,10 +173,7 @@ impl Camera {
         let (r, u, f) = (self.right(), self.up(), self.forward());
         let t = (fov * 0.5).tan();
         let mut out = [Vec3::ZERO; 8];
-        for (plane, d) in [finite_or(near, 0.0), finite_or(far, 0.0)]
-            .into_iter()
-            .enumerate()
-        {
+        for (plane, d) in [finite_or(near, 0.0), finite_or(far, 0.0)].into_iter().enumerate() {
             let centre = self.position + f * d;
             let (hy, hx) = (t * d, t * d * aspect);
             let signs = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)];

@@ -38,26 +38,17 @@ pub enum CoreError {
 impl CoreError {
     /// Builds a [`CoreError::Obj`] for `path`.
     pub fn obj(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
-        CoreError::Obj {
-            path: path.to_path_buf(),
-            line,
-            message: message.into(),
-        }
+        CoreError::Obj { path: path.to_path_buf(), line, message: message.into() }
     }
 
     /// Builds an unnamed [`CoreError::InvalidMesh`].
     pub fn mesh(message: impl Into<String>) -> Self {
-        CoreError::InvalidMesh {
-            name: String::new(),
-            message: message.into(),
-        }
+        CoreError::InvalidMesh { name: String::new(), message: message.into() }
     }
 
     /// Builds a [`CoreError::InvalidScene`].
     pub fn scene(message: impl Into<String>) -> Self {
-        CoreError::InvalidScene {
-            message: message.into(),
-        }
+        CoreError::InvalidScene { message: message.into() }
     }
 }
 

@@ -48,6 +48,6 @@ pub use light::LightMatrices;
 pub use mesh::{MeshData, Vertex};
 pub use obj::{load_obj, ObjMesh, ObjModel};
 pub use scene::{
-    DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun,
-    TextureDesc, TextureId, TextureSource,
+    DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun, TextureDesc, TextureId,
+    TextureSource,
 };

@@ -34,11 +34,7 @@ pub struct LightMatrices {
 /// sun exactly along ±Y is fine. A zero or non-finite direction is treated
 /// as straight down (-Y).
 pub fn light_basis(direction: Vec3) -> Mat3 {
-    let d = if direction.is_finite() {
-        direction.normalize_or(Vec3::NEG_Y)
-    } else {
-        Vec3::NEG_Y
-    };
+    let d = if direction.is_finite() { direction.normalize_or(Vec3::NEG_Y) } else { Vec3::NEG_Y };
     let z = -d;
     let a = d.abs();
     let reference = if a.y <= a.x && a.y <= a.z {
@@ -87,43 +83,20 @@ pub fn fit_directional(direction: Vec3, bounds: &Aabb, map_size: u32, snap: bool
 /// the high side. Snapping stops sub-texel swimming under camera
 /// *translation*; for stability under rotation too, fit a rotation-invariant
 /// volume such as [`fit_directional_sphere`].
-pub fn fit_directional_points(
-    direction: Vec3,
-    points: &[Vec3],
-    map_size: u32,
-    snap: bool,
-) -> LightMatrices {
+pub fn fit_directional_points(direction: Vec3, points: &[Vec3], map_size: u32, snap: bool) -> LightMatrices {
     let view = light_view(direction);
     let light_box = Aabb::from_points(points.iter().map(|p| view.transform_point3(*p)));
-    let light_box = if light_box.is_empty() {
-        Aabb::new(Vec3::splat(-0.5), Vec3::splat(0.5))
-    } else {
-        light_box
-    };
+    let light_box = if light_box.is_empty() { Aabb::new(Vec3::splat(-0.5), Vec3::splat(0.5)) } else { light_box };
     fit_light_box(view, light_box, None, map_size, snap)
 }
 
 /// Fits a box of constant size `2 * radius` around a sphere (a
 /// rotation-invariant volume: with `snap` the shadow map does not shimmer
 /// under camera rotation or translation).
-pub fn fit_directional_sphere(
-    direction: Vec3,
-    center: Vec3,
-    radius: f32,
-    map_size: u32,
-    snap: bool,
-) -> LightMatrices {
+pub fn fit_directional_sphere(direction: Vec3, center: Vec3, radius: f32, map_size: u32, snap: bool) -> LightMatrices {
     let view = light_view(direction);
-    let c = view.transform_point3(if center.is_finite() {
-        center
-    } else {
-        Vec3::ZERO
-    });
-    let r = if radius.is_finite() {
-        radius.abs()
-    } else {
-        0.0
-    };
+    let c = view.transform_point3(if center.is_finite() { center } else { Vec3::ZERO });
+    let r = if radius.is_finite() { radius.abs() } else { 0.0 };
     let b = Aabb::new(c - Vec3::splat(r), c + Vec3::splat(r));
     fit_light_box(view, b, Some(2.0 * r), map_size, snap)
 }
@@ -157,13 +130,7 @@ fn snap_range(lo: f32, hi: f32, extent: f32, n: u32) -> (f32, f32, f32) {
 
 /// `size`: a fixed x/y extent (exact, so the texel size is bit-identical
 /// between frames); `None` uses the box's own extents.
-fn fit_light_box(
-    view: Mat4,
-    b: Aabb,
-    size: Option<f32>,
-    map_size: u32,
-    snap: bool,
-) -> LightMatrices {
+fn fit_light_box(view: Mat4, b: Aabb, size: Option<f32>, map_size: u32, snap: bool) -> LightMatrices {
     let n = map_size.max(1);
     let (mut l, mut r) = widen(b.min.x, b.max.x);
     let (mut bo, mut t) = widen(b.min.y, b.max.y);
@@ -180,12 +147,7 @@ fn fit_light_box(
     // View looks down -z: near distance = -max z, far distance = -min z.
     let (near, far) = (-zhi - pad, -zlo + pad);
     let projection = orthographic_gl(l, r, bo, t, near, far);
-    LightMatrices {
-        view,
-        projection,
-        view_projection: projection * view,
-        texel_world_size: texel,
-    }
+    LightMatrices { view, projection, view_projection: projection * view, texel_world_size: texel }
 }
 
 /// Cascade boundaries by the practical split scheme (Zhang et al.):
@@ -196,22 +158,10 @@ fn fit_light_box(
 /// clamped to [0, 1] (1 = logarithmic, 0 = uniform), `near` raised to 1e-6
 /// and `far` kept above `near`.
 pub fn cascade_splits(near: f32, far: f32, count: u32, lambda: f32) -> Vec<f32> {
-    let n = if near.is_finite() {
-        near.max(1e-6)
-    } else {
-        0.1
-    };
-    let f = if far.is_finite() && far > n {
-        far
-    } else {
-        n * 2.0
-    };
+    let n = if near.is_finite() { near.max(1e-6) } else { 0.1 };
+    let f = if far.is_finite() && far > n { far } else { n * 2.0 };
     let count = count.max(1);
-    let lambda = if lambda.is_finite() {
-        lambda.clamp(0.0, 1.0)
-    } else {
-        0.5
-    };
+    let lambda = if lambda.is_finite() { lambda.clamp(0.0, 1.0) } else { 0.5 };
     let mut out: Vec<f32> = (0..=count)
         .map(|i| {
             let p = i as f32 / count as f32;

@@ -70,38 +70,23 @@ impl MeshData {
 
     /// The triangles as index triples (a trailing partial triangle is ignored).
     pub fn triangles(&self) -> impl Iterator<Item = [usize; 3]> + '_ {
-        self.indices
-            .chunks_exact(3)
-            .map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
+        self.indices.chunks_exact(3).map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
     }
 
     /// Checks attribute lengths, index count, index range and finiteness.
     pub fn validate(&self) -> Result<(), CoreError> {
         let n = self.positions.len();
-        for (what, len) in [
-            ("normals", self.normals.len()),
-            ("uvs", self.uvs.len()),
-            ("tangents", self.tangents.len()),
-        ] {
+        for (what, len) in [("normals", self.normals.len()), ("uvs", self.uvs.len()), ("tangents", self.tangents.len())]
+        {
             if len != 0 && len != n {
                 return Err(CoreError::mesh(format!("{len} {what} for {n} positions")));
             }
         }
         if self.triangle_count() * 3 != self.indices.len() {
-            return Err(CoreError::mesh(format!(
-                "{} indices is not a whole number of triangles",
-                self.indices.len()
-            )));
+            return Err(CoreError::mesh(format!("{} indices is not a whole number of triangles", self.indices.len())));
         }
-        if let Some((i, &bad)) = self
-            .indices
-            .iter()
-            .enumerate()
-            .find(|(_, &ix)| ix as usize >= n)
-        {
-            return Err(CoreError::mesh(format!(
-                "index {i} is {bad} but there are only {n} vertices"
-            )));
+        if let Some((i, &bad)) = self.indices.iter().enumerate().find(|(_, &ix)| ix as usize >= n) {
+            return Err(CoreError::mesh(format!("index {i} is {bad} but there are only {n} vertices")));
         }
         if let Some(i) = self.positions.iter().position(|p| !p.is_finite()) {
             return Err(CoreError::mesh(format!("position {i} is not finite")));
@@ -122,8 +107,7 @@ impl MeshData {
         if self.normals.len() != self.positions.len() {
             self.compute_smooth_normals();
         }
-        self.tangents =
-            tangents::compute_tangents(&self.positions, &self.normals, &self.uvs, &self.indices);
+        self.tangents = tangents::compute_tangents(&self.positions, &self.normals, &self.uvs, &self.indices);
     }
 
     /// Interleaves the attributes. Missing ones are filled with defaults
@@ -134,12 +118,7 @@ impl MeshData {
                 position: self.positions[i].to_array(),
                 normal: self.normals.get(i).copied().unwrap_or(Vec3::Y).to_array(),
                 uv: self.uvs.get(i).copied().unwrap_or(Vec2::ZERO).to_array(),
-                tangent: self
-                    .tangents
-                    .get(i)
-                    .copied()
-                    .unwrap_or(Vec4::new(1.0, 0.0, 0.0, 1.0))
-                    .to_array(),
+                tangent: self.tangents.get(i).copied().unwrap_or(Vec4::new(1.0, 0.0, 0.0, 1.0)).to_array(),
             })
             .collect()
     }
@@ -176,9 +155,5 @@ impl MeshData {
 
 /// Cofactor matrix: columns `b×c, c×a, a×b` of `m = [a b c]`, i.e. `det(m)·m⁻ᵀ`.
 fn cofactor(m: Mat3) -> Mat3 {
-    Mat3::from_cols(
-        m.y_axis.cross(m.z_axis),
-        m.z_axis.cross(m.x_axis),
-        m.x_axis.cross(m.y_axis),
-    )
+    Mat3::from_cols(m.y_axis.cross(m.z_axis), m.z_axis.cross(m.x_axis), m.x_axis.cross(m.y_axis))
 }

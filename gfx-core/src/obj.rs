@@ -48,13 +48,9 @@ pub struct ObjModel {
 /// Errors name the file and, for a parse error, the first bad line found
 /// by a scan of the file (`CoreError::Obj`).
 pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CoreError::obj(path, None, format!("cannot read OBJ file: {e}")))?;
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
-    };
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CoreError::obj(path, None, format!("cannot read OBJ file: {e}")))?;
+    let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let obj_dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     // The folder of each loaded material, in tobj's merge order.
     let material_dirs: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
@@ -77,9 +73,8 @@ pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
         }
         result
     };
-    let (models, materials) =
-        tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &options, loader)
-            .map_err(|e| parse_error(path, &text, e))?;
+    let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &options, loader)
+        .map_err(|e| parse_error(path, &text, e))?;
     let materials = materials.unwrap_or_default();
     let dirs = material_dirs.into_inner();
     let mut model = ObjModel::default();
@@ -91,13 +86,9 @@ pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
     }
     for m in models {
         let material = m.mesh.material_id.filter(|&id| id < model.materials.len());
-        let data = convert_mesh(&m.mesh)
-            .map_err(|msg| CoreError::obj(path, None, format!("mesh '{}': {msg}", m.name)))?;
-        model.meshes.push(ObjMesh {
-            name: m.name,
-            data,
-            material,
-        });
+        let data =
+            convert_mesh(&m.mesh).map_err(|msg| CoreError::obj(path, None, format!("mesh '{}': {msg}", m.name)))?;
+        model.meshes.push(ObjMesh { name: m.name, data, material });
     }
     Ok(model)
 }
@@ -110,35 +101,18 @@ fn parse_error(path: &Path, text: &str, e: tobj::LoadError) -> CoreError {
 }
 
 fn convert_mesh(mesh: &tobj::Mesh) -> Result<MeshData, String> {
-    let positions: Vec<Vec3> = mesh
-        .positions
-        .chunks_exact(3)
-        .map(Vec3::from_slice)
-        .collect();
+    let positions: Vec<Vec3> = mesh.positions.chunks_exact(3).map(Vec3::from_slice).collect();
     let n = positions.len();
-    let mut data = MeshData {
-        positions,
-        indices: mesh.indices.clone(),
-        ..Default::default()
-    };
+    let mut data = MeshData { positions, indices: mesh.indices.clone(), ..Default::default() };
     if mesh.texcoords.len() == n * 2 {
-        data.uvs = mesh
-            .texcoords
-            .chunks_exact(2)
-            .map(Vec2::from_slice)
-            .collect();
+        data.uvs = mesh.texcoords.chunks_exact(2).map(Vec2::from_slice).collect();
     }
     data.validate().map_err(|e| e.to_string())?;
     data.compute_smooth_normals();
     if mesh.normals.len() == n * 3 {
         // Keep the file's normals; replace zero or invalid ones by the smooth normal.
         let smooth = std::mem::take(&mut data.normals);
-        data.normals = mesh
-            .normals
-            .chunks_exact(3)
-            .zip(smooth)
-            .map(|(v, s)| unit_or(Vec3::from_slice(v), s))
-            .collect();
+        data.normals = mesh.normals.chunks_exact(3).zip(smooth).map(|(v, s)| unit_or(Vec3::from_slice(v), s)).collect();
     }
     data.compute_tangents();
     Ok(data)
@@ -147,22 +121,12 @@ fn convert_mesh(mesh: &tobj::Mesh) -> Result<MeshData, String> {
 /// A texture statement's file name: the value without leading `-option args`.
 fn texture_path(value: &str, dir: &Path) -> Option<PathBuf> {
     let value = value.trim();
-    let file = if value.starts_with('-') {
-        value.split_whitespace().last()?
-    } else {
-        value
-    };
+    let file = if value.starts_with('-') { value.split_whitespace().last()? } else { value };
     (!file.is_empty()).then(|| dir.join(file))
 }
 
 fn scalar(m: &tobj::Material, key: &str) -> Option<f32> {
-    let v = m
-        .unknown_param
-        .get(key)?
-        .split_whitespace()
-        .next()?
-        .parse::<f32>()
-        .ok()?;
+    let v = m.unknown_param.get(key)?.split_whitespace().next()?.parse::<f32>().ok()?;
     v.is_finite().then_some(v)
 }
 
@@ -179,17 +143,10 @@ fn convert_material(m: &tobj::Material, dir: &Path) -> (Material, MaterialPaths)
     };
     let param = |key: &str| m.unknown_param.get(key).and_then(|v| texture_path(v, dir));
     let paths = MaterialPaths {
-        albedo: m
-            .diffuse_texture
-            .as_deref()
-            .and_then(|v| texture_path(v, dir)),
+        albedo: m.diffuse_texture.as_deref().and_then(|v| texture_path(v, dir)),
         roughness: param("map_Pr"),
         metallic: param("map_Pm"),
-        normal: param("norm").or_else(|| {
-            m.normal_texture
-                .as_deref()
-                .and_then(|v| texture_path(v, dir))
-        }),
+        normal: param("norm").or_else(|| m.normal_texture.as_deref().and_then(|v| texture_path(v, dir))),
     };
     (material, paths)
 }

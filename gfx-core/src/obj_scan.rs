@@ -38,9 +38,7 @@ fn face_vertex_ok(token: &str, c: &Counts) -> Result<(), String> {
         }
         let (what, count) = limits[k];
         if !index_ok(part, count) {
-            return Err(format!(
-                "face {what} index '{part}' in '{token}' is invalid or out of range (have {count})"
-            ));
+            return Err(format!("face {what} index '{part}' in '{token}' is invalid or out of range (have {count})"));
         }
     }
     Ok(())
@@ -51,35 +49,24 @@ fn check_line(keyword: &str, args: &[&str], c: &mut Counts) -> Result<(), String
         "v" => {
             c.v += 1;
             // Positions may carry a w or an RGB vertex colour.
-            floats_ok(args, 3, 7)
-                .then_some(())
-                .ok_or_else(|| format!("bad vertex position '{}'", args.join(" ")))
+            floats_ok(args, 3, 7).then_some(()).ok_or_else(|| format!("bad vertex position '{}'", args.join(" ")))
         }
         "vt" => {
             c.vt += 1;
-            floats_ok(args, 1, 3)
-                .then_some(())
-                .ok_or_else(|| format!("bad texture coordinate '{}'", args.join(" ")))
+            floats_ok(args, 1, 3).then_some(()).ok_or_else(|| format!("bad texture coordinate '{}'", args.join(" ")))
         }
         "vn" => {
             c.vn += 1;
-            floats_ok(args, 3, 3)
-                .then_some(())
-                .ok_or_else(|| format!("bad normal '{}'", args.join(" ")))
+            floats_ok(args, 3, 3).then_some(()).ok_or_else(|| format!("bad normal '{}'", args.join(" ")))
         }
         "f" | "l" => {
             let min = if keyword == "f" { 3 } else { 2 };
             if args.len() < min {
-                return Err(format!(
-                    "'{keyword}' needs at least {min} vertices, got {}",
-                    args.len()
-                ));
+                return Err(format!("'{keyword}' needs at least {min} vertices, got {}", args.len()));
             }
             args.iter().try_for_each(|t| face_vertex_ok(t, c))
         }
-        "usemtl" | "mtllib" | "o" | "g" if args.is_empty() => {
-            Err(format!("'{keyword}' without a name"))
-        }
+        "usemtl" | "mtllib" | "o" | "g" if args.is_empty() => Err(format!("'{keyword}' without a name")),
         _ => Ok(()),
     }
 }

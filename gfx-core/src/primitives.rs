@@ -73,8 +73,7 @@ pub fn cube(size_: f32) -> MeshData {
             let p = (n + t * (2.0 * su - 1.0) + b * (2.0 * sv - 1.0)) * h;
             push(&mut m, p, n, Vec2::new(su, sv), t);
         }
-        m.indices
-            .extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
+        m.indices.extend_from_slice(&[base, base + 1, base + 2, base, base + 2, base + 3]);
     }
     m
 }
@@ -113,30 +112,17 @@ pub fn uv_sphere(radius: f32, segments: u32, rings: u32) -> MeshData {
         for j in 0..=segs {
             let u = j as f32 / segs as f32;
             let n = sphere_dir(u * TAU, fv * PI);
-            push(
-                &mut m,
-                n * r,
-                n,
-                Vec2::new(u, 1.0 - fv),
-                azimuth_tangent(u * TAU),
-            );
+            push(&mut m, n * r, n, Vec2::new(u, 1.0 - fv), azimuth_tangent(u * TAU));
         }
     }
     let ring = |i: u32, j: u32| ring_start + (i - 1) * (segs + 1) + j;
     for j in 0..segs {
-        m.indices
-            .extend_from_slice(&[j, ring(1, j), ring(1, j + 1)]);
-        m.indices
-            .extend_from_slice(&[ring(rings - 1, j), segs + j, ring(rings - 1, j + 1)]);
+        m.indices.extend_from_slice(&[j, ring(1, j), ring(1, j + 1)]);
+        m.indices.extend_from_slice(&[ring(rings - 1, j), segs + j, ring(rings - 1, j + 1)]);
     }
     for i in 1..rings - 1 {
         for j in 0..segs {
-            let (a, b, c, d) = (
-                ring(i, j),
-                ring(i + 1, j),
-                ring(i + 1, j + 1),
-                ring(i, j + 1),
-            );
+            let (a, b, c, d) = (ring(i, j), ring(i + 1, j), ring(i + 1, j + 1), ring(i, j + 1));
             m.indices.extend_from_slice(&[a, b, c, a, c, d]);
         }
     }
@@ -163,11 +149,7 @@ pub fn cylinder(radius: f32, height: f32, segments: u32) -> MeshData {
         m.indices.extend_from_slice(&[b0, b1, t1, b0, t1, t0]);
     }
     for top in [true, false] {
-        let (y, n, vs) = if top {
-            (hh, Vec3::Y, -1.0)
-        } else {
-            (-hh, Vec3::NEG_Y, 1.0)
-        };
+        let (y, n, vs) = if top { (hh, Vec3::Y, -1.0) } else { (-hh, Vec3::NEG_Y, 1.0) };
         let centre = m.positions.len() as u32;
         push(&mut m, Vec3::new(0.0, y, 0.0), n, Vec2::splat(0.5), Vec3::X);
         for j in 0..segs {

@@ -126,11 +126,7 @@ impl Sun {
     /// A sun with `direction` normalised (zero or invalid means straight down).
     pub fn new(direction: Vec3, color: Vec3, intensity: f32) -> Sun {
         let direction = crate::tangents::unit_or(direction, Vec3::NEG_Y);
-        Sun {
-            direction,
-            color,
-            intensity,
-        }
+        Sun { direction, color, intensity }
     }
 
     /// A sun at `elevation` above the horizon and `azimuth` (radians, 0 = the

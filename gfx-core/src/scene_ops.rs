@@ -4,10 +4,7 @@ use crate::aabb::Aabb;
 use crate::error::CoreError;
 use crate::mesh::MeshData;
 use crate::obj::ObjModel;
-use crate::scene::{
-    DrawItem, Material, MaterialId, MeshId, Scene, SceneStats, TextureDesc, TextureId,
-    TextureSource,
-};
+use crate::scene::{DrawItem, Material, MaterialId, MeshId, Scene, SceneStats, TextureDesc, TextureId, TextureSource};
 use glam::Mat4;
 use std::collections::HashMap;
 use std::path::PathBuf;
@@ -19,11 +16,7 @@ fn id32(len: usize) -> u32 {
 impl Scene {
     /// An empty scene viewed by `camera`, with a dim ambient term (0.03).
     pub fn new(camera: crate::camera::Camera) -> Scene {
-        Scene {
-            camera,
-            ambient: glam::Vec3::splat(0.03),
-            ..Default::default()
-        }
+        Scene { camera, ambient: glam::Vec3::splat(0.03), ..Default::default() }
     }
 
     /// Adds a mesh and returns its handle.
@@ -52,11 +45,7 @@ impl Scene {
 
     /// Shorthand for [`Scene::add_item`] from its parts.
     pub fn add_draw(&mut self, mesh: MeshId, material: MaterialId, transform: Mat4) -> usize {
-        self.add_item(DrawItem {
-            mesh,
-            material,
-            transform,
-        })
+        self.add_item(DrawItem { mesh, material, transform })
     }
 
     /// The mesh of `id`, if it exists.
@@ -94,18 +83,12 @@ impl Scene {
                 let path = path?;
                 let label = format!("{}/{what}", material.name);
                 Some(*cache.entry((path.clone(), srgb)).or_insert_with(|| {
-                    self.add_texture(TextureDesc {
-                        source: TextureSource::File(path),
-                        srgb,
-                        label,
-                    })
+                    self.add_texture(TextureDesc { source: TextureSource::File(path), srgb, label })
                 }))
             };
             material.albedo_map = tex(paths.albedo, true, "albedo").or(material.albedo_map);
-            material.roughness_map =
-                tex(paths.roughness, false, "roughness").or(material.roughness_map);
-            material.metallic_map =
-                tex(paths.metallic, false, "metallic").or(material.metallic_map);
+            material.roughness_map = tex(paths.roughness, false, "roughness").or(material.roughness_map);
+            material.metallic_map = tex(paths.metallic, false, "metallic").or(material.metallic_map);
             material.normal_map = tex(paths.normal, false, "normal").or(material.normal_map);
             material_ids.push(self.add_material(material));
         }
@@ -125,24 +108,17 @@ impl Scene {
     /// World-space box of every item (empty if there are none; items with a
     /// missing mesh are skipped).
     pub fn bounds(&self) -> Aabb {
-        self.items
-            .iter()
-            .fold(Aabb::empty(), |acc, item| match self.mesh(item.mesh) {
-                Some(m) => acc.union(&m.aabb().transformed(&item.transform)),
-                None => acc,
-            })
+        self.items.iter().fold(Aabb::empty(), |acc, item| match self.mesh(item.mesh) {
+            Some(m) => acc.union(&m.aabb().transformed(&item.transform)),
+            None => acc,
+        })
     }
 
     /// Counts for a debug overlay.
     pub fn stats(&self) -> SceneStats {
         SceneStats {
             items: self.items.len(),
-            triangles: self
-                .items
-                .iter()
-                .filter_map(|i| self.mesh(i.mesh))
-                .map(MeshData::triangle_count)
-                .sum(),
+            triangles: self.items.iter().filter_map(|i| self.mesh(i.mesh)).map(MeshData::triangle_count).sum(),
             meshes: self.meshes.len(),
             materials: self.materials.len(),
             textures: self.textures.len(),
@@ -154,16 +130,10 @@ impl Scene {
     /// RGBA8 texture has `width * height * 4` bytes, and transforms are finite.
     pub fn validate(&self) -> Result<(), CoreError> {
         for (i, mesh) in self.meshes.iter().enumerate() {
-            mesh.validate()
-                .map_err(|e| CoreError::scene(format!("mesh {i}: {e}")))?;
+            mesh.validate().map_err(|e| CoreError::scene(format!("mesh {i}: {e}")))?;
         }
         for (i, t) in self.textures.iter().enumerate() {
-            if let TextureSource::Rgba8 {
-                width,
-                height,
-                pixels,
-            } = &t.source
-            {
+            if let TextureSource::Rgba8 { width, height, pixels } = &t.source {
                 let need = *width as u64 * *height as u64 * 4;
                 if pixels.len() as u64 != need || need == 0 {
                     return Err(CoreError::scene(format!(
@@ -211,9 +181,7 @@ impl Scene {
                 )));
             }
             if !item.transform.is_finite() {
-                return Err(CoreError::scene(format!(
-                    "item {i} has a non-finite transform"
-                )));
+                return Err(CoreError::scene(format!("item {i} has a non-finite transform")));
             }
         }
         Ok(())

@@ -98,12 +98,7 @@ fn triangle_frame(p: [Vec3; 3], uv: [Vec2; 3]) -> Option<(Vec3, Vec3)> {
 /// Vertices whose triangles are all degenerate (zero area, zero UV area,
 /// duplicate UVs) or with no UVs at all (`uvs` shorter than `positions`) get
 /// [`any_orthogonal`]`(N)` and w = +1. Missing normals are treated as +Y.
-pub fn compute_tangents(
-    positions: &[Vec3],
-    normals: &[Vec3],
-    uvs: &[Vec2],
-    indices: &[u32],
-) -> Vec<Vec4> {
+pub fn compute_tangents(positions: &[Vec3], normals: &[Vec3], uvs: &[Vec2], indices: &[u32]) -> Vec<Vec4> {
     let n = positions.len();
     let mut tan = vec![Vec3::ZERO; n];
     let mut bit = vec![Vec3::ZERO; n];
@@ -126,11 +121,7 @@ pub fn compute_tangents(
         .map(|i| {
             let normal = unit_or(normals.get(i).copied().unwrap_or(Vec3::Y), Vec3::Y);
             let t = orthonormal_tangent(tan[i], normal, 1.0);
-            let w = if normal.cross(t.truncate()).dot(bit[i]) < 0.0 {
-                -1.0
-            } else {
-                1.0
-            };
+            let w = if normal.cross(t.truncate()).dot(bit[i]) < 0.0 { -1.0 } else { 1.0 };
             t.truncate().extend(w)
         })
         .collect()

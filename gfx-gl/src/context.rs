@@ -48,12 +48,7 @@ impl ContextConfig {
 
     /// A visible, resizable window.
     pub fn windowed(title: &str, width: u32, height: u32) -> Self {
-        ContextConfig {
-            title: title.into(),
-            headless: false,
-            resizable: true,
-            ..Self::headless(width, height)
-        }
+        ContextConfig { title: title.into(), headless: false, resizable: true, ..Self::headless(width, height) }
     }
 }
 
@@ -139,8 +134,8 @@ impl Context {
             builder.resizable();
         }
         let window = builder.build().map_err(|e| GlError::Sdl(e.to_string()))?;
-        let gl_context = window.gl_create_context().map_err(|e| {
-            GlError::Version { obtained: format!("no context ({e}); driver: {}", video.current_video_driver()) }
+        let gl_context = window.gl_create_context().map_err(|e| GlError::Version {
+            obtained: format!("no context ({e}); driver: {}", video.current_video_driver()),
         })?;
         window.gl_make_current(&gl_context).map_err(GlError::Sdl)?;
         gl::load_with(|s| video.gl_get_proc_address(s) as *const _);

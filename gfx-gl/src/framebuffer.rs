@@ -27,7 +27,10 @@ impl Framebuffer {
             message: "no attachments".into(),
         })?;
         if colors.iter().chain(depth.iter()).any(|t| t.size() != size) {
-            return Err(GlError::Invalid { what: format!("framebuffer '{label}'"), message: "attachment sizes differ".into() });
+            return Err(GlError::Invalid {
+                what: format!("framebuffer '{label}'"),
+                message: "attachment sizes differ".into(),
+            });
         }
         let mut id = 0;
         unsafe {

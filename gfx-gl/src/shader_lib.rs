@@ -144,7 +144,12 @@ impl ShaderLibrary {
         &self.roots
     }
 
-    fn build(&self, ctx: &Context, name: &str, defines: &[(String, String)]) -> Result<(Program, Vec<(PathBuf, Stamp)>)> {
+    fn build(
+        &self,
+        ctx: &Context,
+        name: &str,
+        defines: &[(String, String)],
+    ) -> Result<(Program, Vec<(PathBuf, Stamp)>)> {
         let loader = Loader { lib: self, read: RefCell::new(Vec::new()) };
         let pre = preprocess(name, &loader, defines);
         let files = loader.read.into_inner();

@@ -102,7 +102,15 @@ pub struct TextureDesc {
 impl TextureDesc {
     /// A single-level, linear, clamped render target.
     pub fn target(width: u32, height: u32, format: TextureFormat, label: &str) -> TextureDesc {
-        TextureDesc { width, height, format, mip_levels: 1, filter: Filter::Linear, wrap: Wrap::Clamp, label: label.into() }
+        TextureDesc {
+            width,
+            height,
+            format,
+            mip_levels: 1,
+            filter: Filter::Linear,
+            wrap: Wrap::Clamp,
+            label: label.into(),
+        }
     }
 }
 
@@ -172,7 +180,14 @@ impl Texture2D {
     }
 
     /// Creates a texture from RGBA8 pixels (row 0 = top of the image), with a full mip chain.
-    pub fn from_rgba8(ctx: &Context, width: u32, height: u32, pixels: &[u8], srgb: bool, label: &str) -> Result<Texture2D> {
+    pub fn from_rgba8(
+        ctx: &Context,
+        width: u32,
+        height: u32,
+        pixels: &[u8],
+        srgb: bool,
+        label: &str,
+    ) -> Result<Texture2D> {
         if pixels.len() != (width * height * 4) as usize {
             return Err(GlError::Invalid {
                 what: format!("texture '{label}'"),
@@ -180,7 +195,15 @@ impl Texture2D {
             });
         }
         let format = if srgb { TextureFormat::Srgb8Alpha8 } else { TextureFormat::Rgba8 };
-        let desc = TextureDesc { width, height, format, mip_levels: 0, filter: Filter::Linear, wrap: Wrap::Repeat, label: label.into() };
+        let desc = TextureDesc {
+            width,
+            height,
+            format,
+            mip_levels: 0,
+            filter: Filter::Linear,
+            wrap: Wrap::Repeat,
+            label: label.into(),
+        };
         let t = Texture2D::new(ctx, &desc)?;
         // GL's first row is the bottom one.
         let row = (width * 4) as usize;
@@ -192,7 +215,8 @@ impl Texture2D {
 
     /// Loads a PNG or JPEG file.
     pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture2D> {
-        let img = image::open(path).map_err(|e| GlError::Image { path: path.display().to_string(), message: e.to_string() })?;
+        let img = image::open(path)
+            .map_err(|e| GlError::Image { path: path.display().to_string(), message: e.to_string() })?;
         let rgba = img.to_rgba8();
         let label = path.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Texture2D::from_rgba8(ctx, rgba.width(), rgba.height(), rgba.as_raw(), srgb, &label)
@@ -217,7 +241,17 @@ impl Texture2D {
         unsafe {
             gl::BindTexture(gl::TEXTURE_2D, self.id);
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 1);
-            gl::TexSubImage2D(gl::TEXTURE_2D, level as i32, 0, 0, w as i32, h as i32, format, gl::UNSIGNED_BYTE, bytes.as_ptr() as *const _);
+            gl::TexSubImage2D(
+                gl::TEXTURE_2D,
+                level as i32,
+                0,
+                0,
+                w as i32,
+                h as i32,
+                format,
+                gl::UNSIGNED_BYTE,
+                bytes.as_ptr() as *const _,
+            );
         }
     }
 
@@ -228,7 +262,17 @@ impl Texture2D {
         unsafe {
             gl::BindTexture(gl::TEXTURE_2D, self.id);
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
-            gl::TexSubImage2D(gl::TEXTURE_2D, level as i32, 0, 0, w as i32, h as i32, format, gl::FLOAT, data.as_ptr() as *const _);
+            gl::TexSubImage2D(
+                gl::TEXTURE_2D,
+                level as i32,
+                0,
+                0,
+                w as i32,
+                h as i32,
+                format,
+                gl::FLOAT,
+                data.as_ptr() as *const _,
+            );
         }
     }
 

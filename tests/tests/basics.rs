@@ -53,7 +53,8 @@ fn triangle_covers_exactly_the_pixel_centres_inside_it() {
         for y in 0..h {
             for x in 0..w {
                 let c = (x as f32 + 0.5, y as f32 + 0.5);
-                let inside = edge(tri[0], tri[1], c) > 0.0 && edge(tri[1], tri[2], c) > 0.0 && edge(tri[2], tri[0], c) > 0.0;
+                let inside =
+                    edge(tri[0], tri[1], c) > 0.0 && edge(tri[1], tri[2], c) > 0.0 && edge(tri[2], tri[0], c) > 0.0;
                 let lit = px[((y * w + x) * 4) as usize] == 255;
                 assert_eq!(lit, inside, "pixel ({x},{y}) lit={lit} but inside={inside}");
                 expected += inside as u32;
@@ -90,8 +91,12 @@ fn srgb_round_trip() {
         tex.bind(0);
         draw_fullscreen(ctx, &lin);
         let decoded = lin.read_rgba_f32(0);
-        let expected: Vec<f32> =
-            (0..=255).flat_map(|v| { let l = srgb_to_linear(v as f32 / 255.0); [l, l, l, 1.0] }).collect();
+        let expected: Vec<f32> = (0..=255)
+            .flat_map(|v| {
+                let l = srgb_to_linear(v as f32 / 255.0);
+                [l, l, l, 1.0]
+            })
+            .collect();
         // llvmpipe decodes with an approximation: measured max error 1.19e-3 (at code 218).
         let r = assert_close("srgb-decode", &decoded, &expected, 256, 1, Tolerance::all_within(2e-3));
         assert!(r.max_diff > 0.0 || decoded == expected);
@@ -172,7 +177,8 @@ fn compile_error_names_the_original_file_and_line() {
 
 const HOT_A: &str = "#VERTEX\nvoid main(){ vec2 p = vec2((gl_VertexID<<1)&2, gl_VertexID&2); gl_Position = vec4(p*2.0-1.0,0,1); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = vec4(1.0, 0.0, 0.0, 1.0); }\n";
 const HOT_B: &str = "#VERTEX\nvoid main(){ vec2 p = vec2((gl_VertexID<<1)&2, gl_VertexID&2); gl_Position = vec4(p*2.0-1.0,0,1); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = vec4(0.0, 1.0, 0.0, 1.0); /* changed */ }\n";
-const HOT_BROKEN: &str = "#VERTEX\nvoid main(){ gl_Position = vec4(0); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = nope; }\n";
+const HOT_BROKEN: &str =
+    "#VERTEX\nvoid main(){ gl_Position = vec4(0); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = nope; }\n";
 
 fn render_first_pixel(ctx: &gfx_gl::Context, shader: &Shader) -> Vec<u8> {
     let fb = target(ctx, 4, 4, TextureFormat::Rgba8);

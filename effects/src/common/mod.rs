@@ -5,6 +5,8 @@
 //! - `color.glsl`: sRGB transfer functions, luminance, the fp16 clamp;
 //! - `brdf.glsl`: GGX, height-correlated Smith visibility, Schlick Fresnel, Karis falloff.
 
+pub mod sun;
+
 use gfx_gl::{Context, Framebuffer, VertexArray};
 
 /// GLSL files of this module, by logical name.
@@ -12,6 +14,7 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/fullscreen.glsl", include_str!("fullscreen.glsl")),
     ("common/color.glsl", include_str!("color.glsl")),
     ("common/brdf.glsl", include_str!("brdf.glsl")),
+    ("common/object.glsl", include_str!("object.glsl")),
 ];
 
 /// Draws a full-screen triangle (no vertex buffer: positions come from `gl_VertexID`).

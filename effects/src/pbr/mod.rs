@@ -1,4 +1,211 @@
-//! (being written)
+//! Forward physically based lighting.
+//!
+//! Cook-Torrance microfacet specular with the GGX distribution, height-correlated Smith
+//! visibility (in the `V` form, so no `1/(4·n·v·n·l)` division) and Schlick Fresnel with
+//! `F0 = mix(0.04, albedo, metallic)`, plus Lambert diffuse scaled by `(1-F)(1-metallic)`.
+//! Point lights use Karis' inverse-square falloff with a smooth range window; ambient is a
+//! constant environment, `ambient · mix(albedo, F0, metallic)`.
+//!
+//! References: B. Karis, "Real Shading in Unreal Engine 4", SIGGRAPH 2013; E. Heitz,
+//! "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs", JCGT 2014;
+//! R. Guy and M. Agopian, "Physically Based Rendering in Filament".
+//!
+//! Numerical guards: perceptual roughness is clamped to 0.045 (Filament's desktop minimum: at
+//! `a = r²` D's peak `1/(π a²)` is 77,600, still finite in fp32; the output is then clamped to
+//! the fp16 maximum 65,504 so no Inf reaches an RGBA16F target); `n·v ≥ 1e-4`; every `pow` base
+//! is saturated; zero normals and tangents fall back to finite unit vectors.
+//!
+//! Batching: see [`gpu_scene`]. Program variants come from `#define`s: a material without a
+//! normal map runs no TBN code, a scene without point lights has no light loop.
+
+pub mod gpu_scene;
+pub mod material;
+pub mod settings;
+
+use std::collections::HashMap;
+
+use gfx_core::{Camera, Scene};
+use gfx_gl::{gl, Context, Framebuffer, Program, Shader};
+
+pub use gpu_scene::{DrawGroup, GpuScene};
+pub use material::{MaterialFeatures, TextureUsage};
+pub use settings::PbrSettings;
+
+use crate::Result;
+
+/// What the lit pass needs of a shadow map. Implemented by [`crate::shadow::ShadowMap`]; another
+/// app can plug its own.
+pub trait ShadowSource {
+    /// False when no shadow pass ran (sun below the horizon): the variant then has no shadows.
+    fn is_active(&self) -> bool;
+    /// The `#define`s the sampling code (`shadow/shadow_sample.glsl`) needs.
+    fn defines(&self) -> Vec<(&'static str, String)>;
+    /// Binds the map to `unit` and sets the `u_shadow_*` uniforms on the bound program.
+    fn bind_uniforms(&self, program: &Program, unit: u32);
+}
 
 /// GLSL files of this module, by logical name.
-pub(crate) const SHADERS: &[(&str, &str)] = &[];
+pub(crate) const SHADERS: &[(&str, &str)] = &[("pbr/pbr.glsl", include_str!("pbr.glsl"))];
+
+/// Texture units used by the lit program.
+pub mod units {
+    /// Albedo map.
+    pub const ALBEDO: u32 = 0;
+    /// Normal map.
+    pub const NORMAL: u32 = 1;
+    /// Roughness map.
+    pub const ROUGHNESS: u32 = 2;
+    /// Metallic map.
+    pub const METALLIC: u32 = 3;
+    /// Shadow map.
+    pub const SHADOW: u32 = 4;
+}
+
+/// What one lit frame needs besides the geometry.
+pub struct Frame<'a> {
+    /// Lights, materials, ambient.
+    pub scene: &'a Scene,
+    /// The viewer.
+    pub camera: &'a Camera,
+    /// The sun's shadow map, when shadows are on and the sun is up.
+    pub shadow: Option<&'a dyn ShadowSource>,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct ProgramKey {
+    features: MaterialFeatures,
+    sun: bool,
+    points: usize,
+    shadow: Vec<(&'static str, String)>,
+}
+
+/// The forward lit pass. Builds one program per variant actually used, on first use.
+pub struct Pbr {
+    ctx: Context,
+    settings: PbrSettings,
+    programs: HashMap<ProgramKey, Shader>,
+}
+
+impl Pbr {
+    /// Creates the pass; programs are compiled lazily for the variants a scene uses.
+    pub fn new(ctx: &Context, settings: PbrSettings) -> Result<Pbr> {
+        crate::register_shaders(ctx);
+        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new() })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &PbrSettings {
+        &self.settings
+    }
+
+    /// Changes the settings (variants are rebuilt as needed).
+    pub fn set_settings(&mut self, settings: PbrSettings) {
+        self.settings = settings;
+    }
+
+    /// Number of programs built so far.
+    pub fn program_count(&self) -> usize {
+        self.programs.len()
+    }
+
+    fn key(&self, group: &DrawGroup, frame: &Frame) -> ProgramKey {
+        let mut features = group.features;
+        features.normal_map &= self.settings.normal_maps;
+        let sun = frame.scene.sun.is_some_and(|s| s.is_above_horizon());
+        let points = if self.settings.point_lights {
+            frame.scene.point_lights.len().min(self.settings.max_point_lights)
+        } else {
+            0
+        };
+        let shadow = match frame.shadow {
+            Some(s) if sun && self.settings.shadows && s.is_active() => s.defines(),
+            _ => Vec::new(),
+        };
+        ProgramKey { features, sun, points, shadow }
+    }
+
+    fn program(&mut self, key: &ProgramKey) -> Result<Shader> {
+        if let Some(s) = self.programs.get(key) {
+            return Ok(s.clone());
+        }
+        let mut defines = key.features.defines();
+        if key.sun {
+            defines.push(("HAS_SUN", String::new()));
+        }
+        defines.push(("NUM_POINT_LIGHTS", key.points.to_string()));
+        defines.extend(key.shadow.iter().cloned());
+        let shader = crate::shader(&self.ctx, "pbr/pbr.glsl", &defines)?;
+        self.programs.insert(key.clone(), shader.clone());
+        Ok(shader)
+    }
+
+    /// Draws every group of `gpu` into `target` (which must have a depth attachment).
+    pub fn render(&mut self, gpu: &GpuScene, frame: &Frame, target: &Framebuffer) -> Result<()> {
+        let _g = gfx_gl::DebugGroup::new("pbr");
+        target.bind();
+        unsafe {
+            gl::Enable(gl::DEPTH_TEST);
+            gl::DepthFunc(gl::LESS);
+            gl::DepthMask(gl::TRUE);
+            gl::Enable(gl::CULL_FACE);
+            gl::CullFace(gl::BACK);
+            gl::Disable(gl::BLEND);
+        }
+        gpu.bind();
+        let mut current: Option<ProgramKey> = None;
+        for group in gpu.groups() {
+            let key = self.key(group, frame);
+            let shader = self.program(&key)?;
+            let program = shader.bind();
+            if current.as_ref() != Some(&key) {
+                set_frame_uniforms(&program, frame, &key);
+                current = Some(key.clone());
+            }
+            set_material(&program, gpu, frame.scene, group, &key.features);
+            gpu.draw_group(group);
+        }
+        unsafe { gl::Disable(gl::CULL_FACE) };
+        Ok(())
+    }
+}
+
+fn set_frame_uniforms(p: &Program, frame: &Frame, key: &ProgramKey) {
+    let cam = frame.camera;
+    p.set_mat4("u_view_proj", &cam.view_projection());
+    p.set_mat4("u_view", &cam.view());
+    p.set_vec3("u_camera_pos", cam.position);
+    p.set_vec3("u_ambient", frame.scene.ambient);
+    if let (true, Some(sun)) = (key.sun, frame.scene.sun) {
+        p.set_vec3("u_sun_to_light", (-sun.direction).normalize_or(glam::Vec3::Y));
+        p.set_vec3("u_sun_radiance", sun.color * sun.intensity);
+    }
+    for (i, l) in frame.scene.point_lights.iter().take(key.points).enumerate() {
+        p.set_vec4(&format!("u_point_pos_range[{i}]"), l.position.extend(l.range));
+        p.set_vec4(&format!("u_point_radiance[{i}]"), (l.color * l.intensity).extend(0.0));
+    }
+    if !key.shadow.is_empty() {
+        if let Some(s) = frame.shadow {
+            s.bind_uniforms(p, units::SHADOW);
+        }
+    }
+}
+
+fn set_material(p: &Program, gpu: &GpuScene, scene: &Scene, group: &DrawGroup, f: &MaterialFeatures) {
+    let m = &scene.materials[group.material.0 as usize];
+    p.set_vec3("u_albedo", m.albedo);
+    p.set_f32("u_roughness", m.roughness);
+    p.set_f32("u_metallic", m.metallic);
+    p.set_vec3("u_emissive", m.emissive);
+    let maps = [
+        (f.albedo_map, m.albedo_map, units::ALBEDO, "u_albedo_map"),
+        (f.normal_map, m.normal_map, units::NORMAL, "u_normal_map"),
+        (f.roughness_map, m.roughness_map, units::ROUGHNESS, "u_roughness_map"),
+        (f.metallic_map, m.metallic_map, units::METALLIC, "u_metallic_map"),
+    ];
+    for (on, id, unit, name) in maps {
+        if let (true, Some(tex)) = (on, id.and_then(|id| gpu.texture(id))) {
+            tex.bind(unit);
+            p.set_i32(name, unit as i32);
+        }
+    }
+}

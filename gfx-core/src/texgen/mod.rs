@@ -75,13 +75,8 @@ pub enum TextureSet {
 
 impl TextureSet {
     /// Every set, in declaration order.
-    pub const ALL: [TextureSet; 5] = [
-        TextureSet::Bricks,
-        TextureSet::RoofTiles,
-        TextureSet::Pavement,
-        TextureSet::Steel,
-        TextureSet::SolarPanel,
-    ];
+    pub const ALL: [TextureSet; 5] =
+        [TextureSet::Bricks, TextureSet::RoofTiles, TextureSet::Pavement, TextureSet::Steel, TextureSet::SolarPanel];
 
     /// A lower-case identifier, e.g. `"roof_tiles"` (usable in file names).
     pub fn name(self) -> &'static str {
@@ -122,11 +117,7 @@ impl Image8 {
         for _ in 0..n {
             pixels.extend_from_slice(&rgba);
         }
-        Image8 {
-            width,
-            height,
-            pixels,
-        }
+        Image8 { width, height, pixels }
     }
 
     /// The RGBA value at column `x`, row `y` (row 0 = top).
@@ -134,17 +125,9 @@ impl Image8 {
     /// # Panics
     /// If `x >= width` or `y >= height`.
     pub fn pixel(&self, x: u32, y: u32) -> [u8; 4] {
-        assert!(
-            x < self.width && y < self.height,
-            "pixel ({x}, {y}) out of bounds"
-        );
+        assert!(x < self.width && y < self.height, "pixel ({x}, {y}) out of bounds");
         let i = (y as usize * self.width as usize + x as usize) * 4;
-        [
-            self.pixels[i],
-            self.pixels[i + 1],
-            self.pixels[i + 2],
-            self.pixels[i + 3],
-        ]
+        [self.pixels[i], self.pixels[i + 1], self.pixels[i + 2], self.pixels[i + 3]]
     }
 }
 
@@ -180,12 +163,7 @@ pub fn generate(set: TextureSet, size: u32) -> PbrTextures {
             let u = (x as f32 + 0.5) * inv;
             let t = sets::sample(set, u, v, inv);
             let a = t.albedo;
-            albedo.extend_from_slice(&[
-                noise::to_u8(a[0]),
-                noise::to_u8(a[1]),
-                noise::to_u8(a[2]),
-                255,
-            ]);
+            albedo.extend_from_slice(&[noise::to_u8(a[0]), noise::to_u8(a[1]), noise::to_u8(a[2]), 255]);
             let r = noise::to_u8(t.roughness);
             roughness.extend_from_slice(&[r, r, r, 255]);
             let m = noise::to_u8(t.metallic);
@@ -201,11 +179,7 @@ pub fn generate(set: TextureSet, size: u32) -> PbrTextures {
     for nrm in height_to_normal(&heights, size, size, strength) {
         normal.extend_from_slice(&encode_normal(nrm));
     }
-    let img = |pixels| Image8 {
-        width: size,
-        height: size,
-        pixels,
-    };
+    let img = |pixels| Image8 { width: size, height: size, pixels };
     PbrTextures {
         albedo: img(albedo),
         roughness: img(roughness),
@@ -252,11 +226,7 @@ fn unit_or_up(x: f32, y: f32, z: f32) -> Vec3 {
 /// If `height.len() != width * height_px`.
 pub fn height_to_normal(height: &[f32], width: u32, height_px: u32, strength: f32) -> Vec<Vec3> {
     let (w, h) = (width as usize, height_px as usize);
-    assert_eq!(
-        height.len(),
-        w * h,
-        "height field is not {width} × {height_px}"
-    );
+    assert_eq!(height.len(), w * h, "height field is not {width} × {height_px}");
     let mut out = Vec::with_capacity(w * h);
     for y in 0..h {
         let ym = (y + h - 1) % h; // row above
@@ -265,11 +235,9 @@ pub fn height_to_normal(height: &[f32], width: u32, height_px: u32, strength: f3
             let xm = (x + w - 1) % w;
             let xp = (x + 1) % w;
             let at = |xx: usize, yy: usize| height[yy * w + xx];
-            let gx = (at(xp, ym) + 2.0 * at(xp, y) + at(xp, yp))
-                - (at(xm, ym) + 2.0 * at(xm, y) + at(xm, yp));
+            let gx = (at(xp, ym) + 2.0 * at(xp, y) + at(xp, yp)) - (at(xm, ym) + 2.0 * at(xm, y) + at(xm, yp));
             // Difference downward (towards higher rows).
-            let gy_down = (at(xm, yp) + 2.0 * at(x, yp) + at(xp, yp))
-                - (at(xm, ym) + 2.0 * at(x, ym) + at(xp, ym));
+            let gy_down = (at(xm, yp) + 2.0 * at(x, yp) + at(xp, yp)) - (at(xm, ym) + 2.0 * at(x, ym) + at(xp, ym));
             let sx = gx * 0.125;
             let sy_up = -gy_down * 0.125;
             out.push(unit_or_up(-strength * sx, -strength * sy_up, 1.0));
@@ -334,10 +302,7 @@ impl AnalyticBump {
 /// `size / frequency`. Suggested: `amplitude` 0.01–0.05 with `frequency`
 /// 1–4 (the steepest tilt is `atan(amplitude · 2π · frequency)`).
 pub fn bump_normal_map(size: u32, amplitude: f32, frequency: u32) -> (Image8, AnalyticBump) {
-    let bump = AnalyticBump {
-        amplitude,
-        frequency,
-    };
+    let bump = AnalyticBump { amplitude, frequency };
     let mut pixels = Vec::with_capacity(size as usize * size as usize * 4);
     for y in 0..size {
         for x in 0..size {
@@ -345,21 +310,11 @@ pub fn bump_normal_map(size: u32, amplitude: f32, frequency: u32) -> (Image8, An
             pixels.extend_from_slice(&encode_normal(bump.normal(uv)));
         }
     }
-    (
-        Image8 {
-            width: size,
-            height: size,
-            pixels,
-        },
-        bump,
-    )
+    (Image8 { width: size, height: size, pixels }, bump)
 }
 
 /// GL-convention uv of the centre of texel `(x, y)` (row 0 = top) in a
 /// `width × height` image: `((x + 0.5) / width, 1 - (y + 0.5) / height)`.
 pub fn texel_uv(x: u32, y: u32, width: u32, height: u32) -> Vec2 {
-    Vec2::new(
-        (x as f32 + 0.5) / width as f32,
-        1.0 - (y as f32 + 0.5) / height as f32,
-    )
+    Vec2::new((x as f32 + 0.5) / width as f32, 1.0 - (y as f32 + 0.5) / height as f32)
 }

@@ -124,11 +124,7 @@ pub(crate) type Rgb = [f32; 3];
 /// Component-wise `a + (b - a) * t`.
 #[inline]
 pub(crate) fn mix(a: Rgb, b: Rgb, t: f32) -> Rgb {
-    [
-        lerp(a[0], b[0], t),
-        lerp(a[1], b[1], t),
-        lerp(a[2], b[2], t),
-    ]
+    [lerp(a[0], b[0], t), lerp(a[1], b[1], t), lerp(a[2], b[2], t)]
 }
 
 /// `c * k` per component.

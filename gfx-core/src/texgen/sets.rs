@@ -122,11 +122,7 @@ fn roof_tiles(u: f32, v: f32) -> Texel {
     let h_prev = tile_height(1.0 + fy, pc, prev_r);
     // 1 on the tongue of the row above, 0 on this row, soft over a thin rim.
     let on_prev = smoothstep(0.0, 0.03, reach - fy);
-    let (col, trow, c) = if on_prev > 0.5 {
-        (pcol, prev, pc)
-    } else {
-        (ccol, row, cc)
-    };
+    let (col, trow, c) = if on_prev > 0.5 { (pcol, prev, pc) } else { (ccol, row, cc) };
 
     let r1 = rand01(col, trow, SEED + 1);
     let r2 = rand01(col, trow, SEED + 2);
@@ -139,11 +135,7 @@ fn roof_tiles(u: f32, v: f32) -> Texel {
     clay = scale(clay, 0.85 + 0.3 * speckle);
     // Occlusion: valleys between barrels and the shadow under the tongue.
     let valley = 0.72 + 0.28 * (1.0 - c * c);
-    let under = mix1(
-        0.55 + 0.45 * smoothstep(0.0, 0.18, fy - reach),
-        1.0,
-        on_prev,
-    );
+    let under = mix1(0.55 + 0.45 * smoothstep(0.0, 0.18, fy - reach), 1.0, on_prev);
     Texel {
         albedo: scale(clay, valley * under),
         roughness: 0.57 + 0.16 * speckle,
@@ -168,10 +160,7 @@ fn pavement(u: f32, v: f32) -> Texel {
     let stone_noise = fbm(u, v, 8, 8, 5, 0.55, SEED + 4);
     let fine = fbm(u, v, 64, 64, 3, 0.5, SEED + 5);
     let g = 0.50 + 0.14 * (r1 - 0.5);
-    let stone = scale(
-        [g, g * 0.985, g * 0.96],
-        (0.8 + 0.3 * stone_noise) * (0.9 + 0.15 * fine),
-    );
+    let stone = scale([g, g * 0.985, g * 0.96], (0.8 + 0.3 * stone_noise) * (0.9 + 0.15 * fine));
     let joint = scale([0.24, 0.22, 0.19], 0.8 + 0.4 * fine);
     Texel {
         albedo: mix(joint, stone, face),
@@ -246,10 +235,5 @@ fn solar_panel(u: f32, v: f32, px: f32) -> Texel {
     let metallic = mix1(metal_line, 1.0, frame);
     let frame_h = 1.0 - 0.1 * smoothstep(0.5 * FRAME, FRAME, edge);
     let inner_h = 0.36 + 0.04 * cell + 0.04 * metal_line;
-    Texel {
-        albedo,
-        roughness,
-        metallic,
-        height: mix1(inner_h, frame_h, frame),
-    }
+    Texel { albedo, roughness, metallic, height: mix1(inner_h, frame_h, frame) }
 }

@@ -30,10 +30,7 @@ fn maps(t: &PbrTextures) -> [(&'static str, &Image8); 5] {
 fn texgen_all_and_names() {
     assert_eq!(TextureSet::ALL.len(), 5);
     let names: Vec<_> = TextureSet::ALL.iter().map(|s| s.name()).collect();
-    assert_eq!(
-        names,
-        ["bricks", "roof_tiles", "pavement", "steel", "solar_panel"]
-    );
+    assert_eq!(names, ["bricks", "roof_tiles", "pavement", "steel", "solar_panel"]);
 }
 
 #[test]
@@ -43,11 +40,7 @@ fn texgen_sizes_and_alpha() {
         for (name, img) in maps(&t) {
             assert_eq!((img.width, img.height), (16, 16), "{} {name}", set.name());
             assert_eq!(img.pixels.len(), 16 * 16 * 4, "{} {name}", set.name());
-            assert!(
-                img.pixels.chunks(4).all(|p| p[3] == 255),
-                "{} {name} alpha",
-                set.name()
-            );
+            assert!(img.pixels.chunks(4).all(|p| p[3] == 255), "{} {name} alpha", set.name());
         }
         for img in [&t.roughness, &t.metallic, &t.height] {
             assert!(img.pixels.chunks(4).all(|p| p[0] == p[1] && p[1] == p[2]));
@@ -74,23 +67,11 @@ fn texgen_pinned_pixels() {
         (TextureSet::Bricks, "normal", 16, 5, [122, 146, 254, 255]),
         (TextureSet::RoofTiles, "albedo", 40, 21, [121, 57, 33, 255]),
         (TextureSet::RoofTiles, "height", 7, 30, [205, 205, 205, 255]),
-        (
-            TextureSet::Pavement,
-            "roughness",
-            33,
-            12,
-            [181, 181, 181, 255],
-        ),
+        (TextureSet::Pavement, "roughness", 33, 12, [181, 181, 181, 255]),
         (TextureSet::Steel, "albedo", 3, 50, [187, 190, 192, 255]),
         (TextureSet::Steel, "roughness", 60, 1, [78, 78, 78, 255]),
         (TextureSet::SolarPanel, "albedo", 13, 18, [23, 31, 67, 255]),
-        (
-            TextureSet::SolarPanel,
-            "normal",
-            1,
-            40,
-            [140, 128, 254, 255],
-        ),
+        (TextureSet::SolarPanel, "normal", 1, 40, [140, 128, 254, 255]),
     ];
     for (set, map, x, y, want) in cases {
         let t = generate(set, 64);
@@ -120,20 +101,8 @@ fn texgen_normals_unit_and_outward() {
 fn column_and_row_steps(img: &Image8, c: usize) -> (Vec<u32>, Vec<u32>) {
     let (w, h) = (img.width, img.height);
     let at = |x: u32, y: u32| img.pixel(x % w, y % h)[c] as i32;
-    let cols = (0..w)
-        .map(|x| {
-            (0..h)
-                .map(|y| (at(x + 1, y) - at(x, y)).unsigned_abs())
-                .sum()
-        })
-        .collect();
-    let rows = (0..h)
-        .map(|y| {
-            (0..w)
-                .map(|x| (at(x, y + 1) - at(x, y)).unsigned_abs())
-                .sum()
-        })
-        .collect();
+    let cols = (0..w).map(|x| (0..h).map(|y| (at(x + 1, y) - at(x, y)).unsigned_abs()).sum()).collect();
+    let rows = (0..h).map(|y| (0..w).map(|x| (at(x, y + 1) - at(x, y)).unsigned_abs()).sum()).collect();
     (cols, rows)
 }
 
@@ -145,18 +114,10 @@ fn texgen_tiles_seamlessly() {
     // total along the seam.
     for set in TextureSet::ALL {
         let t = generate(set, 128);
-        for (name, img) in [
-            ("height", &t.height),
-            ("albedo", &t.albedo),
-            ("normal", &t.normal),
-        ] {
+        for (name, img) in [("height", &t.height), ("albedo", &t.albedo), ("normal", &t.normal)] {
             for c in 0..3 {
                 let (cols, rows) = column_and_row_steps(img, c);
-                let axes: &[(&str, &Vec<u32>)] = if name == "normal" {
-                    &[]
-                } else {
-                    &[("x", &cols), ("y", &rows)]
-                };
+                let axes: &[(&str, &Vec<u32>)] = if name == "normal" { &[] } else { &[("x", &cols), ("y", &rows)] };
                 for &(axis, sums) in axes {
                     let (seam, interior) = sums.split_last().unwrap();
                     let worst = *interior.iter().max().unwrap();
@@ -171,10 +132,7 @@ fn texgen_tiles_seamlessly() {
                 let interior_max = (0..h)
                     .flat_map(|y| (0..w - 1).map(move |x| (x, y)))
                     .map(|(x, y)| (at(x + 1, y) - at(x, y)).abs())
-                    .chain(
-                        (0..w)
-                            .flat_map(|x| (0..h - 1).map(move |y| (at(x, y + 1) - at(x, y)).abs())),
-                    )
+                    .chain((0..w).flat_map(|x| (0..h - 1).map(move |y| (at(x, y + 1) - at(x, y)).abs())))
                     .max()
                     .unwrap();
                 let seam_max = (0..h)
@@ -182,11 +140,7 @@ fn texgen_tiles_seamlessly() {
                     .chain((0..w).map(|x| (at(x, 0) - at(x, h - 1)).abs()))
                     .max()
                     .unwrap();
-                assert!(
-                    seam_max <= interior_max,
-                    "{} {name}[{c}]: seam {seam_max} > {interior_max}",
-                    set.name()
-                );
+                assert!(seam_max <= interior_max, "{} {name}[{c}]: seam {seam_max} > {interior_max}", set.name());
             }
         }
     }
@@ -208,20 +162,10 @@ fn texgen_roughness_metallic_ranges() {
         let (rlo, rhi) = byte_range(rough);
         let (mlo, mhi) = byte_range(metal);
         for p in t.roughness.pixels.chunks(4) {
-            assert!(
-                (rlo..=rhi).contains(&p[0]),
-                "{} roughness {}",
-                set.name(),
-                p[0]
-            );
+            assert!((rlo..=rhi).contains(&p[0]), "{} roughness {}", set.name(), p[0]);
         }
         for p in t.metallic.pixels.chunks(4) {
-            assert!(
-                (mlo..=mhi).contains(&p[0]),
-                "{} metallic {}",
-                set.name(),
-                p[0]
-            );
+            assert!((mlo..=mhi).contains(&p[0]), "{} metallic {}", set.name(), p[0]);
         }
     }
 }
@@ -238,10 +182,7 @@ fn texgen_solar_panel_parts() {
     let r = t.roughness.pixel(55, 75)[0] as f32 / 255.0;
     assert!((0.17..=0.23).contains(&r), "cell roughness {r}");
     let a = t.albedo.pixel(55, 75);
-    assert!(
-        a[2] > a[0] && a[2] > a[1] && a[2] < 100,
-        "cell colour {a:?}"
-    );
+    assert!(a[2] > a[0] && a[2] > a[1] && a[2] < 100, "cell colour {a:?}");
 }
 
 #[test]
@@ -263,13 +204,7 @@ fn texgen_height_to_normal_ramp() {
     for y in 0..h {
         for x in 1..w - 1 {
             let v = n[(y * w + x) as usize];
-            assert!(
-                (v - Vec3::new(-0.196_116, 0.0, 0.980_581))
-                    .abs()
-                    .max_element()
-                    < 1e-5,
-                "{v}"
-            );
+            assert!((v - Vec3::new(-0.196_116, 0.0, 0.980_581)).abs().max_element() < 1e-5, "{v}");
         }
     }
     // h = 0.1 * row: rises towards the bottom of the image, i.e. falls
@@ -279,36 +214,17 @@ fn texgen_height_to_normal_ramp() {
     for y in 1..h - 1 {
         for x in 0..w {
             let v = n[(y * w + x) as usize];
-            assert!(
-                (v - Vec3::new(0.0, 0.196_116, 0.980_581))
-                    .abs()
-                    .max_element()
-                    < 1e-5,
-                "{v}"
-            );
+            assert!((v - Vec3::new(0.0, 0.196_116, 0.980_581)).abs().max_element() < 1e-5, "{v}");
         }
     }
 }
 
 #[test]
 fn texgen_height_to_normal_always_finite_unit() {
-    let field = [
-        0.0,
-        f32::NAN,
-        f32::INFINITY,
-        -f32::INFINITY,
-        1e30,
-        -1e30,
-        0.5,
-        1.0,
-        0.0,
-    ];
+    let field = [0.0, f32::NAN, f32::INFINITY, -f32::INFINITY, 1e30, -1e30, 0.5, 1.0, 0.0];
     for strength in [1.0, 1e30, f32::NAN, 0.0, -3.0] {
         for v in height_to_normal(&field, 3, 3, strength) {
-            assert!(
-                v.is_finite() && (v.length() - 1.0).abs() < 1e-5,
-                "{v} (strength {strength})"
-            );
+            assert!(v.is_finite() && (v.length() - 1.0).abs() < 1e-5, "{v} (strength {strength})");
         }
     }
     // Steep but finite slopes still give z > 0.
@@ -322,12 +238,7 @@ fn texgen_tiny_sizes() {
         for size in [0, 1, 2, 3] {
             let t = generate(set, size);
             for (name, img) in maps(&t) {
-                assert_eq!(
-                    img.pixels.len(),
-                    (size * size * 4) as usize,
-                    "{} {name}",
-                    set.name()
-                );
+                assert_eq!(img.pixels.len(), (size * size * 4) as usize, "{} {name}", set.name());
             }
             for p in t.normal.pixels.chunks(4) {
                 let n = decode_normal([p[0], p[1], p[2], p[3]]);
@@ -338,14 +249,7 @@ fn texgen_tiny_sizes() {
         // texel or symmetric), so the normal is straight up.
         assert_eq!(generate(set, 1).normal.pixel(0, 0), encode_normal(Vec3::Z));
         let t = generate(set, 2);
-        assert!(
-            t.normal
-                .pixels
-                .chunks(4)
-                .all(|p| p == encode_normal(Vec3::Z)),
-            "{}",
-            set.name()
-        );
+        assert!(t.normal.pixels.chunks(4).all(|p| p == encode_normal(Vec3::Z)), "{}", set.name());
     }
 }
 
@@ -356,20 +260,14 @@ fn texgen_encode_decode_normal() {
     assert_eq!(encode_normal(Vec3::Y), [128, 255, 128, 255]);
     let n = Vec3::new(0.3, -0.4, 0.866_025_4).normalize();
     let d = decode_normal(encode_normal(n));
-    assert!(
-        (d - n).abs().max_element() <= 1.0 / 255.0 + 1e-6,
-        "{d} vs {n}"
-    );
+    assert!((d - n).abs().max_element() <= 1.0 / 255.0 + 1e-6, "{d} vs {n}");
 }
 
 #[test]
 fn texgen_bump_map_matches_analytic() {
     let size = 128;
     let (img, bump) = bump_normal_map(size, 0.02, 2);
-    assert_eq!(
-        (img.width, img.height, img.pixels.len()),
-        (size, size, (size * size * 4) as usize)
-    );
+    assert_eq!((img.width, img.height, img.pixels.len()), (size, size, (size * size * 4) as usize));
     let mut max_tilt: f32 = 0.0;
     for y in 0..size {
         for x in 0..size {
@@ -377,10 +275,7 @@ fn texgen_bump_map_matches_analytic() {
             let exact = bump.normal(uv);
             assert!((exact.length() - 1.0).abs() < 1e-5);
             let d = decode_normal(img.pixel(x, y));
-            assert!(
-                (d - exact).abs().max_element() <= 1.0 / 255.0 + 1e-5,
-                "({x}, {y}): {d} vs {exact}"
-            );
+            assert!((d - exact).abs().max_element() <= 1.0 / 255.0 + 1e-5, "({x}, {y}): {d} vs {exact}");
             max_tilt = max_tilt.max(1.0 - exact.z);
         }
     }
@@ -399,13 +294,8 @@ fn texgen_height_to_normal_agrees_with_analytic_bump() {
     // are in texture-width units) must reproduce the analytic normal, which
     // pins height_to_normal's +Y-up convention to the GL uv convention.
     let size = 256;
-    let bump = AnalyticBump {
-        amplitude: 0.02,
-        frequency: 2,
-    };
-    let field: Vec<f32> = (0..size * size)
-        .map(|i| bump.height(texel_uv(i % size, i / size, size, size)))
-        .collect();
+    let bump = AnalyticBump { amplitude: 0.02, frequency: 2 };
+    let field: Vec<f32> = (0..size * size).map(|i| bump.height(texel_uv(i % size, i / size, size, size))).collect();
     let n = height_to_normal(&field, size, size, size as f32);
     let mut worst: f32 = 0.0;
     for y in 0..size {
@@ -423,12 +313,6 @@ fn texgen_height_to_normal_agrees_with_analytic_bump() {
 #[ignore]
 fn texgen_print_generation_time_512() {
     let t0 = std::time::Instant::now();
-    let sum: u64 = TextureSet::ALL
-        .iter()
-        .map(|&s| checksum(&generate(s, 512)))
-        .fold(0, u64::wrapping_add);
-    println!(
-        "texgen: 5 sets at 512² in {:?} (checksum {sum:016x})",
-        t0.elapsed()
-    );
+    let sum: u64 = TextureSet::ALL.iter().map(|&s| checksum(&generate(s, 512))).fold(0, u64::wrapping_add);
+    println!("texgen: 5 sets at 512² in {:?} (checksum {sum:016x})", t0.elapsed());
 }

@@ -1,8 +1,6 @@
 use crate::util::{assert_close, Rng};
 use gfx_core::glam::{Mat3, Mat4, Vec3};
-use gfx_core::light::{
-    cascade_splits, fit_directional, fit_directional_points, fit_directional_sphere, light_basis,
-};
+use gfx_core::light::{cascade_splits, fit_directional, fit_directional_points, fit_directional_sphere, light_basis};
 use gfx_core::{Aabb, LightMatrices};
 
 #[test]
@@ -12,15 +10,9 @@ fn aabb_basics() {
     assert_eq!(e.center(), Vec3::ZERO);
     assert_eq!(e.extent(), Vec3::ZERO);
     assert!(e.corners().iter().all(|c| c.is_finite()));
-    assert!(e
-        .transformed(&Mat4::from_scale(Vec3::splat(2.0)))
-        .is_empty());
+    assert!(e.transformed(&Mat4::from_scale(Vec3::splat(2.0))).is_empty());
 
-    let mut b = Aabb::from_points([
-        Vec3::new(1.0, -2.0, 3.0),
-        Vec3::new(-1.0, 4.0, 0.0),
-        Vec3::NAN,
-    ]);
+    let mut b = Aabb::from_points([Vec3::new(1.0, -2.0, 3.0), Vec3::new(-1.0, 4.0, 0.0), Vec3::NAN]);
     assert_eq!(b.min, Vec3::new(-1.0, -2.0, 0.0));
     assert_eq!(b.max, Vec3::new(1.0, 4.0, 3.0));
     assert_eq!(b.center(), Vec3::new(0.0, 1.0, 1.5));
@@ -37,13 +29,9 @@ fn aabb_basics() {
     assert_eq!(Aabb::from_points(corners), b);
 
     // Rotating 90° about Y maps x → -z, z → x; then translate.
-    let m = Mat4::from_translation(Vec3::new(10.0, 0.0, 0.0))
-        * Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2);
+    let m = Mat4::from_translation(Vec3::new(10.0, 0.0, 0.0)) * Mat4::from_rotation_y(std::f32::consts::FRAC_PI_2);
     let t = Aabb::new(Vec3::ZERO, Vec3::new(1.0, 2.0, 3.0)).transformed(&m);
-    assert!(
-        (t.min - Vec3::new(10.0, 0.0, -1.0)).length() < 1e-5,
-        "{t:?}"
-    );
+    assert!((t.min - Vec3::new(10.0, 0.0, -1.0)).length() < 1e-5, "{t:?}");
     assert!((t.max - Vec3::new(13.0, 2.0, 0.0)).length() < 1e-5, "{t:?}");
 }
 
@@ -78,15 +66,9 @@ fn check_fit(lm: &LightMatrices, points: &[Vec3]) -> f32 {
         assert!(m.is_finite(), "{m:?}");
     }
     assert!(lm.texel_world_size.is_finite() && lm.texel_world_size.min_element() > 0.0);
-    let ndc: Vec<Vec3> = points
-        .iter()
-        .map(|p| lm.view_projection.project_point3(*p))
-        .collect();
+    let ndc: Vec<Vec3> = points.iter().map(|p| lm.view_projection.project_point3(*p)).collect();
     for p in &ndc {
-        assert!(
-            p.abs().max_element() <= 1.0 + 1e-4,
-            "corner outside clip: {p}"
-        );
+        assert!(p.abs().max_element() <= 1.0 + 1e-4, "corner outside clip: {p}");
     }
     let lo = ndc.iter().fold(Vec3::INFINITY, |a, p| a.min(*p));
     let hi = ndc.iter().fold(Vec3::NEG_INFINITY, |a, p| a.max(*p));
@@ -99,10 +81,7 @@ fn light_basis_is_orthonormal_for_any_direction() {
     for d in test_directions().into_iter().chain([Vec3::ZERO, Vec3::NAN]) {
         let b = light_basis(d);
         assert!(b.is_finite());
-        let err = (b * b.transpose() - Mat3::IDENTITY)
-            .to_cols_array()
-            .iter()
-            .fold(0f32, |m, x| m.max(x.abs()));
+        let err = (b * b.transpose() - Mat3::IDENTITY).to_cols_array().iter().fold(0f32, |m, x| m.max(x.abs()));
         assert!(err < 1e-5, "{d}: {err}");
         assert_close(b.determinant(), 1.0, 1e-5, "det");
         if d.length() > 0.5 {
@@ -126,20 +105,14 @@ fn fit_contains_corners_and_is_tight() {
                     let basis_t = light_basis(d).transpose();
                     let ls = Aabb::from_points(b.corners().map(|c| basis_t * c));
                     if ls.extent().x > 1e-3 && ls.extent().y > 1e-3 {
-                        assert!(
-                            slack <= allowed,
-                            "dir {d} box {b:?} snap {snap}: slack {slack}"
-                        );
+                        assert!(slack <= allowed, "dir {d} box {b:?} snap {snap}: slack {slack}");
                         worst[k] = worst[k].max(slack / texel_ndc);
                     }
                 }
             }
         }
     }
-    println!(
-        "worst x/y slack in texels: no snap {:.4}, snap {:.4}",
-        worst[0], worst[1]
-    );
+    println!("worst x/y slack in texels: no snap {:.4}, snap {:.4}", worst[0], worst[1]);
 }
 
 #[test]
@@ -149,17 +122,9 @@ fn frustum_points_fit_and_depth_is_tight() {
     for d in test_directions() {
         let lm = fit_directional_points(d, &pts, 1024, true);
         check_fit(&lm, &pts);
-        let z: Vec<f32> = pts
-            .iter()
-            .map(|p| lm.view_projection.project_point3(*p).z)
-            .collect();
-        let (lo, hi) = z
-            .iter()
-            .fold((f32::MAX, f32::MIN), |(a, b), z| (a.min(*z), b.max(*z)));
-        assert!(
-            lo < -1.0 + 1e-3 && hi > 1.0 - 1e-3,
-            "depth not tight: {lo} {hi}"
-        );
+        let z: Vec<f32> = pts.iter().map(|p| lm.view_projection.project_point3(*p).z).collect();
+        let (lo, hi) = z.iter().fold((f32::MAX, f32::MIN), |(a, b), z| (a.min(*z), b.max(*z)));
+        assert!(lo < -1.0 + 1e-3 && hi > 1.0 - 1e-3, "depth not tight: {lo} {hi}");
     }
     let empty = fit_directional_points(Vec3::NEG_Y, &[], 1024, true);
     assert!(empty.view_projection.is_finite());
@@ -168,10 +133,7 @@ fn frustum_points_fit_and_depth_is_tight() {
 /// NDC x of the light-space origin, in texels from the left edge.
 fn origin_texel(lm: &LightMatrices, map: u32) -> (f32, f32) {
     let t = lm.projection.w_axis;
-    (
-        (t.x + 1.0) * 0.5 * map as f32,
-        (t.y + 1.0) * 0.5 * map as f32,
-    )
+    ((t.x + 1.0) * 0.5 * map as f32, (t.y + 1.0) * 0.5 * map as f32)
 }
 
 #[test]
@@ -181,27 +143,15 @@ fn snapping_aligns_to_texels_and_is_stable() {
     let base = fit_directional_sphere(d, Vec3::new(1.0, 2.0, 3.0), 20.0, map, true);
     let mut rng = Rng::new(3);
     for _ in 0..50 {
-        let c = Vec3::new(
-            rng.range(-50.0, 50.0),
-            rng.range(0.0, 5.0),
-            rng.range(-50.0, 50.0),
-        );
+        let c = Vec3::new(rng.range(-50.0, 50.0), rng.range(0.0, 5.0), rng.range(-50.0, 50.0));
         let lm = fit_directional_sphere(d, c, 20.0, map, true);
         assert_eq!(lm.texel_world_size, base.texel_world_size);
         let (x, y) = origin_texel(&lm, map);
         // The world origin sits on a texel corner: the grid does not move.
-        assert!(
-            (x - x.round()).abs() < 2e-2 && (y - y.round()).abs() < 2e-2,
-            "{x} {y}"
-        );
+        assert!((x - x.round()).abs() < 2e-2 && (y - y.round()).abs() < 2e-2, "{x} {y}");
     }
     let unsnapped = fit_directional_sphere(d, Vec3::new(0.123, 0.0, 0.0), 20.0, map, false);
-    assert_close(
-        unsnapped.texel_world_size.x,
-        40.0 / map as f32,
-        1e-5,
-        "texel size",
-    );
+    assert_close(unsnapped.texel_world_size.x, 40.0 / map as f32, 1e-5, "texel size");
 }
 
 #[test]

@@ -14,12 +14,7 @@ fn view_at_rest_is_a_translation() {
     assert!((c.forward() - Vec3::NEG_Z).length() < 1e-6);
     assert!((c.right() - Vec3::X).length() < 1e-6);
     assert!((c.up() - Vec3::Y).length() < 1e-6);
-    let rows = [
-        [1.0, 0.0, 0.0, -1.0],
-        [0.0, 1.0, 0.0, -2.0],
-        [0.0, 0.0, 1.0, -3.0],
-        [0.0, 0.0, 0.0, 1.0],
-    ];
+    let rows = [[1.0, 0.0, 0.0, -1.0], [0.0, 1.0, 0.0, -2.0], [0.0, 0.0, 1.0, -3.0], [0.0, 0.0, 0.0, 1.0]];
     assert_mat_rows(&c.view(), rows, 1e-6);
 }
 
@@ -29,12 +24,7 @@ fn yaw_right_looks_along_plus_x() {
     let c = cam(Vec3::new(1.0, 2.0, 3.0), FRAC_PI_2, 0.0);
     assert!((c.forward() - Vec3::X).length() < 1e-6);
     assert!((c.right() - Vec3::Z).length() < 1e-6);
-    let rows = [
-        [0.0, 0.0, 1.0, -3.0],
-        [0.0, 1.0, 0.0, -2.0],
-        [-1.0, 0.0, 0.0, 1.0],
-        [0.0, 0.0, 0.0, 1.0],
-    ];
+    let rows = [[0.0, 0.0, 1.0, -3.0], [0.0, 1.0, 0.0, -2.0], [-1.0, 0.0, 0.0, 1.0], [0.0, 0.0, 0.0, 1.0]];
     assert_mat_rows(&c.view(), rows, 1e-6);
 }
 
@@ -43,12 +33,7 @@ fn pitch_45_view_rows() {
     // yaw 0, pitch 45°: f = (0, s, -s), r = +X, u = (0, s, s), s = 1/sqrt2.
     let s = std::f32::consts::FRAC_1_SQRT_2;
     let c = cam(Vec3::ZERO, 0.0, PI / 4.0);
-    let rows = [
-        [1.0, 0.0, 0.0, 0.0],
-        [0.0, s, s, 0.0],
-        [0.0, -s, s, 0.0],
-        [0.0, 0.0, 0.0, 1.0],
-    ];
+    let rows = [[1.0, 0.0, 0.0, 0.0], [0.0, s, s, 0.0], [0.0, -s, s, 0.0], [0.0, 0.0, 0.0, 1.0]];
     assert_mat_rows(&c.view(), rows, 1e-6);
 }
 
@@ -56,12 +41,8 @@ fn pitch_45_view_rows() {
 fn projection_matches_gl_formula() {
     // fov 90° → f = 1; aspect 2; n = 1, f = 101.
     let c = cam(Vec3::ZERO, 0.0, 0.0);
-    let rows = [
-        [0.5, 0.0, 0.0, 0.0],
-        [0.0, 1.0, 0.0, 0.0],
-        [0.0, 0.0, -102.0 / 100.0, -202.0 / 100.0],
-        [0.0, 0.0, -1.0, 0.0],
-    ];
+    let rows =
+        [[0.5, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, -102.0 / 100.0, -202.0 / 100.0], [0.0, 0.0, -1.0, 0.0]];
     assert_mat_rows(&c.projection(), rows, 1e-6);
     assert_eq!(c.view_projection(), c.projection() * c.view());
 }
@@ -70,10 +51,7 @@ fn assert_orthonormal_rotation(c: &Camera) {
     let v = c.view();
     assert!(v.is_finite(), "{v:?}");
     let r = Mat3::from_mat4(v);
-    let err = (r * r.transpose() - Mat3::IDENTITY)
-        .to_cols_array()
-        .iter()
-        .fold(0f32, |m, x| m.max(x.abs()));
+    let err = (r * r.transpose() - Mat3::IDENTITY).to_cols_array().iter().fold(0f32, |m, x| m.max(x.abs()));
     assert!(err < 1e-5, "R·Rᵀ error {err}");
     assert_close(r.determinant(), 1.0, 1e-5, "det");
 }

@@ -12,12 +12,7 @@ pub fn tbn_error(m: &MeshData) -> f32 {
         assert!(t.w == 1.0 || t.w == -1.0, "w = {}", t.w);
         let tt = t.truncate();
         let b = t.w * n.cross(tt);
-        for e in [
-            n.length() - 1.0,
-            tt.length() - 1.0,
-            n.dot(tt),
-            b.length() - 1.0,
-        ] {
+        for e in [n.length() - 1.0, tt.length() - 1.0, n.dot(tt), b.length() - 1.0] {
             worst = worst.max(e.abs());
         }
     }
@@ -71,11 +66,12 @@ fn generated_meshes_have_orthonormal_tbn_and_agree_with_compute_tangents() {
         r.compute_tangents();
         let err2 = tbn_error(&r);
         assert!(err2 < 1e-5, "{name}: recomputed TBN error {err2}");
-        println!("{name}: {} verts, {} tris, TBN err {err:.2e} (recomputed {err2:.2e}), min tangent dot {agree:.6}", m.vertex_count(), m.triangle_count());
-        assert!(
-            agree > 0.98,
-            "{name}: analytic vs computed tangent dot {agree}"
+        println!(
+            "{name}: {} verts, {} tris, TBN err {err:.2e} (recomputed {err2:.2e}), min tangent dot {agree:.6}",
+            m.vertex_count(),
+            m.triangle_count()
         );
+        assert!(agree > 0.98, "{name}: analytic vs computed tangent dot {agree}");
     }
 }
 
@@ -86,11 +82,7 @@ fn primitive_shapes() {
     assert_eq!(c.aabb().min, Vec3::splat(-1.0));
     let s = uv_sphere(2.0, 16, 8);
     assert!(s.positions.iter().all(|p| (p.length() - 2.0).abs() < 1e-5));
-    assert!(s
-        .normals
-        .iter()
-        .zip(&s.positions)
-        .all(|(n, p)| (*n - *p / 2.0).length() < 1e-5));
+    assert!(s.normals.iter().zip(&s.positions).all(|(n, p)| (*n - *p / 2.0).length() < 1e-5));
     let cy = cylinder(1.0, 4.0, 12);
     assert_eq!(cy.aabb().max.y, 2.0);
     let p = plane(4.0, 2.0, 2, 1.0);
@@ -100,12 +92,8 @@ fn primitive_shapes() {
     let mut sm = s.clone();
     sm.compute_smooth_normals();
     // (Poles and the seam have split vertices, so compare interior vertices only.)
-    let interior =
-        |i: &usize| s.normals[*i].y.abs() < 0.999 && s.uvs[*i].x > 0.0 && s.uvs[*i].x < 1.0;
-    let min = (0..s.vertex_count())
-        .filter(interior)
-        .map(|i| sm.normals[i].dot(s.normals[i]))
-        .fold(1f32, f32::min);
+    let interior = |i: &usize| s.normals[*i].y.abs() < 0.999 && s.uvs[*i].x > 0.0 && s.uvs[*i].x < 1.0;
+    let min = (0..s.vertex_count()).filter(interior).map(|i| sm.normals[i].dot(s.normals[i])).fold(1f32, f32::min);
     assert!(min > 0.995, "sphere smooth normals dot {min}");
 }
 
@@ -121,29 +109,16 @@ fn quad(uvs: [Vec2; 4]) -> MeshData {
 
 #[test]
 fn mirrored_uvs_give_negative_handedness() {
-    let mut normal = quad([
-        Vec2::new(0.0, 0.0),
-        Vec2::new(1.0, 0.0),
-        Vec2::new(1.0, 1.0),
-        Vec2::new(0.0, 1.0),
-    ]);
+    let mut normal = quad([Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)]);
     normal.compute_tangents();
     for t in &normal.tangents {
         assert_eq!(*t, Vec4::new(1.0, 0.0, 0.0, 1.0));
     }
-    let mut mirrored = quad([
-        Vec2::new(1.0, 0.0),
-        Vec2::new(0.0, 0.0),
-        Vec2::new(0.0, 1.0),
-        Vec2::new(1.0, 1.0),
-    ]);
+    let mut mirrored = quad([Vec2::new(1.0, 0.0), Vec2::new(0.0, 0.0), Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)]);
     mirrored.compute_tangents();
     for (n, t) in mirrored.normals.iter().zip(&mirrored.tangents) {
         assert_eq!(t.w, -1.0);
-        assert!(
-            (t.truncate() - Vec3::NEG_X).length() < 1e-6,
-            "T along increasing u: {t}"
-        );
+        assert!((t.truncate() - Vec3::NEG_X).length() < 1e-6, "T along increasing u: {t}");
         let b = t.w * n.cross(t.truncate());
         assert!((b - Vec3::Y).length() < 1e-6, "B along increasing v: {b}");
     }
@@ -179,10 +154,7 @@ fn degenerate_inputs_give_finite_unit_frames() {
     let mut zero_n = quad([Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]);
     zero_n.normals = vec![Vec3::ZERO, Vec3::NAN, Vec3::Z, Vec3::ZERO];
     zero_n.compute_tangents();
-    assert!(zero_n
-        .tangents
-        .iter()
-        .all(|t| t.is_finite() && (t.truncate().length() - 1.0).abs() < 1e-5));
+    assert!(zero_n.tangents.iter().all(|t| t.is_finite() && (t.truncate().length() - 1.0).abs() < 1e-5));
 
     let mut dup = quad([Vec2::ZERO, Vec2::ZERO, Vec2::ONE, Vec2::Y]);
     dup.compute_tangents();
@@ -213,12 +185,7 @@ fn validate_reports_problems() {
 fn interleaved_layout() {
     assert_eq!(Vertex::STRIDE, 48);
     assert_eq!(
-        (
-            Vertex::OFFSET_POSITION,
-            Vertex::OFFSET_NORMAL,
-            Vertex::OFFSET_UV,
-            Vertex::OFFSET_TANGENT
-        ),
+        (Vertex::OFFSET_POSITION, Vertex::OFFSET_NORMAL, Vertex::OFFSET_UV, Vertex::OFFSET_TANGENT),
         (0, 12, 24, 32)
     );
     let m = cube(2.0);
@@ -226,11 +193,7 @@ fn interleaved_layout() {
     assert_eq!(v.len(), 24);
     assert_eq!(v[3].position, m.positions[3].to_array());
     assert_eq!(v[3].tangent, m.tangents[3].to_array());
-    let bare = MeshData {
-        positions: vec![Vec3::ONE],
-        ..Default::default()
-    }
-    .interleaved();
+    let bare = MeshData { positions: vec![Vec3::ONE], ..Default::default() }.interleaved();
     assert_eq!(bare[0].normal, [0.0, 1.0, 0.0]);
 }
 

@@ -37,10 +37,7 @@ fn loads_positions_normals_uvs_and_tangents() {
     for (p, uv) in d.positions.iter().zip(&d.uvs) {
         assert_eq!(*uv, Vec2::new(p.x, p.y));
     }
-    assert!(d
-        .tangents
-        .iter()
-        .all(|t| (t.truncate() - Vec3::X).length() < 1e-6 && t.w == 1.0));
+    assert!(d.tangents.iter().all(|t| (t.truncate() - Vec3::X).length() < 1e-6 && t.w == 1.0));
     assert!(tbn_error(d) < 1e-5);
 }
 
@@ -48,11 +45,7 @@ fn loads_positions_normals_uvs_and_tangents() {
 fn missing_normals_are_computed() {
     let dir = temp_dir("nonormals");
     let path = dir.join("tri.obj");
-    fs::write(
-        &path,
-        "v 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0 1 0\nf 1 2 3\nf 1 3 4 2\n",
-    )
-    .unwrap();
+    fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 0 -1\nv 0 1 0\nf 1 2 3\nf 1 3 4 2\n").unwrap();
     let model = load_obj(&path).unwrap();
     let d = &model.meshes[0].data;
     assert_eq!(d.triangle_count(), 3);
@@ -60,11 +53,7 @@ fn missing_normals_are_computed() {
     let err = tbn_error(d);
     assert!(err < 1e-5, "TBN error {err}");
     // (1,0,0) touches the +Y triangle (area 1/2) and a -Z one (area 1/2): y > 0.
-    let i = d
-        .positions
-        .iter()
-        .position(|p| *p == Vec3::new(1.0, 0.0, 0.0))
-        .unwrap();
+    let i = d.positions.iter().position(|p| *p == Vec3::new(1.0, 0.0, 0.0)).unwrap();
     assert!(d.normals[i].y > 0.0);
 }
 
@@ -88,10 +77,8 @@ Kd 1 1 1
 map_Bump -bm 0.5 bump.png
 ";
     fs::write(dir.join("mats/lib.mtl"), mtl).unwrap();
-    let obj = format!(
-        "mtllib mats/lib.mtl\n{}usemtl steel\n",
-        &QUAD[..QUAD.find("f ").unwrap()]
-    ) + "f 1/1/1 2/2/1 3/3/1\nusemtl bumpy\nf 1/1/1 3/3/1 4/4/1\n";
+    let obj = format!("mtllib mats/lib.mtl\n{}usemtl steel\n", &QUAD[..QUAD.find("f ").unwrap()])
+        + "f 1/1/1 2/2/1 3/3/1\nusemtl bumpy\nf 1/1/1 3/3/1 4/4/1\n";
     let path = dir.join("model.obj");
     fs::write(&path, obj).unwrap();
     let model = load_obj(&path).unwrap();
@@ -105,16 +92,10 @@ map_Bump -bm 0.5 bump.png
     let p = &model.material_paths[0];
     let tex = dir.join("mats").join("tex");
     assert_eq!(p.albedo.as_deref(), Some(tex.join("albedo.png").as_path()));
-    assert_eq!(
-        p.roughness.as_deref(),
-        Some(tex.join("rough.png").as_path())
-    );
+    assert_eq!(p.roughness.as_deref(), Some(tex.join("rough.png").as_path()));
     assert_eq!(p.metallic.as_deref(), Some(tex.join("metal.png").as_path()));
     assert_eq!(p.normal.as_deref(), Some(tex.join("normal.png").as_path()));
-    assert_eq!(
-        model.material_paths[1].normal,
-        Some(dir.join("mats").join("bump.png"))
-    );
+    assert_eq!(model.material_paths[1].normal, Some(dir.join("mats").join("bump.png")));
     assert_eq!(model.materials[1].roughness, 0.5, "default roughness");
     assert_eq!(model.meshes[0].material, Some(0));
     assert_eq!(model.meshes[1].material, Some(1));
@@ -158,10 +139,7 @@ fn expect_obj_error(text: &str, want_line: usize) -> String {
         }
         other => panic!("unexpected error {other:?}"),
     }
-    assert!(
-        msg.contains("broken_model.obj") && msg.contains(&format!(":{want_line}:")),
-        "{msg}"
-    );
+    assert!(msg.contains("broken_model.obj") && msg.contains(&format!(":{want_line}:")), "{msg}");
     msg
 }
 
@@ -169,10 +147,7 @@ fn expect_obj_error(text: &str, want_line: usize) -> String {
 fn malformed_lines_are_located() {
     let msg = expect_obj_error("v 0 0 0\nv 1 0 0\n# ok\n\nv 1 abc 0\nf 1 2 3\n", 5);
     println!("{msg}");
-    let msg = expect_obj_error(
-        "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1 2 9\n",
-        6,
-    );
+    let msg = expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 1 2 9\n", 6);
     println!("{msg}");
     expect_obj_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 x\nf 1 2 3\n", 4);
 }

@@ -8,18 +8,11 @@ fn sample_scene() -> Scene {
     let c = s.add_mesh(cube(2.0));
     let p = s.add_mesh(plane(10.0, 10.0, 1, 1.0));
     let t = s.add_texture(TextureDesc {
-        source: TextureSource::Rgba8 {
-            width: 2,
-            height: 1,
-            pixels: vec![255; 8],
-        },
+        source: TextureSource::Rgba8 { width: 2, height: 1, pixels: vec![255; 8] },
         srgb: true,
         label: "white".into(),
     });
-    let m = s.add_material(Material {
-        albedo_map: Some(t),
-        ..Default::default()
-    });
+    let m = s.add_material(Material { albedo_map: Some(t), ..Default::default() });
     s.add_draw(c, m, Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)));
     s.add_draw(p, m, Mat4::IDENTITY);
     s
@@ -35,17 +28,7 @@ fn handles_bounds_and_stats() {
     assert_eq!(b.min, Vec3::new(-5.0, 0.0, -5.0));
     assert_eq!(b.max, Vec3::new(5.0, 2.0, 5.0));
     let st = s.stats();
-    assert_eq!(
-        st,
-        SceneStats {
-            items: 2,
-            triangles: 14,
-            meshes: 2,
-            materials: 1,
-            textures: 1,
-            point_lights: 0
-        }
-    );
+    assert_eq!(st, SceneStats { items: 2, triangles: 14, meshes: 2, materials: 1, textures: 1, point_lights: 0 });
     s.validate().unwrap();
     assert!(Scene::default().bounds().is_empty());
 }
@@ -62,11 +45,7 @@ fn validate_catches_bad_handles() {
     s.materials[0].normal_map = Some(TextureId(9));
     assert!(s.validate().unwrap_err().to_string().contains("texture 9"));
     let mut s = sample_scene();
-    s.textures[0].source = TextureSource::Rgba8 {
-        width: 4,
-        height: 4,
-        pixels: vec![0; 3],
-    };
+    s.textures[0].source = TextureSource::Rgba8 { width: 4, height: 4, pixels: vec![0; 3] };
     assert!(s.validate().unwrap_err().to_string().contains("4x4"));
     let mut s = sample_scene();
     s.meshes[0].indices.push(1000);
@@ -76,10 +55,7 @@ fn validate_catches_bad_handles() {
 #[test]
 fn material_defaults_and_sun() {
     let m = Material::default();
-    assert_eq!(
-        (m.albedo, m.roughness, m.metallic),
-        (Vec3::splat(0.8), 0.5, 0.0)
-    );
+    assert_eq!((m.albedo, m.roughness, m.metallic), (Vec3::splat(0.8), 0.5, 0.0));
     let sun = Sun::new(Vec3::new(0.0, -2.0, 0.0), Vec3::ONE, 3.0);
     assert_eq!(sun.direction, Vec3::NEG_Y);
     assert!((sun.elevation() - std::f32::consts::FRAC_PI_2).abs() < 1e-6);

@@ -46,10 +46,7 @@ pub fn assert_mat_rows(m: &Mat4, rows: [[f32; 4]; 4], tol: f32) {
     for (r, row) in rows.iter().enumerate() {
         for (c, &want) in row.iter().enumerate() {
             let got = m.col(c)[r];
-            assert!(
-                (got - want).abs() <= tol,
-                "m[{r}][{c}] = {got}, want {want}\n{m:?}"
-            );
+            assert!((got - want).abs() <= tol, "m[{r}][{c}] = {got}, want {want}\n{m:?}");
         }
     }
 }

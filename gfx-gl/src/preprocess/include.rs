@@ -21,20 +21,13 @@ pub(super) struct Emit {
 
 impl Ctx<'_> {
     /// Loads `path` once per `preprocess` call; `from` is the `#include`'s file and line.
-    pub(super) fn load(
-        &mut self,
-        path: &str,
-        from: Option<(&str, u32)>,
-    ) -> Result<Rc<str>, PreprocessError> {
+    pub(super) fn load(&mut self, path: &str, from: Option<(&str, u32)>) -> Result<Rc<str>, PreprocessError> {
         if let Some(text) = self.cache.get(path) {
             return Ok(text.clone());
         }
         let Some(text) = self.loader.load(path) else {
             let included_from = from.map(|(f, l)| (f.to_string(), l));
-            return Err(PreprocessError::NotFound {
-                file: path.to_string(),
-                included_from,
-            });
+            return Err(PreprocessError::NotFound { file: path.to_string(), included_from });
         };
         let text: Rc<str> = text.into();
         self.files_read.push(path.to_string());
@@ -82,16 +75,10 @@ impl Ctx<'_> {
             }
             let arg = d["include".len()..].trim();
             let arg = arg.split_once("//").map_or(arg, |(a, _)| a).trim_end();
-            let Some(rel) = arg
-                .strip_prefix('"')
-                .and_then(|a| a.strip_suffix('"'))
-                .filter(|p| !p.is_empty() && !p.contains('"'))
+            let Some(rel) =
+                arg.strip_prefix('"').and_then(|a| a.strip_suffix('"')).filter(|p| !p.is_empty() && !p.contains('"'))
             else {
-                return Err(syntax(
-                    file,
-                    n,
-                    "malformed #include, expected #include \"path\"",
-                ));
+                return Err(syntax(file, n, "malformed #include, expected #include \"path\""));
             };
             let dir = file.rsplit_once('/').map_or("", |(d, _)| d);
             let Some(target) = normalize(&format!("{dir}/{rel}")) else {
@@ -129,9 +116,9 @@ fn directive(line: &str) -> &str {
 
 /// Whether `directive` (the text after `#`) is the directive `word`.
 fn directive_is(directive: &str, word: &str) -> bool {
-    directive.strip_prefix(word).is_some_and(|rest| {
-        rest.is_empty() || rest.starts_with(|c: char| c.is_whitespace() || c == '"' || c == '<')
-    })
+    directive
+        .strip_prefix(word)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with(|c: char| c.is_whitespace() || c == '"' || c == '<'))
 }
 
 fn is_pragma_once(line: &str) -> bool {
@@ -141,9 +128,7 @@ fn is_pragma_once(line: &str) -> bool {
 
 /// `#WORD` in upper case: a section marker (GLSL directives are lower case).
 pub(super) fn is_marker_like(trimmed: &str) -> bool {
-    trimmed
-        .strip_prefix('#')
-        .is_some_and(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_uppercase() || c == '_'))
+    trimmed.strip_prefix('#').is_some_and(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_uppercase() || c == '_'))
 }
 
 /// Normalises `./a/b/../c` to `a/c`; `None` if `..` leaves the root or nothing is left.

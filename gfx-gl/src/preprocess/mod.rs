@@ -60,12 +60,7 @@ pub enum Stage {
 
 impl Stage {
     /// All stages, in pipeline order (the order of [`Preprocessed::stages`]).
-    pub const ALL: [Stage; 4] = [
-        Stage::Vertex,
-        Stage::Geometry,
-        Stage::Fragment,
-        Stage::Compute,
-    ];
+    pub const ALL: [Stage; 4] = [Stage::Vertex, Stage::Geometry, Stage::Fragment, Stage::Compute];
 
     /// The upper-case name: `"VERTEX"`, `"GEOMETRY"`, `"FRAGMENT"`, `"COMPUTE"`.
     pub fn name(self) -> &'static str {
@@ -111,7 +106,8 @@ impl StageSource {
     pub fn map_location(&self, file_index: u32, line: u32) -> (String, u32) {
         // Line numbers carry the file index (see [`LINE_STRIDE`]); the driver's source-string
         // number is only a fallback for lines below the stride.
-        let (file_index, line) = if line >= LINE_STRIDE { (line / LINE_STRIDE, line % LINE_STRIDE) } else { (file_index, line) };
+        let (file_index, line) =
+            if line >= LINE_STRIDE { (line / LINE_STRIDE, line % LINE_STRIDE) } else { (file_index, line) };
         let file = match self.files.get(file_index as usize) {
             Some(f) => f.clone(),
             None => format!("<source {file_index}>"),
@@ -224,11 +220,7 @@ const MARKERS: &str = "expected #VERTEX, #GEOMETRY, #FRAGMENT or #COMPUTE";
 
 fn syntax(file: &str, line: u32, message: impl Into<String>) -> PreprocessError {
     let (file, message) = (file.to_string(), message.into());
-    PreprocessError::Syntax {
-        file,
-        line,
-        message,
-    }
+    PreprocessError::Syntax { file, line, message }
 }
 
 /// Preprocesses the file `name` (read through `loader`) into its stages, injecting
@@ -241,9 +233,7 @@ pub fn preprocess(
     let mut header = String::from("#version 430 core\n");
     for (k, v) in defines {
         let mut chars = k.chars();
-        let ident = chars
-            .next()
-            .is_some_and(|c| c == '_' || c.is_ascii_alphabetic())
+        let ident = chars.next().is_some_and(|c| c == '_' || c.is_ascii_alphabetic())
             && chars.all(|c| c == '_' || c.is_ascii_alphanumeric());
         let problem = if !ident {
             "the name must be an identifier"
@@ -260,16 +250,9 @@ pub fn preprocess(
 
     let Some(root) = normalize(name) else {
         let file = name.to_string();
-        return Err(PreprocessError::NotFound {
-            file,
-            included_from: None,
-        });
+        return Err(PreprocessError::NotFound { file, included_from: None });
     };
-    let mut ctx = Ctx {
-        loader,
-        cache: HashMap::new(),
-        files_read: Vec::new(),
-    };
+    let mut ctx = Ctx { loader, cache: HashMap::new(), files_read: Vec::new() };
     let text = ctx.load(&root, None)?;
     let lines: Vec<&str> = text.lines().collect();
 
@@ -286,10 +269,7 @@ pub fn preprocess(
             continue;
         };
         if let Some(&(_, first, _, _)) = sections.iter().find(|s| s.0 == stage) {
-            let msg = format!(
-                "duplicate #{} section (first at line {first})",
-                stage.name()
-            );
+            let msg = format!("duplicate #{} section (first at line {first})", stage.name());
             return Err(syntax(&root, n, msg));
         }
         match sections.last_mut() {
@@ -301,19 +281,13 @@ pub fn preprocess(
     let line_of = |s: Stage| sections.iter().find(|x| x.0 == s).map(|x| x.1);
     let problem = match (line_of(Stage::Vertex), line_of(Stage::Fragment)) {
         _ if sections.is_empty() => Some((1, NO_SECTIONS)),
-        _ if line_of(Stage::Compute).is_some() => (sections.len() > 1).then(|| {
-            (
-                sections[1].1,
-                "#COMPUTE cannot be combined with other stages",
-            )
-        }),
+        _ if line_of(Stage::Compute).is_some() => {
+            (sections.len() > 1).then(|| (sections[1].1, "#COMPUTE cannot be combined with other stages"))
+        }
         (Some(_), Some(_)) => None,
         (Some(l), None) => Some((l, "#VERTEX section has no #FRAGMENT section")),
         (None, Some(l)) => Some((l, "#FRAGMENT section has no #VERTEX section")),
-        (None, None) => Some((
-            sections[0].1,
-            "#GEOMETRY section needs #VERTEX and #FRAGMENT",
-        )),
+        (None, None) => Some((sections[0].1, "#GEOMETRY section needs #VERTEX and #FRAGMENT")),
     };
     if let Some((line, message)) = problem {
         return Err(syntax(&root, line, message));
@@ -332,16 +306,8 @@ pub fn preprocess(
         ctx.expand(&mut out, &mut stack, &root, 1, &lines[..prelude_end])?;
         ctx.expand(&mut out, &mut stack, &root, marker + 1, &lines[start..end])?;
         let (source, files) = (out.source, out.files);
-        stages.push(StageSource {
-            stage,
-            source,
-            files,
-        });
+        stages.push(StageSource { stage, source, files });
     }
     let files_read = ctx.files_read;
-    Ok(Preprocessed {
-        name: root,
-        stages,
-        files_read,
-    })
+    Ok(Preprocessed { name: root, stages, files_read })
 }

@@ -1,0 +1,182 @@
+//! The window loop: events, a fixed-rate update tick decoupled from rendering, the title.
+
+use std::time::{Duration, Instant};
+
+use anyhow::{Context as _, Result};
+use gfx_gl::{Context, ContextConfig, PassTimer, TimingMode};
+use glam::{Mat4, Vec3};
+use sdl2::event::{Event, WindowEvent};
+use sdl2::keyboard::{Keycode, Mod};
+
+use crate::cli::Args;
+use crate::input::FlyInput;
+use crate::renderer::{Features, Renderer};
+use crate::scenes;
+
+/// Picks the timing mode from `--timing` and the renderer.
+pub fn timing_mode(flag: &str, ctx: &Context) -> TimingMode {
+    match flag {
+        "sync" => TimingMode::Sync,
+        "async" => TimingMode::Async,
+        "off" => TimingMode::Off,
+        _ => TimingMode::auto(ctx.info()),
+    }
+}
+
+/// Opens the context (window or headless) and adds the shader override folder.
+pub fn open_context(args: &Args) -> Result<Context> {
+    let config = if args.headless {
+        ContextConfig::headless(args.width, args.height)
+    } else {
+        ContextConfig::windowed("glfx", args.width, args.height)
+    };
+    let ctx = Context::new(&config).context("creating the OpenGL 4.3 context")?;
+    eprintln!("GL: {} | {} | {}", ctx.info().renderer, ctx.info().version, ctx.info().vendor);
+    if let Some(dir) = &args.shader_dir {
+        anyhow::ensure!(dir.is_dir(), "--shader-dir {}: not a folder", dir.display());
+        ctx.shaders().set_override_root(dir);
+    }
+    Ok(ctx)
+}
+
+fn apply_camera_flag(args: &Args, scene: &mut gfx_core::Scene) {
+    if let Some([x, y, z, yaw, pitch]) = args.camera {
+        let c = &mut scene.camera;
+        c.position = Vec3::new(x, y, z);
+        c.yaw = yaw.to_radians();
+        c.pitch = pitch.to_radians().clamp(-gfx_core::camera::MAX_PITCH, gfx_core::camera::MAX_PITCH);
+    }
+}
+
+/// Runs the showcase until Esc, the window closes, or `--frames` frames were drawn.
+pub fn run(args: &Args) -> Result<()> {
+    let ctx = open_context(args)?;
+    let aspect = args.width as f32 / args.height as f32;
+    let mut scene = scenes::build(&args.scene, args.model.as_deref(), aspect)?;
+    apply_camera_flag(args, &mut scene);
+    let timer = PassTimer::new(&ctx, timing_mode(&args.timing, &ctx));
+    let mut renderer =
+        Renderer::new(&ctx, &scene, (args.width, args.height), Features::from_list(&args.effects), timer)?;
+    let mut events = ctx.sdl().event_pump().map_err(anyhow::Error::msg)?;
+    let mut input = FlyInput::new();
+    let tick = Duration::from_secs_f64(1.0 / args.tick_rate);
+    let (mut last, mut lag, mut frames, mut title_at) = (Instant::now(), Duration::ZERO, 0u64, Instant::now());
+    let mut frame_times: Vec<f64> = Vec::new();
+    let mut spin = 0.0f32;
+    loop {
+        for event in events.poll_iter() {
+            if !handle_event(&event, &ctx, &mut renderer, &mut input, &mut scene)? {
+                return Ok(());
+            }
+        }
+        let now = Instant::now();
+        lag += now - last;
+        last = now;
+        while lag >= tick {
+            input.tick(&events.keyboard_state(), &mut scene.camera, tick.as_secs_f32());
+            if args.scene == "cube" && args.model.is_none() {
+                spin += tick.as_secs_f32() * 0.8;
+                scene.items[0].transform = Mat4::from_rotation_y(spin) * Mat4::from_rotation_x(spin * 0.5);
+            }
+            lag -= tick;
+        }
+        if args.scene == "cube" {
+            renderer.gpu_scene().update_transforms(&scene);
+        }
+        ctx.poll_shaders();
+        let start = Instant::now();
+        let camera = scene.camera;
+        renderer.render(&scene, &camera)?;
+        ctx.swap();
+        frame_times.push(start.elapsed().as_secs_f64());
+        frames += 1;
+        if title_at.elapsed() > Duration::from_millis(500) {
+            update_title(&ctx, &renderer, &mut frame_times);
+            title_at = Instant::now();
+        }
+        if args.frames.is_some_and(|n| frames >= n) {
+            break;
+        }
+    }
+    if let Some(path) = &args.screenshot {
+        save_screenshot(&renderer, path)?;
+    }
+    Ok(())
+}
+
+fn update_title(ctx: &Context, r: &Renderer, frame_times: &mut Vec<f64>) {
+    if frame_times.is_empty() {
+        return;
+    }
+    let avg = frame_times.iter().sum::<f64>() / frame_times.len() as f64;
+    frame_times.clear();
+    let cpu: f64 = r.timer.latest().iter().map(|t| t.cpu_ms).sum();
+    let gpu: f64 = r.timer.latest().iter().filter_map(|t| t.gpu_ms).sum();
+    ctx.set_title(&format!(
+        "glfx | {:.0} FPS | frame {:.0} us | CPU {:.0} us | GPU {:.0} us",
+        1.0 / avg.max(1e-9),
+        avg * 1e6,
+        cpu * 1e3,
+        gpu * 1e3
+    ));
+}
+
+/// Writes the last frame as a PNG.
+pub fn save_screenshot(r: &Renderer, path: &std::path::Path) -> Result<()> {
+    let (w, h, px) = r.read_frame();
+    image::save_buffer(path, &px, w, h, image::ExtendedColorType::Rgba8)
+        .with_context(|| format!("writing screenshot {}", path.display()))?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+/// Handles one event; false means quit.
+fn handle_event(
+    event: &Event,
+    ctx: &Context,
+    r: &mut Renderer,
+    input: &mut FlyInput,
+    scene: &mut gfx_core::Scene,
+) -> Result<bool> {
+    match event {
+        Event::Quit { .. } => return Ok(false),
+        Event::KeyDown { keycode: Some(Keycode::Escape), .. } => return Ok(false),
+        Event::KeyDown { keycode: Some(key), keymod, repeat: false, .. } => on_key(*key, *keymod, ctx, r, input)?,
+        Event::MouseMotion { xrel, yrel, .. } if ctx.sdl().mouse().relative_mouse_mode() => {
+            input.mouse_moved(*xrel, *yrel)
+        }
+        Event::MouseWheel { y, .. } => input.scale_speed(1.2f32.powi(*y)),
+        Event::Window { win_event: WindowEvent::SizeChanged(w, h), .. } => {
+            let size = ((*w).max(0) as u32, (*h).max(0) as u32);
+            r.resize(size)?;
+            if size.1 > 0 {
+                scene.camera.set_viewport(size.0, size.1);
+            }
+        }
+        _ => {}
+    }
+    Ok(true)
+}
+
+fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mut FlyInput) -> Result<()> {
+    let ctrl = keymod.intersects(Mod::LCTRLMOD | Mod::RCTRLMOD);
+    match key {
+        Keycode::G => {
+            let mouse = ctx.sdl().mouse();
+            mouse.set_relative_mouse_mode(!mouse.relative_mouse_mode());
+        }
+        Keycode::Plus | Keycode::KpPlus | Keycode::Equals => input.scale_speed(1.25),
+        Keycode::Minus | Keycode::KpMinus => input.scale_speed(0.8),
+        Keycode::N if !ctrl => r.features.normal_maps = !r.features.normal_maps,
+        Keycode::H => r.features.shadows = !r.features.shadows,
+        Keycode::F12 => {
+            let name = format!(
+                "glfx-{}.png",
+                std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map(|d| d.as_secs()).unwrap_or(0)
+            );
+            save_screenshot(r, std::path::Path::new(&name))?;
+        }
+        _ => {}
+    }
+    Ok(())
+}

@@ -1,0 +1,199 @@
+//! The demo's scenes: `default` (the thesis's showcase), `spheres` (the fixed benchmark scene),
+//! `cube` (the minimal lit cube) and `--model PATH.obj`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, Result};
+use gfx_core::texgen::{self, Image8, TextureSet};
+use gfx_core::{
+    primitives, Camera, Material, MaterialId, PointLight, Scene, Sun, TextureDesc, TextureId, TextureSource,
+};
+use glam::{Mat4, Quat, Vec3};
+
+/// Texture size of the procedural PBR sets.
+const TEXTURE_SIZE: u32 = 512;
+
+/// The folder with the committed assets: `$GLFX_ASSETS`, or the repository's `assets/`.
+pub fn assets_dir() -> PathBuf {
+    std::env::var_os("GLFX_ASSETS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets"))
+}
+
+fn camera(position: Vec3, target: Vec3, aspect: f32) -> Camera {
+    Camera::looking_at(position, target, 60f32.to_radians(), aspect, 0.1, 100.0)
+}
+
+fn texture(scene: &mut Scene, img: Image8, srgb: bool, label: String) -> TextureId {
+    let source = TextureSource::Rgba8 { width: img.width, height: img.height, pixels: img.pixels };
+    scene.add_texture(TextureDesc { source, srgb, label })
+}
+
+/// Adds one procedural texture set as a material.
+fn textured_material(scene: &mut Scene, set: TextureSet, size: u32) -> MaterialId {
+    let t = texgen::generate(set, size);
+    let name = set.name();
+    let albedo_map = Some(texture(scene, t.albedo, true, format!("{name}-albedo")));
+    let roughness_map = Some(texture(scene, t.roughness, false, format!("{name}-roughness")));
+    let metallic_map = Some(texture(scene, t.metallic, false, format!("{name}-metallic")));
+    let normal_map = Some(texture(scene, t.normal, false, format!("{name}-normal")));
+    scene.add_material(Material {
+        name: name.into(),
+        albedo: Vec3::ONE,
+        albedo_map,
+        roughness: 1.0,
+        roughness_map,
+        metallic: 1.0,
+        metallic_map,
+        normal_map,
+        emissive: Vec3::ZERO,
+    })
+}
+
+fn scalar_material(scene: &mut Scene, name: &str, albedo: Vec3, roughness: f32, metallic: f32) -> MaterialId {
+    scene.add_material(Material { name: name.into(), albedo, roughness, metallic, ..Material::default() })
+}
+
+fn trs(t: Vec3, r: Quat, s: Vec3) -> Mat4 {
+    Mat4::from_scale_rotation_translation(s, r, t)
+}
+
+/// The benchmark scene. Keep it exactly as specified: it is the standard for comparisons.
+pub fn spheres(aspect: f32) -> Scene {
+    let mut s = Scene::new(camera(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, aspect));
+    let sphere = s.add_mesh(primitives::uv_sphere(0.4, 64, 32));
+    for row in 0..7 {
+        for col in 0..7 {
+            let roughness = (col as f32 / 6.0).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
+            let m = scalar_material(
+                &mut s,
+                &format!("sphere-{row}-{col}"),
+                Vec3::new(0.8, 0.3, 0.2),
+                roughness,
+                row as f32 / 6.0,
+            );
+            let pos = Vec3::new(col as f32 - 3.0, 0.4, row as f32 - 3.0);
+            s.add_draw(sphere, m, Mat4::from_translation(pos));
+        }
+    }
+    let ground = s.add_mesh(primitives::plane(20.0, 20.0, 1, 1.0));
+    let gm = scalar_material(&mut s, "ground", Vec3::splat(0.5), 0.8, 0.0);
+    s.add_draw(ground, gm, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
+    s.ambient = Vec3::splat(0.1);
+    s
+}
+
+/// A single lit cube (rotated by the demo each tick).
+pub fn cube(aspect: f32) -> Scene {
+    let mut s = Scene::new(camera(Vec3::new(2.2, 1.8, 3.0), Vec3::ZERO, aspect));
+    let mesh = s.add_mesh(primitives::cube(1.0));
+    let m = scalar_material(&mut s, "cube", Vec3::new(0.9, 0.35, 0.1), 0.35, 0.0);
+    s.add_draw(mesh, m, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.4, -1.0, -0.6).normalize(), Vec3::ONE, 3.0));
+    s.point_lights.push(PointLight {
+        position: Vec3::new(-1.5, 1.0, 1.5),
+        color: Vec3::new(0.3, 0.5, 1.0),
+        intensity: 4.0,
+        range: 6.0,
+    });
+    s.ambient = Vec3::splat(0.08);
+    s
+}
+
+/// The showcase: paved ground, a brick house with a tiled roof, steel cylinders, a solar
+/// panel, the Stanford dragon, a roughness/metallic sphere grid, point lights and a low sun.
+pub fn showcase(aspect: f32) -> Scene {
+    let mut s = Scene::new(camera(Vec3::new(9.0, 3.2, 11.0), Vec3::new(0.0, 1.2, 0.0), aspect));
+    let pave = textured_material(&mut s, TextureSet::Pavement, TEXTURE_SIZE);
+    let bricks = textured_material(&mut s, TextureSet::Bricks, TEXTURE_SIZE);
+    let roof = textured_material(&mut s, TextureSet::RoofTiles, TEXTURE_SIZE);
+    let steel = textured_material(&mut s, TextureSet::Steel, TEXTURE_SIZE);
+    let panel = textured_material(&mut s, TextureSet::SolarPanel, TEXTURE_SIZE);
+    let ground = s.add_mesh(primitives::plane(40.0, 40.0, 1, 10.0));
+    s.add_draw(ground, pave, Mat4::IDENTITY);
+    let cube = s.add_mesh(primitives::cube(1.0));
+    // House: walls and a gabled roof of two tilted slabs.
+    s.add_draw(cube, bricks, trs(Vec3::new(-3.0, 1.25, -2.0), Quat::IDENTITY, Vec3::new(4.0, 2.5, 3.0)));
+    for side in [-1.0f32, 1.0] {
+        let rot = Quat::from_rotation_x(side * 0.62);
+        s.add_draw(cube, roof, trs(Vec3::new(-3.0, 3.05, -2.0 + side * 0.8), rot, Vec3::new(4.4, 0.12, 2.1)));
+    }
+    // Solar panel on a stand.
+    s.add_draw(cube, panel, trs(Vec3::new(3.5, 1.2, -3.0), Quat::from_rotation_x(-0.7), Vec3::new(2.4, 0.06, 1.5)));
+    s.add_draw(cube, steel, trs(Vec3::new(3.5, 0.45, -3.0), Quat::IDENTITY, Vec3::new(0.1, 0.9, 0.1)));
+    let cylinder = s.add_mesh(primitives::cylinder(0.35, 2.0, 48));
+    for i in 0..3 {
+        s.add_draw(cylinder, steel, Mat4::from_translation(Vec3::new(1.0 + i as f32 * 1.0, 1.0, -4.5)));
+    }
+    add_dragon(&mut s);
+    add_sphere_grid(&mut s, Vec3::new(-3.0, 0.0, 3.0), 5);
+    for (p, c) in [
+        (Vec3::new(0.0, 1.5, 2.0), Vec3::new(1.0, 0.6, 0.3)),
+        (Vec3::new(-5.5, 1.2, 0.5), Vec3::new(0.3, 0.6, 1.0)),
+        (Vec3::new(4.0, 1.0, 1.5), Vec3::new(0.4, 1.0, 0.5)),
+    ] {
+        s.point_lights.push(PointLight { position: p, color: c, intensity: 6.0, range: 8.0 });
+    }
+    s.sun = Some(Sun::from_angles(16f32.to_radians(), 215f32.to_radians(), Vec3::new(1.0, 0.92, 0.8), 4.0));
+    s.ambient = Vec3::new(0.06, 0.07, 0.09);
+    s
+}
+
+fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
+    let sphere = s.add_mesh(primitives::uv_sphere(0.3, 32, 16));
+    for row in 0..n {
+        for col in 0..n {
+            let r = (col as f32 / (n - 1) as f32).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
+            let m = row as f32 / (n - 1) as f32;
+            let mat = scalar_material(s, &format!("grid-{row}-{col}"), Vec3::new(0.95, 0.64, 0.54), r, m);
+            let p = origin + Vec3::new(col as f32 * 0.75, 0.3, row as f32 * 0.75);
+            s.add_draw(sphere, mat, Mat4::from_translation(p));
+        }
+    }
+}
+
+fn add_dragon(s: &mut Scene) {
+    let path = assets_dir().join("models/dragon_48k.obj");
+    let transform = trs(Vec3::new(1.5, 0.0, 1.0), Quat::from_rotation_y(-0.6), Vec3::splat(2.5));
+    match gfx_core::load_obj(&path) {
+        Ok(model) => {
+            let jade = scalar_material(s, "dragon", Vec3::new(0.25, 0.6, 0.35), 0.3, 0.0);
+            for m in model.meshes {
+                let mesh = s.add_mesh(m.data);
+                s.add_draw(mesh, jade, transform);
+            }
+        }
+        Err(e) => eprintln!("warning: {e}; the dragon is replaced by a sphere"),
+    }
+}
+
+/// An OBJ file with the default lights, the camera framing its bounds.
+pub fn model(path: &Path, aspect: f32) -> Result<Scene> {
+    let obj = gfx_core::load_obj(path).with_context(|| format!("loading --model {}", path.display()))?;
+    let mut s = Scene::new(camera(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, aspect));
+    s.add_obj(obj);
+    let b = s.bounds();
+    let radius = (b.extent().length() * 0.5).max(1e-3);
+    let eye = b.center() + Vec3::new(0.6, 0.45, 1.0).normalize() * radius * 2.4;
+    s.camera = Camera::looking_at(eye, b.center(), 60f32.to_radians(), aspect, radius * 0.01, radius * 20.0);
+    let ground = s.add_mesh(primitives::plane(radius * 8.0, radius * 8.0, 1, 4.0));
+    let gm = scalar_material(&mut s, "ground", Vec3::splat(0.5), 0.8, 0.0);
+    s.add_draw(ground, gm, Mat4::from_translation(Vec3::new(b.center().x, b.min.y, b.center().z)));
+    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
+    s.point_lights.push(PointLight { position: eye, color: Vec3::ONE, intensity: 2.0, range: radius * 10.0 });
+    s.ambient = Vec3::splat(0.1);
+    Ok(s)
+}
+
+/// Builds the scene named on the command line.
+pub fn build(name: &str, model_path: Option<&Path>, aspect: f32) -> Result<Scene> {
+    if let Some(p) = model_path {
+        return model(p, aspect);
+    }
+    Ok(match name {
+        "spheres" => spheres(aspect),
+        "cube" => cube(aspect),
+        _ => showcase(aspect),
+    })
+}

@@ -1,0 +1,292 @@
+//! A [`Scene`] uploaded for batched drawing.
+//!
+//! All meshes share one vertex and one index buffer. Items are sorted by material features and
+//! material, their matrices live in one SSBO (binding 0), and each (features, material) group is
+//! drawn with a single `glMultiDrawElementsIndirect`: per object there is no uniform upload and
+//! no state change. The object index reaches the shader through a per-instance attribute whose
+//! value is the command's `baseInstance` (see `common/object.glsl`).
+
+use gfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
+use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, VertexArray};
+use glam::Mat4;
+
+use super::material::{MaterialFeatures, TextureUsage};
+use crate::Result;
+
+/// `DrawElementsIndirectCommand` of GL 4.3.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DrawCommand {
+    /// Index count.
+    pub count: u32,
+    /// Instance count (1).
+    pub instance_count: u32,
+    /// First index in the shared index buffer.
+    pub first_index: u32,
+    /// Added to each index.
+    pub base_vertex: i32,
+    /// The object index (read through the instanced `a_object` attribute).
+    pub base_instance: u32,
+}
+unsafe impl Pod for DrawCommand {}
+
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct ObjectData {
+    model: Mat4,
+    normal_matrix: Mat4,
+}
+unsafe impl Pod for ObjectData {}
+
+/// Consecutive commands sharing one material (and so one program variant).
+#[derive(Clone, Debug, PartialEq)]
+pub struct DrawGroup {
+    /// The material.
+    pub material: MaterialId,
+    /// Which maps it samples.
+    pub features: MaterialFeatures,
+    /// First command of the group.
+    pub first: usize,
+    /// Number of commands.
+    pub count: usize,
+}
+
+#[derive(Clone, Copy)]
+struct MeshRange {
+    first_index: u32,
+    count: u32,
+    base_vertex: i32,
+}
+
+/// The scene's geometry, textures and per-object data on the GPU.
+pub struct GpuScene {
+    vao: VertexArray,
+    _vertices: Buffer,
+    _indices: Buffer,
+    _instance_ids: Buffer,
+    objects: Buffer,
+    indirect: Buffer,
+    commands: Vec<DrawCommand>,
+    /// Scene item index of each object, in draw order.
+    order: Vec<usize>,
+    groups: Vec<DrawGroup>,
+    textures: Vec<Texture2D>,
+    bounds: Aabb,
+    triangles: usize,
+}
+
+impl GpuScene {
+    /// Uploads every mesh, texture and item of `scene`. A texture file that cannot be read falls
+    /// back to a 1-pixel default with a warning naming the file.
+    pub fn new(ctx: &Context, scene: &Scene) -> Result<GpuScene> {
+        scene.validate().map_err(|e| gfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
+        let (vertices, indices, ranges) = pool_meshes(scene);
+        let textures = upload_textures(ctx, scene)?;
+        let order = sorted_items(scene);
+        let commands: Vec<DrawCommand> = order
+            .iter()
+            .enumerate()
+            .map(|(object, &item)| {
+                let r = ranges[scene.items[item].mesh.0 as usize];
+                DrawCommand {
+                    count: r.count,
+                    instance_count: 1,
+                    first_index: r.first_index,
+                    base_vertex: r.base_vertex,
+                    base_instance: object as u32,
+                }
+            })
+            .collect();
+        let groups = group_commands(scene, &order);
+        let vao = VertexArray::new(ctx, "scene");
+        let vb = Buffer::with_data(ctx, BufferTarget::Vertex, &vertices, BufferUsage::Static, "scene-vertices");
+        let ib = Buffer::with_data(ctx, BufferTarget::Index, &indices, BufferUsage::Static, "scene-indices");
+        let ids: Vec<u32> = (0..order.len().max(1) as u32).collect();
+        let idb = Buffer::with_data(ctx, BufferTarget::Vertex, &ids, BufferUsage::Static, "scene-object-ids");
+        set_layout(&vao, &vb, &ib, &idb);
+        let objects = Buffer::with_data(
+            ctx,
+            BufferTarget::Storage,
+            &object_data(scene, &order),
+            BufferUsage::Dynamic,
+            "scene-objects",
+        );
+        let indirect =
+            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Static, "scene-commands");
+        let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
+        Ok(GpuScene {
+            vao,
+            _vertices: vb,
+            _indices: ib,
+            _instance_ids: idb,
+            objects,
+            indirect,
+            commands,
+            order,
+            groups,
+            textures,
+            bounds: scene.bounds(),
+            triangles,
+        })
+    }
+
+    /// Re-uploads every object's matrices (one buffer write) after transforms changed.
+    pub fn update_transforms(&mut self, scene: &Scene) {
+        self.objects.update(0, &object_data(scene, &self.order));
+        self.bounds = scene.bounds();
+    }
+
+    /// The draw groups, sorted by features then material.
+    pub fn groups(&self) -> &[DrawGroup] {
+        &self.groups
+    }
+
+    /// The uploaded texture for `id`.
+    pub fn texture(&self, id: TextureId) -> Option<&Texture2D> {
+        self.textures.get(id.0 as usize)
+    }
+
+    /// World bounds of all items.
+    pub fn bounds(&self) -> Aabb {
+        self.bounds
+    }
+
+    /// Triangles drawn per frame.
+    pub fn triangle_count(&self) -> usize {
+        self.triangles
+    }
+
+    /// Number of objects (items).
+    pub fn object_count(&self) -> usize {
+        self.commands.len()
+    }
+
+    /// Binds the VAO, the object SSBO (binding 0) and the indirect buffer.
+    pub fn bind(&self) {
+        self.vao.bind();
+        self.objects.bind_base(0);
+        self.indirect.bind();
+    }
+
+    /// Draws `group` with the bound program (call [`GpuScene::bind`] first).
+    pub fn draw_group(&self, group: &DrawGroup) {
+        self.draw_commands(group.first, group.count);
+    }
+
+    /// Draws every object with the bound program in one call (depth and debug passes).
+    pub fn draw_all(&self) {
+        self.bind();
+        self.draw_commands(0, self.commands.len());
+    }
+
+    fn draw_commands(&self, first: usize, count: usize) {
+        if count == 0 {
+            return;
+        }
+        let offset = first * std::mem::size_of::<DrawCommand>();
+        unsafe { gl::MultiDrawElementsIndirect(gl::TRIANGLES, gl::UNSIGNED_INT, offset as *const _, count as i32, 0) };
+    }
+
+    /// The naive reference loop for the benchmark: one `glUniform` (object index) and one draw
+    /// call per object. The program must declare `uniform uint u_object` (define `NAIVE_DRAW`).
+    pub fn draw_naive(&self, program: &gfx_gl::Program) {
+        self.bind();
+        let loc = program.location("u_object");
+        for c in &self.commands {
+            unsafe {
+                gl::Uniform1ui(loc, c.base_instance);
+                gl::DrawElementsBaseVertex(
+                    gl::TRIANGLES,
+                    c.count as i32,
+                    gl::UNSIGNED_INT,
+                    (c.first_index as usize * 4) as *const _,
+                    c.base_vertex,
+                );
+            }
+        }
+    }
+}
+
+fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, Vec<MeshRange>) {
+    let mut vertices = Vec::new();
+    let mut indices = Vec::new();
+    let mut ranges = Vec::new();
+    for m in &scene.meshes {
+        ranges.push(MeshRange {
+            first_index: indices.len() as u32,
+            count: m.indices.len() as u32,
+            base_vertex: vertices.len() as i32,
+        });
+        vertices.extend(m.interleaved());
+        indices.extend_from_slice(&m.indices);
+    }
+    (vertices, indices, ranges)
+}
+
+fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer) {
+    let stride = std::mem::size_of::<Vertex>();
+    vao.attrib_f32(vb, 0, 3, stride, Vertex::OFFSET_POSITION);
+    vao.attrib_f32(vb, 1, 3, stride, Vertex::OFFSET_NORMAL);
+    vao.attrib_f32(vb, 2, 2, stride, Vertex::OFFSET_UV);
+    vao.attrib_f32(vb, 3, 4, stride, Vertex::OFFSET_TANGENT);
+    vao.attrib_u32_instanced(ids, 4);
+    vao.set_index_buffer(ib);
+}
+
+fn sorted_items(scene: &Scene) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scene.items.len()).collect();
+    order.sort_by_key(|&i| {
+        let it = &scene.items[i];
+        let f = MaterialFeatures::of(&scene.materials[it.material.0 as usize]);
+        (f.bits(), it.material, it.mesh)
+    });
+    order
+}
+
+fn group_commands(scene: &Scene, order: &[usize]) -> Vec<DrawGroup> {
+    let mut groups: Vec<DrawGroup> = Vec::new();
+    for (i, &item) in order.iter().enumerate() {
+        let material = scene.items[item].material;
+        match groups.last_mut() {
+            Some(g) if g.material == material => g.count += 1,
+            _ => groups.push(DrawGroup {
+                material,
+                features: MaterialFeatures::of(&scene.materials[material.0 as usize]),
+                first: i,
+                count: 1,
+            }),
+        }
+    }
+    groups
+}
+
+fn object_data(scene: &Scene, order: &[usize]) -> Vec<ObjectData> {
+    let mut v: Vec<ObjectData> = order
+        .iter()
+        .map(|&i| {
+            let m = scene.items[i].transform;
+            let n = Mat4::from_mat3(glam::Mat3::from_mat4(m).inverse().transpose());
+            let n = if n.is_finite() { n } else { Mat4::IDENTITY };
+            ObjectData { model: m, normal_matrix: n }
+        })
+        .collect();
+    if v.is_empty() {
+        v.push(ObjectData { model: Mat4::IDENTITY, normal_matrix: Mat4::IDENTITY });
+    }
+    v
+}
+
+fn upload_textures(ctx: &Context, scene: &Scene) -> Result<Vec<Texture2D>> {
+    let mut out = Vec::with_capacity(scene.textures.len());
+    for (i, t) in scene.textures.iter().enumerate() {
+        let usage = TextureUsage::of(scene, TextureId(i as u32));
+        let tex = match &t.source {
+            TextureSource::File(path) => Texture2D::load_or_default(ctx, path, t.srgb, usage.fallback())?,
+            TextureSource::Rgba8 { width, height, pixels } => {
+                Texture2D::from_rgba8(ctx, *width, *height, pixels, t.srgb, &t.label)?
+            }
+        };
+        out.push(tex);
+    }
+    Ok(out)
+}

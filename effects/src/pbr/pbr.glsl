@@ -1,0 +1,132 @@
+// Forward physically based lighting: Cook-Torrance GGX, metallic/roughness (Karis 2013).
+// Variants (set by effects::pbr from the material and the scene):
+//   HAS_ALBEDO_MAP, HAS_NORMAL_MAP, HAS_ROUGHNESS_MAP, HAS_METALLIC_MAP  - material maps
+//   HAS_SUN                                                              - a sun above the horizon
+//   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
+//   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
+#include "../common/object.glsl"
+
+#ifndef NUM_POINT_LIGHTS
+#define NUM_POINT_LIGHTS 0
+#endif
+
+uniform mat4 u_view_proj;
+uniform mat4 u_view;
+uniform vec3 u_camera_pos;
+
+#VERTEX
+out vec3 v_world;
+out vec3 v_normal;
+out vec2 v_uv;
+#ifdef HAS_NORMAL_MAP
+out vec4 v_tangent;
+#endif
+
+void main() {
+    mat4 model = object_model();
+    vec4 world = model * vec4(a_position, 1.0);
+    v_world = world.xyz;
+    v_normal = object_normal_matrix() * a_normal;
+    v_uv = a_uv;
+#ifdef HAS_NORMAL_MAP
+    // A mirroring transform flips the bitangent.
+    float mirror = determinant(mat3(model)) < 0.0 ? -1.0 : 1.0;
+    v_tangent = vec4(mat3(model) * a_tangent.xyz, a_tangent.w * mirror);
+#endif
+    gl_Position = u_view_proj * world;
+}
+
+#FRAGMENT
+#include "../common/brdf.glsl"
+#include "../common/color.glsl"
+#ifdef HAS_SHADOWS
+#include "../shadow/shadow_sample.glsl"
+#endif
+
+in vec3 v_world;
+in vec3 v_normal;
+in vec2 v_uv;
+#ifdef HAS_NORMAL_MAP
+in vec4 v_tangent;
+#endif
+out vec4 o_color;
+
+uniform vec3 u_albedo;
+uniform float u_roughness;
+uniform float u_metallic;
+uniform vec3 u_emissive;
+uniform vec3 u_ambient;
+uniform sampler2D u_albedo_map;
+uniform sampler2D u_normal_map;
+uniform sampler2D u_roughness_map;
+uniform sampler2D u_metallic_map;
+#ifdef HAS_SUN
+uniform vec3 u_sun_to_light;  // unit vector toward the sun
+uniform vec3 u_sun_radiance;  // colour * intensity
+#endif
+#if NUM_POINT_LIGHTS > 0
+uniform vec4 u_point_pos_range[NUM_POINT_LIGHTS];
+uniform vec4 u_point_radiance[NUM_POINT_LIGHTS];
+#endif
+
+// Zero-length vectors (degenerate normals or tangents) fall back instead of giving NaN.
+vec3 safe_normalize(vec3 v, vec3 fallback) {
+    float l2 = dot(v, v);
+    return l2 > 1e-20 ? v * inversesqrt(l2) : fallback;
+}
+
+vec3 shading_normal(vec3 v) {
+    vec3 n = safe_normalize(v_normal, v);
+#ifdef HAS_NORMAL_MAP
+    vec3 t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
+    t = safe_normalize(t, abs(n.x) < 0.9 ? normalize(cross(n, vec3(1, 0, 0))) : normalize(cross(n, vec3(0, 1, 0))));
+    vec3 b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
+    vec3 m = texture(u_normal_map, v_uv).xyz * 2.0 - 1.0;
+    m = safe_normalize(m, vec3(0.0, 0.0, 1.0));
+    n = safe_normalize(mat3(t, b, n) * m, n);
+#endif
+    return n;
+}
+
+vec3 light_contribution(vec3 n, vec3 v, vec3 l, vec3 albedo, float rough, float metal) {
+    vec3 h = safe_normalize(v + l, n);
+    return brdf_eval(dot(n, v), dot(n, l), dot(n, h), clamp(dot(v, h), 0.0, 1.0), rough, metal, albedo);
+}
+
+void main() {
+    vec3 v = safe_normalize(u_camera_pos - v_world, vec3(0.0, 0.0, 1.0));
+    vec3 n = shading_normal(v);
+    vec3 albedo = u_albedo;
+    float rough = u_roughness;
+    float metal = u_metallic;
+#ifdef HAS_ALBEDO_MAP
+    albedo *= texture(u_albedo_map, v_uv).rgb;
+#endif
+#ifdef HAS_ROUGHNESS_MAP
+    rough *= texture(u_roughness_map, v_uv).r;
+#endif
+#ifdef HAS_METALLIC_MAP
+    metal *= texture(u_metallic_map, v_uv).r;
+#endif
+    metal = clamp(metal, 0.0, 1.0);
+    // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
+    vec3 color = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) + u_emissive;
+#ifdef HAS_SUN
+    float vis = 1.0;
+#ifdef HAS_SHADOWS
+    float view_depth = -(u_view * vec4(v_world, 1.0)).z;
+    vis = shadow_visibility(v_world, safe_normalize(v_normal, n), view_depth);
+#endif
+    color += vis * u_sun_radiance * light_contribution(n, v, u_sun_to_light, albedo, rough, metal);
+#endif
+#if NUM_POINT_LIGHTS > 0
+    for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
+        vec3 d = u_point_pos_range[i].xyz - v_world;
+        float dist = length(d);
+        vec3 l = safe_normalize(d, n);
+        float falloff = point_falloff(dist, u_point_pos_range[i].w);
+        color += falloff * u_point_radiance[i].rgb * light_contribution(n, v, l, albedo, rough, metal);
+    }
+#endif
+    o_color = vec4(sanitize_hdr(color), 1.0);
+}
