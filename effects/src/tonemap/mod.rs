@@ -1,4 +1,238 @@
-//! (being written)
+//! Tone mapping and the display encode: the final pass from the linear HDR target to an LDR
+//! (UNORM, e.g. RGBA8) framebuffer or the window.
+//!
+//! Per pixel: `c = sanitize(exposure * hdr)` (NaN → 0, clamp to [0, 65504]), then one
+//! [`Operator`] (the thesis's exponential `1 - exp(-c)` and Reinhard `c/(c+1)`; Narkowicz's
+//! ACES fit; AgX with Wrensch's polynomial fit of the base curve; Khronos PBR Neutral; none),
+//! clamp to [0, 1], then the [`Encode`]: the exact piecewise sRGB curve (default) or the
+//! thesis's `pow(x, 1/g)`. Colour textures are decoded by the sampler (`GL_SRGB8_ALPHA8`), so
+//! lighting is linear throughout; `GL_FRAMEBUFFER_SRGB` is off during this pass because the
+//! shader encodes.
+//!
+//! Each operator / encode / view / auto-exposure combination is its own program, built from
+//! `#define`s when [`Tonemap::new`] or [`Tonemap::set_settings`] first selects it and cached
+//! afterwards. Optional auto exposure averages log2 luminance through a mip chain (the
+//! geometric mean) and adapts it exponentially in time (see [`AutoExposureSettings`]); when off
+//! it allocates nothing and costs no pass. [`View::NanInf`] highlights NaN and Inf input.
+//!
+//! References: the thesis (sections 3.5.3-3.5.4, eqs. 1-3); K. Narkowicz, "ACES Filmic Tone
+//! Mapping Curve" (2015); T. Sobotka, AgX, and B. Wrensch, "Minimal AgX Implementation" (2023);
+//! Khronos PBR Neutral specification (KhronosGroup/ToneMapping); IEC 61966-2-1 (sRGB);
+//! Reinhard et al., "Photographic Tone Reproduction" (2002) for the key / log-average
+//! luminance. [`curves`] holds the CPU reference of every formula.
+
+pub mod auto_exposure;
+mod blit;
+pub mod curves;
+pub mod settings;
+
+use std::collections::HashMap;
+
+pub use blit::Blit;
+pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
+
+use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
+
+use crate::common::FullscreenTriangle;
+use crate::error::Result;
+use auto_exposure::AutoExposurePass;
 
 /// GLSL files of this module, by logical name.
-pub(crate) const SHADERS: &[(&str, &str)] = &[];
+pub(crate) const SHADERS: &[(&str, &str)] = &[
+    ("tonemap/tonemap.glsl", include_str!("tonemap.glsl")),
+    ("tonemap/operators.glsl", include_str!("operators.glsl")),
+    ("tonemap/luminance.glsl", include_str!("luminance.glsl")),
+    ("tonemap/adapt.glsl", include_str!("adapt.glsl")),
+    ("tonemap/copy.glsl", include_str!("copy.glsl")),
+];
+
+/// Frame time assumed for adaptation until [`Tonemap::set_frame_time`] is called.
+pub const DEFAULT_FRAME_TIME: f32 = 1.0 / 60.0;
+
+/// What selects a program: everything that is a `#define`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+struct Variant {
+    operator: Operator,
+    gamma: bool,
+    view: View,
+    auto: bool,
+}
+
+impl Variant {
+    fn of(s: &TonemapSettings) -> Variant {
+        Variant {
+            operator: s.operator,
+            gamma: matches!(s.encode, Encode::Gamma(_)),
+            view: s.view,
+            auto: s.auto_exposure.is_some(),
+        }
+    }
+
+    fn defines(self) -> Vec<(&'static str, String)> {
+        let mut d = vec![(self.operator.define(), "1".to_string())];
+        if self.gamma {
+            d.push(("ENCODE_GAMMA", "1".into()));
+        }
+        if self.view == View::NanInf {
+            d.push(("VIEW_NAN_INF", "1".into()));
+        }
+        if self.auto {
+            d.push(("AUTO_EXPOSURE", "1".into()));
+        }
+        d
+    }
+}
+
+/// The tone-mapping pass. See the module documentation.
+pub struct Tonemap {
+    ctx: Context,
+    size: (u32, u32),
+    settings: TonemapSettings,
+    programs: HashMap<Variant, Shader>,
+    tri: FullscreenTriangle,
+    auto: Option<AutoExposurePass>,
+    frame_time: f32,
+}
+
+impl Tonemap {
+    /// Validates `settings` and builds the program they select (and the auto-exposure targets
+    /// when enabled). `size` is the output size; a zero dimension makes [`Tonemap::apply`] a
+    /// no-op until [`Tonemap::resize`].
+    pub fn new(ctx: &Context, size: (u32, u32), settings: TonemapSettings) -> Result<Tonemap> {
+        crate::register_shaders(ctx);
+        let mut t = Tonemap {
+            ctx: ctx.clone(),
+            size,
+            settings: TonemapSettings::THESIS,
+            programs: HashMap::new(),
+            tri: FullscreenTriangle::new(ctx),
+            auto: None,
+            frame_time: DEFAULT_FRAME_TIME,
+        };
+        t.set_settings(settings)?;
+        Ok(t)
+    }
+
+    /// The current settings.
+    pub fn settings(&self) -> &TonemapSettings {
+        &self.settings
+    }
+
+    /// Validates and applies new settings, compiling their program on first use. Enabling auto
+    /// exposure allocates its targets (the first frame then starts at the measured luminance);
+    /// disabling it frees them. On error nothing changes.
+    pub fn set_settings(&mut self, settings: TonemapSettings) -> Result<()> {
+        settings.validate()?;
+        let variant = Variant::of(&settings);
+        if !self.programs.contains_key(&variant) {
+            let shader = crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines())?;
+            self.programs.insert(variant, shader);
+        }
+        match (&settings.auto_exposure, self.auto.is_some()) {
+            (Some(_), false) => self.auto = Some(AutoExposurePass::new(&self.ctx)?),
+            (None, true) => self.auto = None,
+            _ => {}
+        }
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// Number of programs compiled so far (one per operator / encode / view / auto combination
+    /// used).
+    pub fn compiled_variants(&self) -> usize {
+        self.programs.len()
+    }
+
+    /// Records the new output size. Nothing is size-dependent except that a zero dimension
+    /// disables [`Tonemap::apply`].
+    pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.size = size;
+        Ok(())
+    }
+
+    /// The size given to `new` / `resize`.
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// Seconds since the previous frame, used by auto-exposure adaptation (default 1/60).
+    /// NaN and negative values count as 0; values are capped at 1 s.
+    pub fn set_frame_time(&mut self, seconds: f32) {
+        self.frame_time = if seconds.is_nan() { 0.0 } else { seconds.clamp(0.0, 1.0) };
+    }
+
+    /// Makes the next auto-exposure frame start at the measured luminance (after a cut).
+    pub fn reset_adaptation(&mut self) {
+        if let Some(a) = &mut self.auto {
+            a.reset();
+        }
+    }
+
+    /// Reads back the adapted luminance (a GPU sync: for tests and debug overlays). `None`
+    /// when auto exposure is off.
+    pub fn adapted_luminance(&self) -> Option<f32> {
+        self.auto.as_ref().map(|a| a.adapted().read_rgba_f32(0)[0].exp2())
+    }
+
+    /// The exposure the last frame used: `exposure * key / adapted` with auto exposure (reads
+    /// back, see [`Tonemap::adapted_luminance`]), else `exposure`.
+    pub fn current_exposure(&self) -> f32 {
+        match (&self.settings.auto_exposure, self.adapted_luminance()) {
+            (Some(a), Some(l)) => self.settings.exposure * a.key / l,
+            _ => self.settings.exposure,
+        }
+    }
+
+    /// Tone-maps `input` (linear HDR) into `output` (an LDR target; its full size). With auto
+    /// exposure this first measures `input` and adapts by one frame.
+    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
+        if self.size.0 == 0 || self.size.1 == 0 {
+            return;
+        }
+        let _group = DebugGroup::new("tonemap");
+        self.update_exposure(input);
+        output.bind();
+        self.draw(input);
+    }
+
+    /// Like [`Tonemap::apply`] but into the window's default framebuffer, `width` x `height`.
+    pub fn apply_to_default(&mut self, input: &Texture2D, width: u32, height: u32) {
+        if self.size.0 == 0 || self.size.1 == 0 || width == 0 || height == 0 {
+            return;
+        }
+        let _group = DebugGroup::new("tonemap");
+        self.update_exposure(input);
+        Framebuffer::bind_default(width, height);
+        self.draw(input);
+    }
+
+    fn update_exposure(&mut self, input: &Texture2D) {
+        if let (Some(pass), Some(s)) = (&mut self.auto, &self.settings.auto_exposure) {
+            pass.update(input, &self.tri, self.frame_time, s);
+        }
+    }
+
+    /// Draws into the bound framebuffer and viewport.
+    fn draw(&self, input: &Texture2D) {
+        let s = &self.settings;
+        let Some(shader) = self.programs.get(&Variant::of(s)) else { return };
+        let p = shader.bind();
+        p.set_i32("u_input", 0);
+        p.set_f32("u_exposure", s.exposure);
+        if let Encode::Gamma(g) = s.encode {
+            p.set_f32("u_inv_gamma", 1.0 / g);
+        }
+        input.bind(0);
+        if let (Some(pass), Some(a)) = (&self.auto, &s.auto_exposure) {
+            p.set_i32("u_adapted", 1);
+            p.set_f32("u_key", a.key);
+            pass.adapted().bind(1);
+        }
+        let srgb_was_on = unsafe { gl::IsEnabled(gl::FRAMEBUFFER_SRGB) } == gl::TRUE;
+        unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
+        self.tri.draw();
+        if srgb_was_on {
+            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
+        }
+    }
+}

@@ -1,0 +1,46 @@
+//! Sampler objects: sampling state that overrides a texture's own when bound to a unit.
+
+use gl::types::GLuint;
+
+use crate::context::Context;
+
+/// A sampler object. Deleted on drop.
+pub struct Sampler {
+    ctx: Context,
+    id: GLuint,
+}
+
+impl Sampler {
+    /// Nearest filtering, clamped, depth comparison off: reads raw values of any texture, for
+    /// example a shadow map whose own state compares.
+    pub fn raw(ctx: &Context) -> Sampler {
+        let mut id = 0;
+        unsafe {
+            gl::GenSamplers(1, &mut id);
+            gl::SamplerParameteri(id, gl::TEXTURE_MIN_FILTER, gl::NEAREST as i32);
+            gl::SamplerParameteri(id, gl::TEXTURE_MAG_FILTER, gl::NEAREST as i32);
+            gl::SamplerParameteri(id, gl::TEXTURE_WRAP_S, gl::CLAMP_TO_EDGE as i32);
+            gl::SamplerParameteri(id, gl::TEXTURE_WRAP_T, gl::CLAMP_TO_EDGE as i32);
+            gl::SamplerParameteri(id, gl::TEXTURE_COMPARE_MODE, gl::NONE as i32);
+        }
+        ctx.track(1);
+        Sampler { ctx: ctx.clone(), id }
+    }
+
+    /// Binds to texture unit `unit`.
+    pub fn bind(&self, unit: u32) {
+        unsafe { gl::BindSampler(unit, self.id) };
+    }
+
+    /// Unbinds any sampler from `unit`.
+    pub fn unbind(unit: u32) {
+        unsafe { gl::BindSampler(unit, 0) };
+    }
+}
+
+impl Drop for Sampler {
+    fn drop(&mut self) {
+        unsafe { gl::DeleteSamplers(1, &self.id) };
+        self.ctx.track(-1);
+    }
+}
