@@ -10,6 +10,7 @@ use sdl2::keyboard::{Keycode, Mod};
 
 use crate::cli::Args;
 use crate::input::FlyInput;
+use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
 use crate::scenes;
 
@@ -55,8 +56,15 @@ pub fn run(args: &Args) -> Result<()> {
     let mut scene = scenes::build(&args.scene, args.model.as_deref(), aspect)?;
     apply_camera_flag(args, &mut scene);
     let timer = PassTimer::new(&ctx, timing_mode(&args.timing, &ctx));
-    let mut renderer =
-        Renderer::new(&ctx, &scene, (args.width, args.height), Features::from_list(&args.effects), timer)?;
+    let mut renderer = Renderer::new(
+        &ctx,
+        &scene,
+        (args.width, args.height),
+        Features::from_list(&args.effects),
+        Preset::from_args(args)?,
+        timer,
+    )?;
+    apply_debug_flag(&args.debug, &mut renderer);
     let mut events = ctx.sdl().event_pump().map_err(anyhow::Error::msg)?;
     let mut input = FlyInput::new();
     let tick = Duration::from_secs_f64(1.0 / args.tick_rate);
@@ -66,6 +74,7 @@ pub fn run(args: &Args) -> Result<()> {
     loop {
         for event in events.poll_iter() {
             if !handle_event(&event, &ctx, &mut renderer, &mut input, &mut scene)? {
+                print_camera(&scene.camera);
                 return Ok(());
             }
         }
@@ -91,7 +100,8 @@ pub fn run(args: &Args) -> Result<()> {
         frame_times.push(start.elapsed().as_secs_f64());
         frames += 1;
         if title_at.elapsed() > Duration::from_millis(500) {
-            update_title(&ctx, &renderer, &mut frame_times);
+            let fps = update_title(&ctx, &renderer, &mut frame_times);
+            renderer.hud = vec![format!("{fps:.1} FPS ({:.2} ms)   tick {} Hz", 1e3 / fps.max(1e-9), args.tick_rate)];
             title_at = Instant::now();
         }
         if args.frames.is_some_and(|n| frames >= n) {
@@ -101,24 +111,48 @@ pub fn run(args: &Args) -> Result<()> {
     if let Some(path) = &args.screenshot {
         save_screenshot(&renderer, path)?;
     }
+    print_camera(&scene.camera);
     Ok(())
 }
 
-fn update_title(ctx: &Context, r: &Renderer, frame_times: &mut Vec<f64>) {
+fn apply_debug_flag(views: &[String], r: &mut Renderer) {
+    use effects::debug::VertexAttribute as A;
+    for v in views {
+        match v.as_str() {
+            "hud" => r.debug.hud = true,
+            "normals" => r.debug.vertex = Some(A::Normal),
+            "tangents" => r.debug.vertex = Some(A::Tangent),
+            "bitangents" => r.debug.vertex = Some(A::Bitangent),
+            "uvs" => r.debug.vertex = Some(A::Uv),
+            "tbn" => r.debug.tbn = true,
+            "buffers" => r.debug.buffers = true,
+            _ => {}
+        }
+    }
+}
+
+/// The final pose, in `--camera` syntax (scripts compare it with the start).
+fn print_camera(c: &gfx_core::Camera) {
+    let p = c.position;
+    println!("camera: {:.3},{:.3},{:.3},{:.2},{:.2}", p.x, p.y, p.z, c.yaw.to_degrees(), c.pitch.to_degrees());
+}
+
+fn update_title(ctx: &Context, r: &Renderer, frame_times: &mut Vec<f64>) -> f64 {
     if frame_times.is_empty() {
-        return;
+        return 0.0;
     }
     let avg = frame_times.iter().sum::<f64>() / frame_times.len() as f64;
     frame_times.clear();
     let cpu: f64 = r.timer.latest().iter().map(|t| t.cpu_ms).sum();
     let gpu: f64 = r.timer.latest().iter().filter_map(|t| t.gpu_ms).sum();
+    let fps = 1.0 / avg.max(1e-9);
     ctx.set_title(&format!(
-        "glfx | {:.0} FPS | frame {:.0} us | CPU {:.0} us | GPU {:.0} us",
-        1.0 / avg.max(1e-9),
+        "glfx | {fps:.0} FPS | frame {:.0} us | CPU {:.0} us | GPU {:.0} us",
         avg * 1e6,
         cpu * 1e3,
         gpu * 1e3
     ));
+    fps
 }
 
 /// Writes the last frame as a PNG.
@@ -160,7 +194,12 @@ fn handle_event(
 
 fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mut FlyInput) -> Result<()> {
     let ctrl = keymod.intersects(Mod::LCTRLMOD | Mod::RCTRLMOD);
+    let alt = keymod.intersects(Mod::LALTMOD | Mod::RALTMOD);
     match key {
+        Keycode::D if ctrl => r.debug.cycle_vertex(),
+        Keycode::D if alt => r.debug.hud = !r.debug.hud,
+        Keycode::N if ctrl => r.debug.tbn = !r.debug.tbn,
+        Keycode::B if ctrl => r.debug.buffers = !r.debug.buffers,
         Keycode::G => {
             let mouse = ctx.sdl().mouse();
             mouse.set_relative_mouse_mode(!mouse.relative_mouse_mode());
@@ -169,6 +208,10 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         Keycode::Minus | Keycode::KpMinus => input.scale_speed(0.8),
         Keycode::N if !ctrl => r.features.normal_maps = !r.features.normal_maps,
         Keycode::H => r.features.shadows = !r.features.shadows,
+        Keycode::B if !ctrl => r.features.post.bloom = !r.features.post.bloom,
+        Keycode::V => r.features.post.scattering = !r.features.post.scattering,
+        Keycode::F if !ctrl => r.features.post.flare = !r.features.post.flare,
+        Keycode::T => eprintln!("tone mapper: {:?}", r.post().next_operator()?),
         Keycode::F12 => {
             let name = format!(
                 "glfx-{}.png",

@@ -28,7 +28,9 @@ OPTIONS:
         --screenshot <PATH>   write a PNG of the last frame (with --frames)
         --shader-dir <DIR>    read and hot-reload shaders from DIR
         --timing <MODE>       auto | sync | async (GPU pass timing)
+        --debug <LIST>        start with debug views: hud,normals,tangents,bitangents,uvs,tbn,buffers
         --json <PATH>         (bench) also write the table as JSON
+        --all-presets         (bench) also time every pass under each preset
         --help                this text
 
 KEYS:
@@ -58,6 +60,8 @@ pub struct Args {
     pub shader_dir: Option<PathBuf>,
     pub timing: String,
     pub json: Option<PathBuf>,
+    pub debug: Vec<String>,
+    pub all_presets: bool,
     pub help: bool,
 }
 
@@ -85,6 +89,8 @@ impl Default for Args {
             shader_dir: None,
             timing: "auto".into(),
             json: None,
+            debug: Vec::new(),
+            all_presets: false,
             help: false,
         }
     }
@@ -123,6 +129,8 @@ pub fn parse(argv: &[String]) -> Result<Args> {
             "--shader-dir" => a.shader_dir = Some(value(&mut it, flag)?.into()),
             "--timing" => a.timing = value(&mut it, flag)?.clone(),
             "--json" => a.json = Some(value(&mut it, flag)?.into()),
+            "--debug" => a.debug = parse_debug(value(&mut it, flag)?)?,
+            "--all-presets" => a.all_presets = true,
             "--help" | "-?" => a.help = true,
             other => bail!("unknown option '{other}' (see --help)"),
         }
@@ -166,6 +174,22 @@ fn parse_effects(list: &str) -> Result<Vec<String>> {
                 Ok(e.to_string())
             } else {
                 Err(anyhow!("--effects: unknown effect '{e}'; known: {}", ALL_EFFECTS.join(",")))
+            }
+        })
+        .collect()
+}
+
+/// Debug views `--debug` knows.
+pub const DEBUG_VIEWS: &[&str] = &["hud", "normals", "tangents", "bitangents", "uvs", "tbn", "buffers"];
+
+fn parse_debug(list: &str) -> Result<Vec<String>> {
+    list.split(',')
+        .map(|v| {
+            let v = v.trim();
+            if DEBUG_VIEWS.contains(&v) {
+                Ok(v.to_string())
+            } else {
+                Err(anyhow!("--debug: unknown view '{v}'; known: {}", DEBUG_VIEWS.join(",")))
             }
         })
         .collect()

@@ -1,10 +1,15 @@
 //! The glfx showcase demo. `demo --help` lists the options and keys.
 
 mod app;
+mod bench;
 mod cli;
+mod debug_views;
 mod input;
+mod post;
+mod presets;
 mod renderer;
 mod scenes;
+mod sky;
 
 fn main() {
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -19,7 +24,8 @@ fn main() {
         println!("{}", cli::HELP);
         return;
     }
-    if let Err(e) = app::run(&args) {
+    let result = if args.bench { bench::run(&args) } else { app::run(&args) };
+    if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }

@@ -1,10 +1,18 @@
-//! Assembles the effects into one frame: shadow → lit → post → present.
+//! Assembles the effects into one frame: shadow → lit HDR → post → tone map → present.
 
 use anyhow::Result;
 use gfx_core::{Camera, Scene};
 use gfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
 
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use effects::debug::OverlayMode;
+use effects::hdr::HdrTarget;
+use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use effects::shadow::ShadowMap;
+
+use crate::debug_views::{DebugViews, Shown};
+use crate::post::{PostChain, PostFeatures};
+use crate::presets::Preset;
+use crate::sky::Sky;
 
 /// Which effects run. A disabled effect runs no pass and adds no shader code.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,13 +23,16 @@ pub struct Features {
     pub normal_maps: bool,
     /// Sun shadows.
     pub shadows: bool,
+    /// Bloom, light scattering and lens flare.
+    pub post: PostFeatures,
 }
 
 impl Features {
     /// From the `--effects` list.
     pub fn from_list(list: &[String]) -> Features {
         let has = |n: &str| list.iter().any(|e| e == n);
-        Features { lighting: true, normal_maps: has("normal-maps"), shadows: has("shadows") }
+        let post = PostFeatures { bloom: has("bloom"), scattering: has("scattering"), flare: has("flare") };
+        Features { lighting: true, normal_maps: has("normal-maps"), shadows: has("shadows"), post }
     }
 }
 
@@ -31,17 +42,27 @@ pub struct Renderer {
     size: (u32, u32),
     gpu: GpuScene,
     pbr: Pbr,
+    shadow: Option<ShadowMap>,
+    preset: Preset,
+    hdr: HdrTarget,
+    sky: Sky,
+    post: PostChain,
     ldr: Framebuffer,
     /// Per-pass timings.
     pub timer: PassTimer,
     /// What runs.
     pub features: Features,
+    /// Debug views.
+    pub debug: DebugViews,
+    /// Extra overlay lines from the app (FPS, camera).
+    pub hud: Vec<String>,
 }
 
-fn ldr_target(ctx: &Context, size: (u32, u32)) -> Result<Framebuffer> {
+/// The displayed frame: RGBA8 (the tone mapper encodes) with a depth buffer for debug lines.
+pub fn ldr_target(ctx: &Context, size: (u32, u32)) -> Result<Framebuffer> {
     let (w, h) = (size.0.max(1), size.1.max(1));
-    let color = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Srgb8Alpha8, "ldr-color"))?;
-    let depth = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Depth24, "ldr-depth"))?;
+    let color = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Rgba8, "ldr-color"))?;
+    let depth = Texture2D::new(ctx, &TextureDesc::target(w, h, effects::hdr::DEPTH_FORMAT, "ldr-depth"))?;
     Ok(Framebuffer::new(ctx, vec![color], Some(depth), "ldr")?)
 }
 
@@ -52,11 +73,32 @@ impl Renderer {
         scene: &Scene,
         size: (u32, u32),
         features: Features,
+        preset: Preset,
         timer: PassTimer,
     ) -> Result<Renderer> {
         let gpu = GpuScene::new(ctx, scene)?;
-        let pbr = Pbr::new(ctx, PbrSettings { normal_maps: features.normal_maps, ..PbrSettings::HIGH })?;
-        Ok(Renderer { ctx: ctx.clone(), size, gpu, pbr, ldr: ldr_target(ctx, size)?, timer, features })
+        let pbr = Pbr::new(ctx, PbrSettings::HIGH)?;
+        let hdr = HdrTarget::new(ctx, size, preset.post.hdr_format)?;
+        let post = PostChain::new(ctx, size, preset.post.clone())?;
+        let sky = Sky::new(ctx)?;
+        let ldr = ldr_target(ctx, size)?;
+        let debug = DebugViews::default();
+        Ok(Renderer {
+            ctx: ctx.clone(),
+            size,
+            gpu,
+            pbr,
+            shadow: None,
+            preset,
+            hdr,
+            sky,
+            post,
+            ldr,
+            timer,
+            features,
+            debug,
+            hud: Vec::new(),
+        })
     }
 
     /// The uploaded scene.
@@ -64,15 +106,47 @@ impl Renderer {
         &mut self.gpu
     }
 
-    /// Resizes the targets; a zero size (minimised window) keeps the old ones and skips frames.
+    /// The post chain (tone-mapper cycling).
+    pub fn post(&mut self) -> &mut PostChain {
+        &mut self.post
+    }
+
+    /// Resizes the targets; a zero size (minimised window) skips frames until a real size.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        if size.0 == 0 || size.1 == 0 || size == self.size {
-            self.size = size;
+        if size == self.size {
             return Ok(());
         }
         self.size = size;
+        if size.0 == 0 || size.1 == 0 {
+            return Ok(());
+        }
+        self.hdr.resize(size)?;
+        self.post.resize(size)?;
         self.ldr = ldr_target(&self.ctx, size)?;
         Ok(())
+    }
+
+    fn pbr_settings(&self) -> PbrSettings {
+        if !self.features.lighting {
+            return PbrSettings::UNLIT;
+        }
+        PbrSettings { normal_maps: self.features.normal_maps, shadows: self.features.shadows, ..PbrSettings::HIGH }
+    }
+
+    /// Runs the shadow pass when shadows are on and the sun is up; the map is created on first
+    /// use, so a scene without shadows never allocates one.
+    fn shadow_pass(&mut self, scene: &Scene, camera: &Camera) -> Result<bool> {
+        let Some(sun) = scene.sun.filter(|_| self.features.shadows && self.features.lighting) else {
+            return Ok(false);
+        };
+        if !sun.is_above_horizon() {
+            return Ok(false);
+        }
+        if self.shadow.is_none() {
+            self.shadow = Some(ShadowMap::new(&self.ctx, self.preset.shadow.clone())?);
+        }
+        let (shadow, gpu) = (self.shadow.as_mut().expect("created above"), &self.gpu);
+        Ok(self.timer.time("shadow", || shadow.render(gpu, &sun, camera)))
     }
 
     /// Renders one frame into the window's framebuffer.
@@ -80,31 +154,83 @@ impl Renderer {
         if self.size.0 == 0 || self.size.1 == 0 {
             return Ok(());
         }
-        self.pbr.set_settings(PbrSettings { normal_maps: self.features.normal_maps, ..PbrSettings::HIGH });
-        let ldr = &self.ldr;
-        self.timer.time("clear", || {
-            ldr.clear([0.45, 0.6, 0.85, 1.0]);
-        });
-        let frame = Frame { scene, camera, shadow: None };
+        self.pbr.set_settings(self.pbr_settings());
+        let shadows = self.shadow_pass(scene, camera)?;
+        let hdr = &self.hdr;
+        self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));
+        let shadow = self.shadow.as_ref().filter(|_| shadows).map(|s| s as &dyn ShadowSource);
+        let frame = Frame { scene, camera, shadow };
         let (pbr, gpu) = (&mut self.pbr, &self.gpu);
-        self.timer.time("lit", || -> Result<()> {
-            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
-            let r = pbr.render(gpu, &frame, ldr);
-            unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
-            Ok(r?)
-        })?;
+        self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
+        let (sky, sun) = (&self.sky, scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting));
+        self.timer.time("sky", || sky.draw(hdr.framebuffer(), camera, sun));
+        self.post.run(&mut self.timer, &self.hdr, scene, camera, self.features.post, &self.ldr)?;
+        self.debug_pass(scene, camera, shadows)?;
         let (w, h) = self.size;
+        let ldr = &self.ldr;
         self.timer.time("present", || blit_to_default(ldr, w, h));
         self.timer.end_frame();
         Ok(())
     }
 
-    /// The last frame as top-row-first RGBA8 (sRGB encoded).
+    fn debug_pass(&mut self, scene: &Scene, camera: &Camera, shadows: bool) -> Result<()> {
+        let vp = camera.view_projection();
+        if self.debug.tbn && self.debug.vertex.is_none() {
+            copy_depth(self.hdr.framebuffer(), &self.ldr);
+        }
+        self.debug.draw_scene_views(&self.ctx, &self.gpu, &vp, &self.ldr)?;
+        let mut shown = Vec::new();
+        if let Some(s) = self.shadow.as_ref().filter(|_| shadows) {
+            shown.push(Shown {
+                name: "shadow depth",
+                texture: s.depth_texture(),
+                mode: OverlayMode::Depth { power: 1.0 },
+            });
+        }
+        shown.extend(self.post.shown());
+        let lines = if self.debug.hud { self.hud_lines(scene, camera) } else { Vec::new() };
+        self.debug.draw_overlays(&self.ctx, &self.ldr, &shown, &lines)
+    }
+
+    fn hud_lines(&self, scene: &Scene, camera: &Camera) -> Vec<String> {
+        let mut lines = self.hud.clone();
+        lines.push(self.ctx.info().renderer.clone());
+        for t in self.timer.latest() {
+            let gpu = t.gpu_ms.map(|g| format!("{g:7.3}")).unwrap_or_else(|| "    n/a".into());
+            lines.push(format!("{:<12} cpu {:7.3} ms  gpu {gpu} ms", t.name, t.cpu_ms));
+        }
+        let p = camera.position;
+        let (yaw, pitch) = (camera.yaw.to_degrees(), camera.pitch.to_degrees());
+        lines.push(format!("camera {:.2},{:.2},{:.2} yaw {yaw:.1} pitch {pitch:.1}", p.x, p.y, p.z));
+        let st = scene.stats();
+        lines.push(format!(
+            "scene: {} objects, {} triangles, {} materials, {} point lights, {} draw groups",
+            st.items,
+            st.triangles,
+            st.materials,
+            st.point_lights,
+            self.gpu.groups().len()
+        ));
+        lines
+    }
+
+    /// The last frame as top-row-first RGBA8 (display encoded).
     pub fn read_frame(&self) -> (u32, u32, Vec<u8>) {
         let (w, h) = self.ldr.size();
         let px = self.ldr.read_rgba8(0);
         let row = (w * 4) as usize;
         (w, h, px.chunks_exact(row).rev().flatten().copied().collect())
+    }
+}
+
+/// Copies the scene depth so debug lines are hidden behind geometry (same depth format).
+fn copy_depth(src: &Framebuffer, dst: &Framebuffer) {
+    let (w, h) = src.size();
+    unsafe {
+        gl::BindFramebuffer(gl::READ_FRAMEBUFFER, src.id());
+        gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, dst.id());
+        gl::BlitFramebuffer(0, 0, w as i32, h as i32, 0, 0, w as i32, h as i32, gl::DEPTH_BUFFER_BIT, gl::NEAREST);
+        gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
     }
 }
 

@@ -156,15 +156,19 @@ fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
 fn add_dragon(s: &mut Scene) {
     let path = assets_dir().join("models/dragon_48k.obj");
     let transform = trs(Vec3::new(1.5, 0.0, 1.0), Quat::from_rotation_y(-0.6), Vec3::splat(2.5));
+    let jade = scalar_material(s, "dragon", Vec3::new(0.25, 0.6, 0.35), 0.3, 0.0);
     match gfx_core::load_obj(&path) {
         Ok(model) => {
-            let jade = scalar_material(s, "dragon", Vec3::new(0.25, 0.6, 0.35), 0.3, 0.0);
             for m in model.meshes {
                 let mesh = s.add_mesh(m.data);
                 s.add_draw(mesh, jade, transform);
             }
         }
-        Err(e) => eprintln!("warning: {e}; the dragon is replaced by a sphere"),
+        Err(e) => {
+            eprintln!("warning: {e}; the dragon is replaced by a sphere");
+            let sphere = s.add_mesh(primitives::uv_sphere(0.5, 32, 16));
+            s.add_draw(sphere, jade, Mat4::from_translation(Vec3::new(1.5, 0.5, 1.0)));
+        }
     }
 }
 

@@ -133,13 +133,7 @@ const GLSL_BUILTINS: &[(&str, &[&str])] = &[
     ]),
 ];
 /// GLSL 4.4 enhanced-layouts qualifiers (`offset` is 4.2 on `atomic_uint`, 4.4 elsewhere).
-const LAYOUT_QUALIFIERS: &[&str] = &[
-    "xfb_buffer",
-    "xfb_offset",
-    "xfb_stride",
-    "align",
-    "component",
-];
+const LAYOUT_QUALIFIERS: &[&str] = &["xfb_buffer", "xfb_offset", "xfb_stride", "align", "component"];
 /// GLSL `#version` numbers and the GL version that introduced them.
 #[rustfmt::skip]
 const GLSL_VERSIONS: &[(&str, &str)] = &[
@@ -157,18 +151,11 @@ struct Violation {
 
 fn violation(line: usize, name: impl Into<String>, version: &str) -> Violation {
     let version = version.to_string();
-    Violation {
-        line,
-        name: name.into(),
-        version,
-    }
+    Violation { line, name: name.into(), version }
 }
 
 fn lookup<'a>(table: &[(&'a str, &[&str])], name: &str) -> Option<&'a str> {
-    table
-        .iter()
-        .find(|(_, names)| names.contains(&name))
-        .map(|(v, _)| *v)
+    table.iter().find(|(_, names)| names.contains(&name)).map(|(v, _)| *v)
 }
 
 fn is_ident(c: char) -> bool {
@@ -178,19 +165,17 @@ fn is_ident(c: char) -> bool {
 /// The identifiers of `line` with their byte offsets.
 fn identifiers(line: &str) -> impl Iterator<Item = (usize, &str)> {
     let mut start = None;
-    line.char_indices()
-        .chain([(line.len(), ' ')])
-        .filter_map(move |(i, c)| match (start, is_ident(c)) {
-            (None, true) => {
-                start = Some(i);
-                None
-            }
-            (Some(s), false) => {
-                start = None;
-                Some((s, &line[s..i]))
-            }
-            _ => None,
-        })
+    line.char_indices().chain([(line.len(), ' ')]).filter_map(move |(i, c)| match (start, is_ident(c)) {
+        (None, true) => {
+            start = Some(i);
+            None
+        }
+        (Some(s), false) => {
+            start = None;
+            Some((s, &line[s..i]))
+        }
+        _ => None,
+    })
 }
 
 /// Uses of `gl::<Name>` that are GL 4.4+.
@@ -202,10 +187,9 @@ fn scan_rust_line(n: usize, line: &str, out: &mut Vec<Violation>) {
         if before.ends_with(is_ident) || ALLOWED.contains(&name) {
             continue;
         }
-        let dsa = DSA_PREFIXES.iter().any(|p| {
-            name.strip_prefix(p)
-                .is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_uppercase()))
-        });
+        let dsa = DSA_PREFIXES
+            .iter()
+            .any(|p| name.strip_prefix(p).is_some_and(|rest| rest.starts_with(|c: char| c.is_ascii_uppercase())));
         let version = lookup(FUNCTIONS, name).or_else(|| lookup(CONSTANTS, name));
         if let Some(version) = version.or(dsa.then_some("4.5")) {
             out.push(violation(n, format!("gl::{name}"), version));
@@ -219,18 +203,10 @@ fn scan_glsl_line(n: usize, line: &str, out: &mut Vec<Violation>) {
         let Some(rest) = line[at + 1..].trim_start().strip_prefix("version") else {
             continue;
         };
-        let number: String = rest
-            .trim_start()
-            .chars()
-            .take_while(char::is_ascii_digit)
-            .collect();
+        let number: String = rest.trim_start().chars().take_while(char::is_ascii_digit).collect();
         if rest.starts_with(char::is_whitespace) && !number.is_empty() && number != "430" {
             let known = GLSL_VERSIONS.iter().find(|(v, _)| *v == number);
-            out.push(violation(
-                n,
-                format!("#version {number}"),
-                known.map_or("?", |(_, gl)| gl),
-            ));
+            out.push(violation(n, format!("#version {number}"), known.map_or("?", |(_, gl)| gl)));
         }
     }
     let idents: Vec<(usize, &str)> = identifiers(line).collect();
@@ -245,10 +221,7 @@ fn scan_glsl_line(n: usize, line: &str, out: &mut Vec<Violation>) {
             continue;
         };
         let args = args.split(')').next().unwrap_or(args);
-        for key in args
-            .split(',')
-            .map(|q| q.split('=').next().unwrap_or(q).trim())
-        {
+        for key in args.split(',').map(|q| q.split('=').next().unwrap_or(q).trim()) {
             let offset = key == "offset" && !line.contains("atomic_uint");
             if LAYOUT_QUALIFIERS.contains(&key) || offset {
                 out.push(violation(n, format!("layout({key})"), "4.4"));
@@ -271,10 +244,7 @@ fn scan(text: &str, rust: bool) -> Vec<Violation> {
 }
 
 fn report(path: &str, violations: &[Violation]) -> Vec<String> {
-    violations
-        .iter()
-        .map(|v| format!("{path}:{}: uses {} (GL {})", v.line, v.name, v.version))
-        .collect()
+    violations.iter().map(|v| format!("{path}:{}: uses {} (GL {})", v.line, v.name, v.version)).collect()
 }
 
 fn collect(dir: &Path, files: &mut Vec<PathBuf>) {
@@ -288,10 +258,7 @@ fn collect(dir: &Path, files: &mut Vec<PathBuf>) {
             if name != "target" && !name.starts_with('.') {
                 collect(&path, files);
             }
-        } else if path
-            .extension()
-            .is_some_and(|e| e == "rs" || SHADER_EXTENSIONS.iter().any(|s| e == *s))
-        {
+        } else if path.extension().is_some_and(|e| e == "rs" || SHADER_EXTENSIONS.iter().any(|s| e == *s)) {
             files.push(path);
         }
     }
@@ -299,12 +266,8 @@ fn collect(dir: &Path, files: &mut Vec<PathBuf>) {
 
 #[test]
 fn workspace_uses_only_gl43() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("workspace root");
-    let this_file = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests")
-        .join("gl43_only.rs");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root");
+    let this_file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join("gl43_only.rs");
     let this_file = this_file.canonicalize().expect("this test file");
     let mut files = Vec::new();
     for dir in ROOTS {
@@ -319,26 +282,11 @@ fn workspace_uses_only_gl43() {
         }
         let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         scanned += 1;
-        let rel = path
-            .strip_prefix(root)
-            .unwrap_or(path)
-            .to_string_lossy()
-            .replace('\\', "/");
-        problems.extend(report(
-            &rel,
-            &scan(&text, path.extension().is_some_and(|e| e == "rs")),
-        ));
+        let rel = path.strip_prefix(root).unwrap_or(path).to_string_lossy().replace('\\', "/");
+        problems.extend(report(&rel, &scan(&text, path.extension().is_some_and(|e| e == "rs"))));
     }
-    assert!(
-        scanned >= 5,
-        "scanned only {scanned} files under {}: wrong root?",
-        root.display()
-    );
-    assert!(
-        problems.is_empty(),
-        "GL 4.4+ used (only GL 4.3 core is allowed):\n{}",
-        problems.join("\n")
-    );
+    assert!(scanned >= 5, "scanned only {scanned} files under {}: wrong root?", root.display());
+    assert!(problems.is_empty(), "GL 4.4+ used (only GL 4.3 core is allowed):\n{}", problems.join("\n"));
 }
 
 #[test]

@@ -17,8 +17,8 @@ const GRID: u32 = 128;
 fn grid_params(x: u32, y: u32) -> (Vec3, Vec3, f32, f32, Vec3) {
     let roughness = (x / 16) as f32 / 7.0; // 0 .. 1, including exactly 0 and 1
     let metallic = ((y / 16) % 2) as f32;
-    let albedo = if (y / 32) % 2 == 0 { Vec3::new(0.9, 0.5, 0.1) } else { Vec3::new(0.0, 1.0, 0.0) };
-    let tv = (x % 16) as f32 / 15.0 * 1.5707; // 0 .. grazing
+    let albedo = if (y / 32).is_multiple_of(2) { Vec3::new(0.9, 0.5, 0.1) } else { Vec3::new(0.0, 1.0, 0.0) };
+    let tv = (x % 16) as f32 / 15.0 * std::f32::consts::FRAC_PI_2; // 0 .. grazing
     let tl = (y % 16) as f32 / 15.0 * 1.9 - 0.2; // includes n·l <= 0
     let phi = ((y / 64) as f32) * 2.0;
     let v = Vec3::new(tv.sin(), 0.0, tv.cos());
@@ -37,7 +37,7 @@ void main() {
     float roughness = float(x / 16u) / 7.0;
     float metallic = float((y / 16u) % 2u);
     vec3 albedo = ((y / 32u) % 2u) == 0u ? vec3(0.9, 0.5, 0.1) : vec3(0.0, 1.0, 0.0);
-    float tv = float(x % 16u) / 15.0 * 1.5707;
+    float tv = float(x % 16u) / 15.0 * 1.5707963;
     float tl = float(y % 16u) / 15.0 * 1.9 - 0.2;
     float phi = float(y / 64u) * 2.0;
     vec3 n = vec3(0, 0, 1);
@@ -196,7 +196,7 @@ fn batching_groups_by_material_and_matches_per_object_draws() {
         let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
         for item in &s.items {
             let mut one = s.clone();
-            one.items = vec![item.clone()];
+            one.items = vec![*item];
             let g = GpuScene::new(ctx, &one).unwrap();
             pbr.render(&g, &Frame { scene: &one, camera: &one.camera, shadow: None }, &fb).unwrap();
         }

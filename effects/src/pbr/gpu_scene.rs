@@ -187,12 +187,14 @@ impl GpuScene {
         unsafe { gl::MultiDrawElementsIndirect(gl::TRIANGLES, gl::UNSIGNED_INT, offset as *const _, count as i32, 0) };
     }
 
-    /// The naive reference loop for the benchmark: one `glUniform` (object index) and one draw
-    /// call per object. The program must declare `uniform uint u_object` (define `NAIVE_DRAW`).
-    pub fn draw_naive(&self, program: &gfx_gl::Program) {
+    /// The naive reference loop for the benchmark: `per_object(item)` (which sets that item's
+    /// uniforms), one `glUniform` of the object index and one draw call per object. The program
+    /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object`).
+    pub fn draw_naive(&self, program: &gfx_gl::Program, mut per_object: impl FnMut(usize)) {
         self.bind();
         let loc = program.location("u_object");
-        for c in &self.commands {
+        for (c, &item) in self.commands.iter().zip(&self.order) {
+            per_object(item);
             unsafe {
                 gl::Uniform1ui(loc, c.base_instance);
                 gl::DrawElementsBaseVertex(
@@ -289,4 +291,14 @@ fn upload_textures(ctx: &Context, scene: &Scene) -> Result<Vec<Texture2D>> {
         out.push(tex);
     }
     Ok(out)
+}
+
+impl crate::shadow::ShadowCaster for GpuScene {
+    fn draw_geometry(&self) {
+        self.draw_all();
+    }
+
+    fn bounds(&self) -> Aabb {
+        self.bounds
+    }
 }

@@ -73,6 +73,7 @@ pub struct Frame<'a> {
 
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
 struct ProgramKey {
+    lit: bool,
     features: MaterialFeatures,
     sun: bool,
     points: usize,
@@ -109,10 +110,13 @@ impl Pbr {
     }
 
     fn key(&self, group: &DrawGroup, frame: &Frame) -> ProgramKey {
+        let lit = self.settings.lighting;
         let mut features = group.features;
-        features.normal_map &= self.settings.normal_maps;
-        let sun = frame.scene.sun.is_some_and(|s| s.is_above_horizon());
-        let points = if self.settings.point_lights {
+        features.normal_map &= self.settings.normal_maps && lit;
+        features.roughness_map &= lit;
+        features.metallic_map &= lit;
+        let sun = lit && frame.scene.sun.is_some_and(|s| s.is_above_horizon());
+        let points = if lit && self.settings.point_lights {
             frame.scene.point_lights.len().min(self.settings.max_point_lights)
         } else {
             0
@@ -121,7 +125,7 @@ impl Pbr {
             Some(s) if sun && self.settings.shadows && s.is_active() => s.defines(),
             _ => Vec::new(),
         };
-        ProgramKey { features, sun, points, shadow }
+        ProgramKey { lit, features, sun, points, shadow }
     }
 
     fn program(&mut self, key: &ProgramKey) -> Result<Shader> {
@@ -129,6 +133,9 @@ impl Pbr {
             return Ok(s.clone());
         }
         let mut defines = key.features.defines();
+        if !key.lit {
+            defines.push(("UNLIT", String::new()));
+        }
         if key.sun {
             defines.push(("HAS_SUN", String::new()));
         }

@@ -4,6 +4,7 @@
 //   HAS_SUN                                                              - a sun above the horizon
 //   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
+//   UNLIT                                                                - albedo only (no lighting)
 #include "../common/object.glsl"
 
 #ifndef NUM_POINT_LIGHTS
@@ -109,6 +110,10 @@ void main() {
     metal *= texture(u_metallic_map, v_uv).r;
 #endif
     metal = clamp(metal, 0.0, 1.0);
+#ifdef UNLIT
+    o_color = vec4(sanitize_hdr(albedo + u_emissive), 1.0);
+    return;
+#endif
     // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
     vec3 color = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) + u_emissive;
 #ifdef HAS_SUN

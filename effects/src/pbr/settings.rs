@@ -3,6 +3,8 @@
 /// What the lit pass models. Everything off costs nothing: the shader variant lacks the code.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PbrSettings {
+    /// Light the scene. Default true. Off: albedo only (`UNLIT`), the "no effects" baseline.
+    pub lighting: bool,
     /// Sample materials' normal maps. Default true. Off: the TBN code is compiled out.
     pub normal_maps: bool,
     /// Shade with the scene's point lights. Default true.
@@ -16,10 +18,16 @@ pub struct PbrSettings {
 impl PbrSettings {
     /// Every feature on.
     pub const HIGH: PbrSettings =
-        PbrSettings { normal_maps: true, point_lights: true, max_point_lights: 16, shadows: true };
+        PbrSettings { lighting: true, normal_maps: true, point_lights: true, max_point_lights: 16, shadows: true };
     /// Only the sun and scalar-or-mapped materials, no normal maps, no point lights.
     pub const LOW: PbrSettings =
-        PbrSettings { normal_maps: false, point_lights: false, max_point_lights: 0, shadows: true };
+        PbrSettings { lighting: true, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: true };
+}
+
+impl PbrSettings {
+    /// Albedo only: the benchmark's "no effects" row.
+    pub const UNLIT: PbrSettings =
+        PbrSettings { lighting: false, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: false };
 }
 
 impl Default for PbrSettings {

@@ -1,0 +1,40 @@
+// The demo's sky: a horizon-to-zenith gradient and the sun's disc, drawn where the lit pass left
+// the far plane (depth test LEQUAL at depth 1). HDR, linear.
+#VERTEX
+out vec2 v_ndc;
+void main() {
+    vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
+    v_ndc = p;
+    gl_Position = vec4(p, 1.0, 1.0); // on the far plane
+}
+
+#FRAGMENT
+#include "common/color.glsl"
+in vec2 v_ndc;
+out vec4 o_color;
+uniform mat4 u_inv_view_proj;
+uniform vec3 u_to_sun;        // unit vector toward the sun
+uniform vec3 u_sun_radiance;  // colour * intensity
+uniform float u_sun_cos;      // cos of the disc's angular radius
+
+void main() {
+    vec4 a = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
+    vec4 b = u_inv_view_proj * vec4(v_ndc, 1.0, 1.0);
+    vec3 d = b.xyz / b.w - a.xyz / a.w;
+    float l = length(d);
+    vec3 dir = l > 0.0 ? d / l : vec3(0.0, 1.0, 0.0);
+    float up = clamp(dir.y, 0.0, 1.0);
+    vec3 zenith = vec3(0.16, 0.3, 0.65);
+    vec3 horizon = vec3(0.65, 0.72, 0.85);
+    vec3 sky = mix(horizon, zenith, sqrt(up));
+    if (dir.y < 0.0) {
+        sky = mix(horizon, vec3(0.2, 0.2, 0.22), clamp(-dir.y * 4.0, 0.0, 1.0));
+    }
+    float c = dot(dir, u_to_sun);
+    float glow = pow(clamp(c, 0.0, 1.0), 64.0) * 0.6 + pow(clamp(c, 0.0, 1.0), 1024.0) * 4.0;
+    vec3 color = sky + u_sun_radiance * glow * 0.25;
+    if (c > u_sun_cos) {
+        color += u_sun_radiance * 40.0;
+    }
+    o_color = vec4(sanitize_hdr(color), 1.0);
+}

@@ -1,0 +1,101 @@
+// Sun shadow lookup for the lit shader (fragment stage). Include it, build the program with
+// ShadowMap::defines() and call ShadowMap::bind_uniforms() before drawing.
+//
+//   float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth)
+//
+// returns the fraction of the sun that reaches world_pos (0 shadowed .. 1 lit). view_depth is
+// the distance along the camera's forward axis (-view-space z); it picks the cascade. Surfaces
+// facing away from the sun get 0 (they receive no direct sun light anyway). Without
+// HAS_SHADOWS it returns 1.
+//
+// Defines: HAS_SHADOWS, SHADOW_CASCADES (1..4), one of SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3,
+// SHADOW_PCF_GRID5, SHADOW_PCF_POISSON16 (+ SHADOW_POISSON_TAPS, SHADOW_POISSON_RADIUS).
+#ifdef HAS_SHADOWS
+#ifndef SHADOW_CASCADES
+#define SHADOW_CASCADES 1
+#endif
+uniform sampler2DShadow u_shadow_map;
+// World -> (atlas u, v, depth 0..1), one per cascade.
+uniform mat4 u_shadow_matrix[SHADOW_CASCADES];
+// The cascade's tile in atlas uv (min.xy, max.xy), and the same shrunk by half a texel.
+uniform vec4 u_shadow_tile[SHADOW_CASCADES];
+uniform vec4 u_shadow_clamp[SHADOW_CASCADES];
+// Normal-offset distance in world units (texel size x (offset + kernel radius)).
+uniform float u_shadow_normal_offset[SHADOW_CASCADES];
+// View distance where each cascade ends.
+uniform float u_shadow_split[SHADOW_CASCADES];
+// 1 / atlas size.
+uniform vec2 u_shadow_texel;
+// Unit vector toward the sun.
+uniform vec3 u_shadow_to_light;
+// 1 when the map is current (sun above the horizon), else 0: no sun light at all.
+uniform float u_shadow_active;
+
+#if defined(SHADOW_PCF_GRID3)
+#define SHADOW_GRID_RADIUS 1
+#elif defined(SHADOW_PCF_GRID5)
+#define SHADOW_GRID_RADIUS 2
+#endif
+
+#ifdef SHADOW_PCF_POISSON16
+const vec2 SHADOW_POISSON[16] = vec2[16](SHADOW_POISSON_TAPS);
+#endif
+
+// One hardware-filtered compare (2x2 texels), kept inside the cascade's tile.
+float shadow_tap(vec2 uv, float depth, vec4 clamp_rect) {
+    return texture(u_shadow_map, vec3(clamp(uv, clamp_rect.xy, clamp_rect.zw), depth));
+}
+
+float shadow_filter(vec3 p, vec4 clamp_rect) {
+#if defined(SHADOW_GRID_RADIUS)
+    float sum = 0.0;
+    for (int y = -SHADOW_GRID_RADIUS; y <= SHADOW_GRID_RADIUS; ++y) {
+        for (int x = -SHADOW_GRID_RADIUS; x <= SHADOW_GRID_RADIUS; ++x) {
+            sum += shadow_tap(p.xy + vec2(x, y) * u_shadow_texel, p.z, clamp_rect);
+        }
+    }
+    float side = float(2 * SHADOW_GRID_RADIUS + 1);
+    return sum / (side * side);
+#elif defined(SHADOW_PCF_POISSON16)
+    float sum = 0.0;
+    vec2 scale = u_shadow_texel * SHADOW_POISSON_RADIUS;
+    for (int i = 0; i < 16; ++i) {
+        sum += shadow_tap(p.xy + SHADOW_POISSON[i] * scale, p.z, clamp_rect);
+    }
+    return sum / 16.0;
+#else
+    return shadow_tap(p.xy, p.z, clamp_rect);
+#endif
+}
+
+float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
+    float len2 = dot(world_normal, world_normal);
+    vec3 n = len2 > 1e-20 ? world_normal * inversesqrt(len2) : u_shadow_to_light;
+    if (!(dot(n, u_shadow_to_light) > 0.0)) {
+        return 0.0; // faces away from the sun (or a NaN normal)
+    }
+    int c = 0;
+#if SHADOW_CASCADES > 1
+    for (int i = 0; i < SHADOW_CASCADES - 1; ++i) {
+        if (view_depth > u_shadow_split[i]) {
+            c = i + 1;
+        }
+    }
+    if (!(view_depth <= u_shadow_split[SHADOW_CASCADES - 1])) {
+        return u_shadow_active; // beyond the last cascade: no shadow
+    }
+#endif
+    vec3 p = (u_shadow_matrix[c] * vec4(world_pos + n * u_shadow_normal_offset[c], 1.0)).xyz;
+    vec4 tile = u_shadow_tile[c];
+    if (any(lessThan(p.xy, tile.xy)) || any(greaterThan(p.xy, tile.zw)) || any(isnan(p))) {
+        return u_shadow_active; // outside the light box: no caster can reach it
+    }
+    // Nearer than every caster: lit; beyond them all: compare against the farthest depth.
+    p.z = clamp(p.z, 0.0, 1.0);
+    return clamp(shadow_filter(p, u_shadow_clamp[c]), 0.0, 1.0) * u_shadow_active;
+}
+#else
+float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
+    return 1.0;
+}
+#endif

@@ -1,0 +1,644 @@
+//! Render tests of `effects::bloom` against independent CPU references:
+//! - the Gaussian bright pass against a CPU box average of the soft-threshold curve;
+//! - the separable (and tap-shared) Gaussian against a direct 2-D convolution;
+//! - the mip chain against an f64 CPU implementation of the same 13-tap / tent filters;
+//! - energy conservation of the chain for a single bright pixel;
+//! - the NaN / +Inf guard; zero sizes; settings validation; the composites.
+//!
+//! Images are indexed `y * w + x` with row 0 at the bottom, as GL reads them. `cost_at_1280x720`
+//! (ignored) prints the timings written in docs/effects/bloom.md.
+
+use effects::bloom::kernels::{soft_threshold, threshold_params};
+use effects::bloom::{Bloom, BloomFormat, BloomMode, BloomSettings};
+use effects::EffectError;
+use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_tests::quad::{gl, target};
+use glfx_tests::{assert_close, with_gl, Tolerance};
+
+type Rgb = [f64; 3];
+
+fn upload(ctx: &Context, w: u32, h: u32, format: TextureFormat, px: &[f32]) -> Texture2D {
+    let t = Texture2D::new(ctx, &TextureDesc::target(w, h, format, "bloom-test-input")).unwrap();
+    t.upload_f32(0, px);
+    t
+}
+
+/// A smooth background (0.05..0.35), three discs (one in the soft knee) and two fireflies.
+fn scene(w: u32, h: u32) -> Vec<f32> {
+    let discs: [((f32, f32), f32, [f32; 3]); 3] = [
+        ((0.3, 0.6), 6.0, [8.0, 6.0, 3.0]),
+        ((0.7, 0.3), 3.0, [20.0, 20.0, 20.0]),
+        ((0.5, 0.5), 12.0, [1.5, 1.2, 0.9]),
+    ];
+    let mut px = Vec::with_capacity((w * h * 4) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let (fx, fy) = (x as f32 / w as f32, y as f32 / h as f32);
+            let mut c = [0.05 + 0.3 * fx * fy, 0.1 + 0.2 * fy, 0.15 + 0.1 * fx];
+            for ((cx, cy), r, v) in discs {
+                let (dx, dy) = (x as f32 + 0.5 - cx * w as f32, y as f32 + 0.5 - cy * h as f32);
+                if dx * dx + dy * dy <= r * r {
+                    c = v;
+                }
+            }
+            if (x, y) == (w / 6, h * 4 / 5) {
+                c = [60.0; 3];
+            }
+            if (x, y) == (w * 4 / 5, h / 6) {
+                c = [30.0, 5.0, 1.0];
+            }
+            px.extend_from_slice(&[c[0], c[1], c[2], 1.0]);
+        }
+    }
+    px
+}
+
+fn rgb_at(px: &[f32], w: u32, x: i64, y: i64, h: u32) -> Rgb {
+    let (x, y) = (x.clamp(0, w as i64 - 1) as usize, y.clamp(0, h as i64 - 1) as usize);
+    let i = (y * w as usize + x) * 4;
+    [px[i] as f64, px[i + 1] as f64, px[i + 2] as f64]
+}
+
+fn to_rgba(img: &[Rgb]) -> Vec<f32> {
+    img.iter().flat_map(|c| [c[0] as f32, c[1] as f32, c[2] as f32, 1.0]).collect()
+}
+
+fn peak(px: &[f32]) -> f32 {
+    px.chunks(4).flat_map(|c| c[..3].iter().copied()).fold(0.0, f32::max)
+}
+
+/// Bilinear sample of an RGB image at texel coordinates (texel `i` centred on `i + 0.5`),
+/// clamp-to-edge, in f64.
+fn bilinear(img: &[Rgb], w: usize, h: usize, u: f64, v: f64) -> Rgb {
+    let (x, y) = (u - 0.5, v - 0.5);
+    let (x0, y0) = (x.floor(), y.floor());
+    let (fx, fy) = (x - x0, y - y0);
+    let at = |i: f64, j: f64| {
+        img[(j as i64).clamp(0, h as i64 - 1) as usize * w + (i as i64).clamp(0, w as i64 - 1) as usize]
+    };
+    let (a, b, c, d) = (at(x0, y0), at(x0 + 1.0, y0), at(x0, y0 + 1.0), at(x0 + 1.0, y0 + 1.0));
+    std::array::from_fn(|k| (a[k] * (1.0 - fx) + b[k] * fx) * (1.0 - fy) + (c[k] * (1.0 - fx) + d[k] * fx) * fy)
+}
+
+fn read_rgb(px: &[f32]) -> Vec<Rgb> {
+    px.chunks(4).map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]).collect()
+}
+
+/// `op(input, bilinear(bloom))` per channel at every output pixel; alpha from the input.
+fn expected_composite(
+    input: &[f32],
+    (w, h): (u32, u32),
+    bloom: &[f32],
+    (bw, bh): (u32, u32),
+    op: impl Fn(f32, f32) -> f32,
+) -> Vec<f32> {
+    let b = read_rgb(bloom);
+    let (fx, fy) = (w as f64 / bw as f64, h as f64 / bh as f64);
+    let mut out = Vec::new();
+    for y in 0..h as usize {
+        for x in 0..w as usize {
+            let bl = bilinear(&b, bw as usize, bh as usize, (x as f64 + 0.5) / fx, (y as f64 + 0.5) / fy);
+            let i = (y * w as usize + x) * 4;
+            (0..3).for_each(|c| out.push(op(input[i + c], bl[c] as f32)));
+            out.push(input[i + 3]);
+        }
+    }
+    out
+}
+
+/// The first pass's per-texel guard, plainly: NaN → 0, clamp to [0, hi], then the soft knee.
+fn prefilter_texel(c: Rgb, s: &BloomSettings) -> Rgb {
+    let c = c.map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, s.highlight_clamp as f64) });
+    if s.threshold > 0.0 {
+        let t = soft_threshold([c[0] as f32, c[1] as f32, c[2] as f32], threshold_params(s.threshold, s.soft_knee));
+        t.map(f64::from)
+    } else {
+        c
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Gaussian mode
+
+#[test]
+fn gaussian_bright_pass_is_the_box_average_of_the_soft_threshold() {
+    with_gl(|ctx| {
+        let (w, h) = (128u32, 96u32);
+        let input_px = scene(w, h);
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &input_px);
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        for (name, s) in [("low", BloomSettings::LOW), ("medium", BloomSettings::MEDIUM)] {
+            let f = s.resolution.factor();
+            let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            bloom.apply(&input, &out);
+            let got = bloom.bright_texture().unwrap().read_rgba_f32(0);
+            let (bw, bh) = (w / f, h / f);
+            let mut expected = Vec::new();
+            for y in 0..bh {
+                for x in 0..bw {
+                    let mut sum = [0.0; 3];
+                    for j in 0..f {
+                        for i in 0..f {
+                            let c =
+                                prefilter_texel(rgb_at(&input_px, w, (x * f + i) as i64, (y * f + j) as i64, h), &s);
+                            (0..3).for_each(|k| sum[k] += c[k] / (f * f) as f64);
+                        }
+                    }
+                    expected.push(sum);
+                }
+            }
+            let expected = to_rgba(&expected);
+            // fp16 storage: half an ulp is 2^-11 relative; 1e-3 of the peak covers it.
+            let tol = 1e-3 * peak(&expected);
+            let r = assert_close(&format!("bloom-bright-{name}"), &got, &expected, bw, bh, Tolerance::all_within(tol));
+            eprintln!("bright pass {name}: max abs {:.3e} (peak {})", r.max_diff, peak(&expected));
+        }
+    });
+}
+
+/// Direct 2-D convolution with the 2-D Gaussian over the (2r+1)² square, clamp-to-edge, f64.
+fn direct_gaussian(img: &[Rgb], w: usize, h: usize, sigma: f64, r: i64) -> Vec<Rgb> {
+    let mut k = Vec::new();
+    for dy in -r..=r {
+        for dx in -r..=r {
+            k.push((dx, dy, (-((dx * dx + dy * dy) as f64) / (2.0 * sigma * sigma)).exp()));
+        }
+    }
+    let norm: f64 = k.iter().map(|t| t.2).sum();
+    let mut out = vec![[0.0; 3]; w * h];
+    for y in 0..h as i64 {
+        for x in 0..w as i64 {
+            let mut s = [0.0; 3];
+            for &(dx, dy, kw) in &k {
+                let c = img[(y + dy).clamp(0, h as i64 - 1) as usize * w + (x + dx).clamp(0, w as i64 - 1) as usize];
+                (0..3).for_each(|i| s[i] += kw / norm * c[i]);
+            }
+            out[y as usize * w + x as usize] = s;
+        }
+    }
+    out
+}
+
+#[test]
+fn separable_gaussian_matches_a_direct_2d_convolution() {
+    with_gl(|ctx| {
+        let (w, h) = (256u32, 192u32);
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &scene(w, h));
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        let cases = [
+            ("low", BloomSettings::LOW),
+            ("low-shared", BloomSettings { tap_sharing: true, ..BloomSettings::LOW }),
+            ("medium", BloomSettings::MEDIUM),
+            ("medium-unshared", BloomSettings { tap_sharing: false, ..BloomSettings::MEDIUM }),
+            ("wide-quarter", BloomSettings { sigma: 24.0, ..BloomSettings::LOW }),
+        ];
+        for (name, s) in cases {
+            let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            bloom.apply(&input, &out);
+            let bright = read_rgb(&bloom.bright_texture().unwrap().read_rgba_f32(0));
+            let got = bloom.bloom_texture().unwrap().read_rgba_f32(0);
+            let f = s.resolution.factor();
+            let (bw, bh) = (w / f, h / f);
+            let sigma = s.sigma as f64 / f as f64;
+            let r = (3.0 * sigma).ceil().max(1.0) as i64;
+            let expected = to_rgba(&direct_gaussian(&bright, bw as usize, bh as usize, sigma, r));
+            // fp16 storage of the intermediate and the result: 2e-3 of the peak, every texel.
+            let tol = 2e-3 * peak(&expected);
+            let rep = assert_close(&format!("bloom-gauss-{name}"), &got, &expected, bw, bh, Tolerance::all_within(tol));
+            eprintln!(
+                "gaussian {name}: {} taps/pass, max abs {:.3e} = {:.2e} of peak {:.3}",
+                bloom.blur_taps(),
+                rep.max_diff,
+                rep.max_diff / peak(&expected),
+                peak(&expected)
+            );
+        }
+    });
+}
+
+#[test]
+fn gaussian_composite_adds_strength_times_the_upsampled_bloom() {
+    with_gl(|ctx| {
+        let (w, h) = (128u32, 96u32);
+        let input_px = scene(w, h);
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &input_px);
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        let s = BloomSettings { strength: 1.3, ..BloomSettings::MEDIUM };
+        let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+        bloom.apply(&input, &out);
+        let b = bloom.bloom_texture().unwrap().read_rgba_f32(0);
+        let expected = expected_composite(&input_px, (w, h), &b, (w / 2, h / 2), |a, b| a + s.strength * b);
+        let got = out.read_rgba_f32(0);
+        let tol = 1e-3 * peak(&expected);
+        let r = assert_close("bloom-gauss-composite", &got, &expected, w, h, Tolerance::all_within(tol));
+        eprintln!("gaussian composite: max abs {:.3e}", r.max_diff);
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mip chain: an f64 CPU implementation of the same filters.
+
+struct Mip {
+    w: usize,
+    h: usize,
+    px: Vec<Rgb>,
+}
+
+const BOXES: [([(i64, i64); 4], f64); 5] = [
+    ([(-1, 1), (1, 1), (-1, -1), (1, -1)], 0.5),
+    ([(-2, 2), (0, 2), (-2, 0), (0, 0)], 0.125),
+    ([(0, 2), (2, 2), (0, 0), (2, 0)], 0.125),
+    ([(-2, 0), (0, 0), (-2, -2), (0, -2)], 0.125),
+    ([(0, 0), (2, 0), (0, -2), (2, -2)], 0.125),
+];
+
+/// 13-tap combine from a tap function (offsets in source texels), with or without Karis.
+fn combine(tap: impl Fn(i64, i64) -> Rgb, karis: bool) -> Rgb {
+    let (mut sum, mut wsum) = ([0.0; 3], 0.0);
+    for (taps, bw) in BOXES {
+        let mut avg = [0.0; 3];
+        for (ox, oy) in taps {
+            let t = tap(ox, oy);
+            (0..3).for_each(|k| avg[k] += t[k] / 4.0);
+        }
+        let luma = 0.2126 * avg[0] + 0.7152 * avg[1] + 0.0722 * avg[2];
+        let wgt = if karis { bw / (1.0 + luma) } else { bw };
+        (0..3).for_each(|k| sum[k] += wgt * avg[k]);
+        wsum += wgt;
+    }
+    sum.map(|v| v / wsum)
+}
+
+/// The first downsample: every input texel prefiltered, then the 13 taps as 2x2 averages.
+fn reference_first_mip(input: &[f32], w: u32, h: u32, s: &BloomSettings) -> Mip {
+    let texel: Vec<Rgb> =
+        (0..(w * h) as i64).map(|i| prefilter_texel(rgb_at(input, w, i % w as i64, i / w as i64, h), s)).collect();
+    let at = |x: i64, y: i64| texel[(y.clamp(0, h as i64 - 1) * w as i64 + x.clamp(0, w as i64 - 1)) as usize];
+    let (mw, mh) = ((w / 2) as usize, (h / 2) as usize);
+    let mut m0 = Mip { w: mw, h: mh, px: Vec::new() };
+    for y in 0..mh as i64 {
+        for x in 0..mw as i64 {
+            // Tap at the corner (2x+1+ox, 2y+1+oy): texels 2x+ox .. 2x+ox+1.
+            let tap = |ox: i64, oy: i64| {
+                let (a, b) = (at(2 * x + ox, 2 * y + oy), at(2 * x + ox + 1, 2 * y + oy));
+                let (c, d) = (at(2 * x + ox, 2 * y + oy + 1), at(2 * x + ox + 1, 2 * y + oy + 1));
+                std::array::from_fn(|k| (a[k] + b[k] + c[k] + d[k]) / 4.0)
+            };
+            m0.px.push(combine(tap, s.karis_average));
+        }
+    }
+    m0
+}
+
+/// Texel coordinates in `src` of the centre of texel (x, y) of a `tw` x `th` target.
+fn centre_in(src: &Mip, x: usize, y: usize, tw: usize, th: usize) -> (f64, f64) {
+    ((x as f64 + 0.5) / tw as f64 * src.w as f64, (y as f64 + 0.5) / th as f64 * src.h as f64)
+}
+
+/// A later downsample: 13 bilinear taps, no Karis.
+fn reference_downsample(src: &Mip) -> Mip {
+    let (tw, th) = ((src.w / 2).max(1), (src.h / 2).max(1));
+    let mut px = Vec::new();
+    for y in 0..th {
+        for x in 0..tw {
+            let (u, v) = centre_in(src, x, y, tw, th);
+            px.push(combine(|ox, oy| bilinear(&src.px, src.w, src.h, u + ox as f64, v + oy as f64), false));
+        }
+    }
+    Mip { w: tw, h: th, px }
+}
+
+/// The 3x3 tent of `src` at the texel centres of a `tw` x `th` target, taps at ±r source texels.
+fn reference_upsample(src: &Mip, tw: usize, th: usize, r: f64) -> Vec<Rgb> {
+    let mut out = Vec::new();
+    for y in 0..th {
+        for x in 0..tw {
+            let (u, v) = centre_in(src, x, y, tw, th);
+            let mut acc = [0.0; 3];
+            for (j, wy) in [(-1.0, 1.0), (0.0, 2.0), (1.0, 1.0)] {
+                for (i, wx) in [(-1.0, 1.0), (0.0, 2.0), (1.0, 1.0)] {
+                    let t = bilinear(&src.px, src.w, src.h, u + i * r, v + j * r);
+                    (0..3).for_each(|k| acc[k] += wx * wy / 16.0 * t[k]);
+                }
+            }
+            out.push(acc);
+        }
+    }
+    out
+}
+
+/// The whole chain in f64: (downsampled mips, bloom = (mip0 + up(acc1)) / n with
+/// acc_k = mip_k + up(acc_{k+1})).
+fn reference_chain(input: &[f32], w: u32, h: u32, s: &BloomSettings) -> (Vec<Mip>, Mip) {
+    let mut mips = vec![reference_first_mip(input, w, h, s)];
+    for _ in 1..s.mip_count {
+        mips.push(reference_downsample(mips.last().unwrap()));
+    }
+    let (n, r) = (mips.len(), s.upsample_radius as f64);
+    let add = |a: &[Rgb], b: &[Rgb], scale: f64| -> Vec<Rgb> {
+        a.iter().zip(b).map(|(p, q)| std::array::from_fn(|c| (p[c] + q[c]) * scale)).collect()
+    };
+    let mut acc = Mip { w: mips[n - 1].w, h: mips[n - 1].h, px: mips[n - 1].px.clone() };
+    for k in (1..n - 1).rev() {
+        let up = reference_upsample(&acc, mips[k].w, mips[k].h, r);
+        acc = Mip { w: mips[k].w, h: mips[k].h, px: add(&mips[k].px, &up, 1.0) };
+    }
+    let up = reference_upsample(&acc, mips[0].w, mips[0].h, r);
+    let bloom = Mip { w: mips[0].w, h: mips[0].h, px: add(&mips[0].px, &up, 1.0 / n as f64) };
+    (mips, bloom)
+}
+
+#[test]
+fn mip_chain_matches_an_f64_reference_of_its_filters() {
+    with_gl(|ctx| {
+        let (w, h) = (256u32, 256u32);
+        let input_px = scene(w, h);
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &input_px);
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        // Relative-to-peak tolerances: R11G11B10F keeps 6/6/5 mantissa bits (half an ulp is
+        // 0.8% / 1.6%), rounded at every one of ~2n stores; fp16 keeps 11.
+        let cases = [
+            ("high", BloomSettings::HIGH, 4e-2),
+            ("ultra", BloomSettings::ULTRA, 2e-3),
+            (
+                "high-threshold-nokaris",
+                BloomSettings { threshold: 1.0, karis_average: false, ..BloomSettings::HIGH },
+                4e-2,
+            ),
+            ("ultra-radius2", BloomSettings { upsample_radius: 2.0, mip_count: 4, ..BloomSettings::ULTRA }, 2e-3),
+        ];
+        for (name, s, rel) in cases {
+            let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            bloom.apply(&input, &out);
+            let (ref_mips, ref_bloom) = reference_chain(&input_px, w, h, &s);
+            let mips = bloom.mip_textures();
+            assert_eq!(mips.len(), s.mip_count as usize);
+            let m0 = mips[0].read_rgba_f32(0);
+            let e0 = to_rgba(&ref_mips[0].px);
+            let (mw, mh) = (ref_mips[0].w as u32, ref_mips[0].h as u32);
+            let r0 =
+                assert_close(&format!("bloom-mip0-{name}"), &m0, &e0, mw, mh, Tolerance::all_within(rel * peak(&e0)));
+            let got = bloom.bloom_texture().unwrap().read_rgba_f32(0);
+            let expected = to_rgba(&ref_bloom.px);
+            let tol = Tolerance::all_within(rel * peak(&expected));
+            let r = assert_close(&format!("bloom-chain-{name}"), &got, &expected, mw, mh, tol);
+            let mean_err: f32 = got.iter().zip(&expected).map(|(a, b)| (a - b).abs()).sum::<f32>() / got.len() as f32;
+            eprintln!(
+                "chain {name}: mip0 max abs {:.2e} of peak; bloom max abs {:.3e} = {:.2e} of peak {:.3}, mean abs {:.2e}",
+                r0.max_diff / peak(&e0),
+                r.max_diff,
+                r.max_diff / peak(&expected),
+                peak(&expected),
+                mean_err
+            );
+            // The composite: mix(input, bilinear(bloom), strength).
+            let outp = out.read_rgba_f32(0);
+            let want =
+                expected_composite(&input_px, (w, h), &got, (mw, mh), |a, b| a * (1.0 - s.strength) + s.strength * b);
+            let tol = Tolerance::all_within(1e-3 * peak(&want));
+            let rc = assert_close(&format!("bloom-chain-composite-{name}"), &outp, &want, w, h, tol);
+            eprintln!("chain composite {name}: max abs {:.3e}", rc.max_diff);
+        }
+    });
+}
+
+/// RMS distance per axis (in full-resolution pixels) of a half-resolution bloom around the input
+/// pixel `p`: the equivalent Gaussian σ of the chain's point-spread function.
+fn psf_sigma(bloom: &[f32], bw: u32, p: (u32, u32)) -> f64 {
+    let (mut e, mut m2) = (0.0, 0.0);
+    for (i, c) in bloom.chunks(4).enumerate() {
+        let (x, y) = ((i as u32 % bw) as f64 * 2.0 + 1.0, (i as u32 / bw) as f64 * 2.0 + 1.0);
+        let (dx, dy) = (x - (p.0 as f64 + 0.5), y - (p.1 as f64 + 0.5));
+        e += c[0] as f64;
+        m2 += c[0] as f64 * (dx * dx + dy * dy);
+    }
+    (m2 / e / 2.0).sqrt()
+}
+
+#[test]
+fn mip_chain_conserves_the_energy_of_a_single_bright_pixel() {
+    with_gl(|ctx| {
+        let value = 100.0f32;
+        for (name, s) in [("high", BloomSettings::HIGH), ("ultra", BloomSettings::ULTRA)] {
+            // Big enough that the smallest mip is 8x8: clamp-to-edge then moves almost nothing.
+            let (w, h) = (8 << s.mip_count, 8 << s.mip_count);
+            let mut px = vec![0.0f32; (w * h * 4) as usize];
+            let p = (((h / 2 + 14) * w + w / 2 - 6) * 4) as usize;
+            px[p..p + 4].copy_from_slice(&[value, value, value, 1.0]);
+            let input = upload(ctx, w, h, TextureFormat::Rgba32f, &px);
+            let out = target(ctx, w, h, TextureFormat::Rgba32f);
+            let plain = BloomSettings { karis_average: false, ..s.clone() };
+            let mut bloom = Bloom::new(ctx, (w, h), plain.clone()).unwrap();
+            bloom.apply(&input, &out);
+            // A half-resolution texel covers 4 input pixels.
+            let bloom_px = bloom.bloom_texture().unwrap().read_rgba_f32(0);
+            let energy = |v: &[f32], area: f64| v.chunks(4).map(|c| c[0] as f64).sum::<f64>() * area;
+            let e_gpu = energy(&bloom_px, 4.0) / value as f64;
+            let (_, rb) = reference_chain(&px, w, h, &plain);
+            let e_ref = rb.px.iter().map(|c| c[0]).sum::<f64>() * 4.0 / value as f64;
+            let e_out = energy(&out.read_rgba_f32(0), 1.0) / value as f64;
+            eprintln!("energy {name} ({w}x{h}): bloom/input = {e_gpu:.5} (f64 reference {e_ref:.5}), output/input = {e_out:.5}");
+            eprintln!(
+                "  effective PSF σ (rms radius per axis, full-res px): {:.2}",
+                psf_sigma(&bloom_px, w / 2, (w / 2 - 6, h / 2 + 14))
+            );
+            // The f64 filters lose only what clamp-to-edge moves at the borders (measured 7e-5).
+            assert!((e_ref - 1.0).abs() < 1e-3, "{name}: reference energy {e_ref}");
+            // Storage: llvmpipe truncates to R11G11B10F (-3.3% measured); fp16 rounds.
+            let tol = if s.format == BloomFormat::R11g11b10f { 0.04 } else { 0.005 };
+            assert!((e_gpu - 1.0).abs() < tol, "{name}: bloom energy {e_gpu} of the input's");
+            assert!((e_out - 1.0).abs() < tol, "{name}: output energy {e_out} of the input's");
+            // With Karis the isolated pixel is damped on purpose.
+            let mut karis = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            karis.apply(&input, &out);
+            let e_karis = energy(&karis.bloom_texture().unwrap().read_rgba_f32(0), 4.0) / value as f64;
+            eprintln!("energy {name} with Karis: {e_karis:.5}");
+            assert!(e_karis < 0.5, "Karis must damp a firefly: {e_karis}");
+        }
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Robustness
+
+/// Max RGB difference of two images near the NaN pixel (16 px), within `inf_radius` of the Inf
+/// pixel, and elsewhere (the bad pixels themselves skipped), and the farthest distance from the
+/// Inf pixel at which the difference exceeds 0.05.
+fn spread_stats(
+    a: &[f32],
+    b: &[f32],
+    (w, h): (u32, u32),
+    nan_xy: (u32, u32),
+    inf_xy: (u32, u32),
+    inf_radius: f32,
+) -> [f32; 4] {
+    let mut st = [0.0f32; 4];
+    for y in 0..h {
+        for x in 0..w {
+            if (x, y) == nan_xy || (x, y) == inf_xy {
+                continue;
+            }
+            let k = ((y * w + x) * 4) as usize;
+            let d = (0..3).map(|c| (a[k + c] - b[k + c]).abs()).fold(0.0, f32::max);
+            let dist = |p: (u32, u32)| ((x as f32 - p.0 as f32).powi(2) + (y as f32 - p.1 as f32).powi(2)).sqrt();
+            if d > 0.05 {
+                st[3] = st[3].max(dist(inf_xy));
+            }
+            let slot = if dist(inf_xy) <= inf_radius {
+                1
+            } else if dist(nan_xy) <= 16.0 {
+                0
+            } else {
+                2
+            };
+            st[slot] = st[slot].max(d);
+        }
+    }
+    st
+}
+
+#[test]
+fn one_nan_and_one_inf_pixel_do_not_spread() {
+    with_gl(|ctx| {
+        let (w, h) = (256u32, 192u32);
+        let clean = scene(w, h);
+        let mut dirty = clean.clone();
+        let (nan_xy, inf_xy) = ((77u32, 115u32), (200u32, 100u32));
+        let i = ((nan_xy.1 * w + nan_xy.0) * 4) as usize;
+        dirty[i..i + 3].copy_from_slice(&[f32::NAN; 3]);
+        let i = ((inf_xy.1 * w + inf_xy.0) * 4) as usize;
+        dirty[i..i + 3].copy_from_slice(&[f32::INFINITY; 3]);
+        let clean_tex = upload(ctx, w, h, TextureFormat::Rgba32f, &clean);
+        let dirty_tex = upload(ctx, w, h, TextureFormat::Rgba32f, &dirty);
+        let out_clean = target(ctx, w, h, TextureFormat::Rgba32f);
+        let out_dirty = target(ctx, w, h, TextureFormat::Rgba32f);
+        let presets = [
+            ("low", BloomSettings::LOW),
+            ("medium", BloomSettings::MEDIUM),
+            ("high", BloomSettings::HIGH),
+            ("ultra", BloomSettings::ULTRA),
+        ];
+        for (name, s) in presets {
+            let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            bloom.apply(&clean_tex, &out_clean);
+            bloom.apply(&dirty_tex, &out_dirty);
+            let a = out_clean.read_rgba_f32(0);
+            let b = out_dirty.read_rgba_f32(0);
+            assert!(b.iter().all(|v| v.is_finite()), "{name}: non-finite output");
+            for t in [bloom.bloom_texture().unwrap(), bloom.bright_texture().unwrap()] {
+                assert!(t.read_rgba_f32(0).iter().all(|v| v.is_finite()), "{name}: non-finite intermediate");
+            }
+            // Outside the bad pixels themselves (and, for +Inf, outside a 32-pixel radius where
+            // the clamped 1000 highlight blooms), the difference stays under 0.05: no box.
+            let st = spread_stats(&a, &b, (w, h), nan_xy, inf_xy, 32.0);
+            let (worst_nan, worst_inf, worst_far, spread) = (st[0], st[1], st[2], st[3]);
+            eprintln!("nan/inf {name}: max diff near NaN {worst_nan:.3e}, near Inf {worst_inf:.3e} (over 0.05 up to {spread:.1} px away), elsewhere {worst_far:.3e}");
+            assert!(
+                worst_nan <= 0.05 && worst_far <= 0.05,
+                "{name}: NaN/Inf spread: {worst_nan} near NaN, {worst_far} elsewhere"
+            );
+            // The +Inf texel itself comes out as the fp16 maximum (additive), or mixed from it.
+            let k = ((inf_xy.1 * w + inf_xy.0) * 4) as usize;
+            let lowest = if s.mode == BloomMode::Gaussian { 65504.0 } else { (1.0 - s.strength) * 65504.0 };
+            assert!(b[k] >= lowest - 1.0 && b[k] <= 65504.0, "{name}: +Inf input texel gave {}", b[k]);
+        }
+    });
+}
+
+#[test]
+fn zero_size_does_nothing_until_resized() {
+    with_gl(|ctx| {
+        for s in [BloomSettings::MEDIUM, BloomSettings::HIGH] {
+            let input = upload(ctx, 32, 32, TextureFormat::Rgba32f, &scene(32, 32));
+            let out = target(ctx, 32, 32, TextureFormat::Rgba32f);
+            out.clear([0.25, 0.5, 0.75, 1.0]);
+            let mut bloom = Bloom::new(ctx, (0, 720), s.clone()).unwrap();
+            assert!(bloom.bright_texture().is_none() && bloom.bloom_texture().is_none());
+            assert!(bloom.mip_textures().is_empty());
+            bloom.apply(&input, &out);
+            assert!(out.read_rgba_f32(0).chunks(4).all(|p| p == [0.25, 0.5, 0.75, 1.0]), "output touched at zero size");
+            bloom.resize((32, 32)).unwrap();
+            bloom.apply(&input, &out);
+            assert!(out.read_rgba_f32(0).chunks(4).any(|p| p != [0.25, 0.5, 0.75, 1.0]));
+            bloom.resize((1280, 0)).unwrap();
+            bloom.apply(&input, &out);
+            assert!(bloom.bloom_texture().is_none());
+            // Tiny sizes still work (mips clamp to 1x1).
+            bloom.resize((3, 1)).unwrap();
+            bloom.apply(&input, &out);
+        }
+    });
+}
+
+#[test]
+fn invalid_settings_are_errors_and_keep_the_old_ones() {
+    with_gl(|ctx| {
+        let bad = BloomSettings { mip_count: 12, ..BloomSettings::HIGH };
+        assert!(matches!(Bloom::new(ctx, (64, 64), bad.clone()), Err(EffectError::Setting { field: "mip_count", .. })));
+        let mut bloom = Bloom::new(ctx, (64, 64), BloomSettings::default()).unwrap();
+        assert_eq!(bloom.settings().mode, BloomMode::MipChain);
+        let err = bloom.set_settings(BloomSettings { strength: f32::NAN, ..BloomSettings::LOW }).unwrap_err();
+        assert!(err.to_string().contains("strength"), "{err}");
+        assert_eq!(bloom.settings(), &BloomSettings::HIGH);
+        bloom.set_settings(BloomSettings::LOW).unwrap();
+        assert_eq!(bloom.mip_textures().len(), 0);
+        assert_eq!(bloom.bright_texture().unwrap().size(), (16, 16));
+    });
+}
+
+#[test]
+fn a_constant_image_stays_constant_through_the_karis_chain() {
+    with_gl(|ctx| {
+        let (w, h) = (64u32, 64u32);
+        let c = [0.8f32, 0.4, 2.0, 1.0];
+        let px: Vec<f32> = (0..w * h).flat_map(|_| c).collect();
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &px);
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        let mut bloom = Bloom::new(ctx, (w, h), BloomSettings { strength: 0.5, ..BloomSettings::ULTRA }).unwrap();
+        bloom.apply(&input, &out);
+        let got = out.read_rgba_f32(0);
+        assert_close("bloom-constant", &got, &px, w, h, Tolerance::all_within(2e-3));
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cost
+
+/// (median, minimum) of 10 timed runs after 2 warm-up runs, glFinish around each, in ms.
+fn median_ms(ctx: &Context, bloom: &mut Bloom, input: &Texture2D, out: &Framebuffer) -> (f64, f64) {
+    for _ in 0..2 {
+        bloom.apply(input, out);
+    }
+    let mut t = Vec::new();
+    for _ in 0..10 {
+        unsafe { gl::Finish() };
+        let start = std::time::Instant::now();
+        bloom.apply(input, out);
+        unsafe { gl::Finish() };
+        t.push(start.elapsed().as_secs_f64() * 1e3);
+    }
+    let _ = ctx;
+    t.sort_by(f64::total_cmp);
+    ((t[4] + t[5]) / 2.0, t[0])
+}
+
+#[test]
+#[ignore = "timing: run with --ignored --nocapture on the target machine"]
+fn cost_at_1280x720() {
+    with_gl(|ctx| {
+        let (w, h) = (1280u32, 720u32);
+        let input = upload(ctx, w, h, TextureFormat::Rgba16f, &scene(w, h));
+        let out = target(ctx, w, h, TextureFormat::Rgba16f);
+        eprintln!("renderer: {}", ctx.info().renderer);
+        for (name, s) in [
+            ("LOW", BloomSettings::LOW),
+            ("MEDIUM", BloomSettings::MEDIUM),
+            ("HIGH", BloomSettings::HIGH),
+            ("ULTRA", BloomSettings::ULTRA),
+        ] {
+            let mut bloom = Bloom::new(ctx, (w, h), s).unwrap();
+            let (med, min) = median_ms(ctx, &mut bloom, &input, &out);
+            eprintln!("{name}: median {med:.2} ms, min {min:.2} ms (10 runs)");
+        }
+    });
+}
