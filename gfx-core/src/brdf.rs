@@ -48,12 +48,14 @@ fn clamp_alpha(a: f32) -> f32 {
 /// GGX / Trowbridge-Reitz normal distribution
 /// `D = a² / (π ((n·h)² (a² - 1) + 1)²)`.
 ///
-/// `a` is clamped to `[MIN_ALPHA, 1]` and `n·h` to `[0, 1]`, so it is always finite.
+/// `a` is clamped to `[MIN_ALPHA, 1]` and `n·h` to `[0, 1]`, so it is always finite. Evaluated
+/// in f64: near the peak at low roughness `(n·h)²(a² − 1) + 1` cancels catastrophically in f32
+/// (1.5% error at `a = MIN_ALPHA`), and this is the reference the shaders are checked against.
 pub fn d_ggx(n_dot_h: f32, a: f32) -> f32 {
-    let a2 = clamp_alpha(a) * clamp_alpha(a);
-    let nh = saturate(n_dot_h);
+    let a2 = f64::from(clamp_alpha(a)) * f64::from(clamp_alpha(a));
+    let nh = f64::from(saturate(n_dot_h));
     let denom = nh * nh * (a2 - 1.0) + 1.0;
-    a2 / (PI * denom * denom)
+    (a2 / (std::f64::consts::PI * denom * denom)) as f32
 }
 
 /// Height-correlated Smith-GGX visibility (Heitz 2014, Filament):

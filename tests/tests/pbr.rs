@@ -1,6 +1,6 @@
 //! The lit pass against the CPU reference (`gfx_core::brdf`), its extremes, and batching.
 
-use gfx_core::brdf::{evaluate_vectors, FP16_MAX};
+use gfx_core::brdf::{evaluate, BrdfInput, FP16_MAX};
 use gfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
 use gfx_gl::{Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
@@ -10,20 +10,21 @@ use glfx_tests::with_gl;
 use effects::common::FullscreenTriangle;
 use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 
-const GRID: u32 = 128;
+const GRID: u32 = 256;
 
-/// The parameters of pixel (x, y): roughness and metallic by 16-pixel column blocks, the view
-/// and light angles within the block. Mirrored exactly by `BRDF_GRID_GLSL`.
-fn grid_params(x: u32, y: u32) -> (Vec3, Vec3, f32, f32, Vec3) {
-    let roughness = (x / 16) as f32 / 7.0; // 0 .. 1, including exactly 0 and 1
-    let metallic = ((y / 16) % 2) as f32;
-    let albedo = if (y / 32).is_multiple_of(2) { Vec3::new(0.9, 0.5, 0.1) } else { Vec3::new(0.0, 1.0, 0.0) };
-    let tv = (x % 16) as f32 / 15.0 * std::f32::consts::FRAC_PI_2; // 0 .. grazing
-    let tl = (y % 16) as f32 / 15.0 * 1.9 - 0.2; // includes n·l <= 0
-    let phi = ((y / 64) as f32) * 2.0;
-    let v = Vec3::new(tv.sin(), 0.0, tv.cos());
-    let l = Vec3::new(-tl.sin() * phi.cos(), tl.sin() * phi.sin(), tl.cos());
-    (v, l, roughness, metallic, albedo)
+/// The BRDF parameters of pixel (x, y), taken from the bits of the position: x = roughness (3
+/// bits) | n·v (3) | n·h (2); y = metallic (1) | albedo (1) | n·l (3) | v·h (3). Every value is
+/// a small fraction, computed identically by `BRDF_GRID_GLSL`; the grid includes roughness 0 and
+/// 1, n·v = 0 (grazing), n·l <= 0 and n·h = 1 (the GGX peak).
+fn grid_params(x: u32, y: u32) -> BrdfInput {
+    let roughness = (x >> 5) as f32 / 7.0;
+    let n_dot_v = ((x >> 2) & 7) as f32 / 7.0;
+    let n_dot_h = 0.25 + 0.75 * (x & 3) as f32 / 3.0;
+    let metallic = (y >> 7) as f32;
+    let albedo = if (y >> 6) & 1 == 0 { Vec3::new(0.9, 0.5, 0.1) } else { Vec3::new(0.0, 1.0, 0.0) };
+    let n_dot_l = ((y >> 3) & 7) as f32 / 7.0 * 1.2 - 0.2;
+    let v_dot_h = (y & 7) as f32 / 7.0;
+    BrdfInput { n_dot_v, n_dot_l, n_dot_h, v_dot_h, perceptual_roughness: roughness, metallic, albedo }
 }
 
 const BRDF_GRID_GLSL: &str = r#"
@@ -34,17 +35,14 @@ const BRDF_GRID_GLSL: &str = r#"
 out vec4 o;
 void main() {
     uint x = uint(gl_FragCoord.x), y = uint(gl_FragCoord.y);
-    float roughness = float(x / 16u) / 7.0;
-    float metallic = float((y / 16u) % 2u);
-    vec3 albedo = ((y / 32u) % 2u) == 0u ? vec3(0.9, 0.5, 0.1) : vec3(0.0, 1.0, 0.0);
-    float tv = float(x % 16u) / 15.0 * 1.5707963;
-    float tl = float(y % 16u) / 15.0 * 1.9 - 0.2;
-    float phi = float(y / 64u) * 2.0;
-    vec3 n = vec3(0, 0, 1);
-    vec3 v = vec3(sin(tv), 0.0, cos(tv));
-    vec3 l = vec3(-sin(tl) * cos(phi), sin(tl) * sin(phi), cos(tl));
-    vec3 h = normalize(v + l);
-    vec3 c = brdf_eval(dot(n, v), dot(n, l), dot(n, h), clamp(dot(v, h), 0.0, 1.0), roughness, metallic, albedo);
+    float roughness = float(x >> 5u) / 7.0;
+    float n_dot_v = float((x >> 2u) & 7u) / 7.0;
+    float n_dot_h = 0.25 + 0.75 * float(x & 3u) / 3.0;
+    float metallic = float(y >> 7u);
+    vec3 albedo = ((y >> 6u) & 1u) == 0u ? vec3(0.9, 0.5, 0.1) : vec3(0.0, 1.0, 0.0);
+    float n_dot_l = float((y >> 3u) & 7u) / 7.0 * 1.2 - 0.2;
+    float v_dot_h = float(y & 7u) / 7.0;
+    vec3 c = brdf_eval(n_dot_v, n_dot_l, n_dot_h, v_dot_h, roughness, metallic, albedo);
     o = vec4(min(c, vec3(65504.0)), 1.0);
 }
 "#;
@@ -63,8 +61,7 @@ fn glsl_brdf_matches_the_cpu_reference() {
         let (mut worst, mut worst_at, mut over) = (0f32, (0, 0), 0usize);
         for y in 0..GRID {
             for x in 0..GRID {
-                let (v, l, r, m, a) = grid_params(x, y);
-                let cpu = evaluate_vectors(Vec3::Z, v, l, r, m, a);
+                let cpu = evaluate(&grid_params(x, y));
                 let i = ((y * GRID + x) * 4) as usize;
                 for c in 0..3 {
                     let (g, e) = (px[i + c], cpu[c]);
@@ -81,10 +78,10 @@ fn glsl_brdf_matches_the_cpu_reference() {
         }
         let frac = over as f64 / (GRID * GRID * 3) as f64;
         println!("GLSL vs CPU BRDF: max relative error {worst:.2e} at {worst_at:?}; {:.3}% over 1e-3", frac * 100.0);
-        // Tolerance: every value within 1% relative (the mirror peak at roughness 0.045, where
-        // D = 77,600 amplifies f32 differences in sin/cos), and at most 1% of values over 1e-3.
-        assert!(worst < 1e-2, "GLSL BRDF differs from the CPU by {worst:.2e} (relative) at {worst_at:?}");
-        assert!(frac < 0.01, "{:.3}% of values differ by more than 1e-3 relative", frac * 100.0);
+        // Tolerance: every value within 1e-3 relative (absolute below 5e-3), for the same
+        // inputs on both sides; f32 rounding alone stays well under it.
+        assert!(worst < 1e-3, "GLSL BRDF differs from the CPU by {worst:.2e} (relative) at {worst_at:?}");
+        assert_eq!(over, 0, "{:.3}% of values differ by more than 1e-3 relative", frac * 100.0);
     });
 }
 

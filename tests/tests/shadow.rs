@@ -598,12 +598,11 @@ fn shadows_start_at_the_occluder_base() {
                 let t_end = shadow.texel_world_size(cascade_at(&shadow, &camera, Vec3::X * end));
                 let gap = (x_start - base) / t_start;
                 let end_error = (x_end - end).abs() / t_end;
-                // The normal offset lifts the point by (offset + kernel radius) texels (times
-                // the sine of the angle to the sun, cos(elevation)), which moves its lookup
-                // 1/tan(elevation) as far
-                // along the ground: the shadow's far end comes that much early.
+                // The normal offset lifts the point by (offset + kernel radius) texels, which
+                // moves its lookup 1/tan(elevation) as far along the ground: the shadow's far
+                // end comes that much early (plus up to 2 texels of PCF blur and rounding).
                 let offset = settings.normal_offset_texels + settings.pcf.radius_texels();
-                let max_end_error = offset * e.cos() / e.tan() + 2.0;
+                let max_end_error = offset / e.tan() + 2.0;
                 println!("peter-panning {what} {name}: shadow {x_start:.4}..{x_end:.4} (true {base}..{end:.4}); start gap {gap:.2} texels, end error {end_error:.2} texels (bound {max_end_error:.2})");
                 assert!(gap <= MAX_START_GAP_TEXELS, "{what} {name}: the shadow starts {gap:.2} texels from the base");
                 assert!(end_error <= max_end_error, "{what} {name}: the shadow ends {end_error:.2} texels off");

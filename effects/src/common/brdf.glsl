@@ -8,7 +8,9 @@ const float MIN_N_DOT_V = 1e-4;
 
 float d_ggx(float n_dot_h, float a) {
     float a2 = a * a;
-    float f = (n_dot_h * n_dot_h) * (a2 - 1.0) + 1.0;
+    // (n·h)²(a² − 1) + 1 rewritten as (1 − n·h)(1 + n·h) + (n·h)² a²: the naive form cancels
+    // near the peak at low roughness (1.5% error at r = 0.045 in fp32); this one is exact at n·h = 1.
+    float f = (1.0 - n_dot_h) * (1.0 + n_dot_h) + n_dot_h * n_dot_h * a2;
     return a2 / (PI * f * f);
 }
 
