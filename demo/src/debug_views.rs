@@ -63,7 +63,7 @@ impl DebugViews {
             if self.tbn_lines.is_none() {
                 self.tbn_lines = Some(TbnLines::new(ctx)?);
             }
-            let length = (gpu.bounds().extent().length() * 0.004).clamp(0.01, 1.0);
+            let length = (gpu.bounds().extent().length() * 0.0015).clamp(0.01, 0.5);
             self.tbn_lines.as_ref().expect("created above").draw(gpu, vp, length);
         }
         Ok(replaced)

@@ -104,7 +104,7 @@ pub fn cube(aspect: f32) -> Scene {
 /// The showcase: paved ground, a brick house with a tiled roof, steel cylinders, a solar
 /// panel, the Stanford dragon, a roughness/metallic sphere grid, point lights and a low sun.
 pub fn showcase(aspect: f32) -> Scene {
-    let mut s = Scene::new(camera(Vec3::new(9.0, 3.2, 11.0), Vec3::new(0.0, 1.2, 0.0), aspect));
+    let mut s = Scene::new(camera(Vec3::new(6.5, 2.6, 7.5), Vec3::new(-0.5, 0.9, -0.8), aspect));
     let pave = textured_material(&mut s, TextureSet::Pavement, TEXTURE_SIZE);
     let bricks = textured_material(&mut s, TextureSet::Bricks, TEXTURE_SIZE);
     let roof = textured_material(&mut s, TextureSet::RoofTiles, TEXTURE_SIZE);

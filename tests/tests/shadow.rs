@@ -759,10 +759,10 @@ fn measure_preset_cost() {
             let shader = test_shader(ctx, "shadowtest/visibility.glsl", VISIBILITY_GLSL, shadow.defines());
             let mut pass = || assert!(shadow.render(&caster, &sun, &camera));
             let mut base = || draw_visibility(&base_shader, &plain, &caster, &camera, to_sun(&sun), &fb);
-            let t = best_interleaved(&mut [&mut pass, &mut base], 9);
+            let t = best_interleaved(&mut [&mut pass, &mut base], 25);
             let mut lit = || draw_visibility(&shader, &shadow, &caster, &camera, to_sun(&sun), &fb);
             let mut base = || draw_visibility(&base_shader, &plain, &caster, &camera, to_sun(&sun), &fb);
-            let l = best_interleaved(&mut [&mut lit, &mut base], 9);
+            let l = best_interleaved(&mut [&mut lit, &mut base], 25);
             let (pass, lit, base) = (t[0], l[0], l[1]);
             println!("cost {name}: shadow pass {pass:.2} ms, sampling {:.2} ms (lit pass {lit:.2} ms, without shadows {base:.2} ms)", lit - base);
         }
