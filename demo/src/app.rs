@@ -40,7 +40,8 @@ pub fn open_context(args: &Args) -> Result<Context> {
     Ok(ctx)
 }
 
-fn apply_camera_flag(args: &Args, scene: &mut gfx_core::Scene) {
+/// Applies `--camera x,y,z,yaw,pitch` (degrees) to the scene's camera.
+pub fn apply_camera_flag(args: &Args, scene: &mut gfx_core::Scene) {
     if let Some([x, y, z, yaw, pitch]) = args.camera {
         let c = &mut scene.camera;
         c.position = Vec3::new(x, y, z);
@@ -64,7 +65,7 @@ pub fn run(args: &Args) -> Result<()> {
         Preset::from_args(args)?,
         timer,
     )?;
-    apply_debug_flag(&args.debug, &mut renderer);
+    apply_debug_flag(&args.debug, &mut renderer)?;
     let mut events = ctx.sdl().event_pump().map_err(anyhow::Error::msg)?;
     let mut input = FlyInput::new();
     let tick = Duration::from_secs_f64(1.0 / args.tick_rate);
@@ -115,10 +116,13 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn apply_debug_flag(views: &[String], r: &mut Renderer) {
+fn apply_debug_flag(views: &[String], r: &mut Renderer) -> Result<()> {
     use effects::debug::VertexAttribute as A;
     for v in views {
         match v.as_str() {
+            "naninf" => {
+                r.post().toggle_nan_view()?;
+            }
             "hud" => r.debug.hud = true,
             "normals" => r.debug.vertex = Some(A::Normal),
             "tangents" => r.debug.vertex = Some(A::Tangent),
@@ -129,6 +133,7 @@ fn apply_debug_flag(views: &[String], r: &mut Renderer) {
             _ => {}
         }
     }
+    Ok(())
 }
 
 /// The final pose, in `--camera` syntax (scripts compare it with the start).
@@ -200,6 +205,7 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         Keycode::D if alt => r.debug.hud = !r.debug.hud,
         Keycode::N if ctrl => r.debug.tbn = !r.debug.tbn,
         Keycode::B if ctrl => r.debug.buffers = !r.debug.buffers,
+        Keycode::I if ctrl => eprintln!("NaN/Inf view: {}", r.post().toggle_nan_view()?),
         Keycode::G => {
             let mouse = ctx.sdl().mouse();
             mouse.set_relative_mouse_mode(!mouse.relative_mouse_mode());

@@ -146,13 +146,20 @@ pub fn run(args: &Args) -> Result<()> {
     let args = Args { headless: true, ..args.clone() };
     let ctx = open_context(&args)?;
     let frames = args.frames.unwrap_or(20) as usize;
-    let scene = scenes::build(&args.scene, args.model.as_deref(), args.width as f32 / args.height as f32)?;
+    let mut scene = scenes::build(&args.scene, args.model.as_deref(), args.width as f32 / args.height as f32)?;
+    crate::app::apply_camera_flag(&args, &mut scene);
     let mut rows = Vec::new();
     for (name, features) in steps() {
         let (frame_ms, passes) = measure(&ctx, &args, &scene, features, frames)?;
         eprintln!("{name}: {frame_ms:.2} ms");
         rows.push(Step { name, frame_ms, passes });
     }
+    // Irrelevant effects cost nothing: +post with scattering and flare off. When the sun is not
+    // in view this equals +post (those passes did not run); when it is, the gap is their cost.
+    let bloom_only =
+        Features { post: PostFeatures { bloom: true, scattering: false, flare: false }, ..steps()[3].1.clone() };
+    let (frame_ms, passes) = measure(&ctx, &args, &scene, bloom_only, frames)?;
+    rows.push(Step { name: "+post without scattering and flare", frame_ms, passes });
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
     for n in [100, 1000, 10000] {
@@ -185,10 +192,16 @@ fn markdown(header: &str, rows: &[Step], submit: &[(usize, f64, f64)]) -> String
     let mut s = format!("{header}\n\n| configuration | frame (median ms) | effect's cost (ms) |\n|---|---|---|\n");
     let base = rows.first().map(|r| r.frame_ms).unwrap_or(0.0);
     for (i, r) in rows.iter().enumerate() {
-        let cost = if i == 0 { "–".to_string() } else { format!("{:+.2}", r.frame_ms - rows[i - 1].frame_ms) };
+        let cost = match i {
+            0 => "–".to_string(),
+            // Compared with +post: what scattering and flare cost in this view.
+            4 => format!("{:+.2} vs +post", r.frame_ms - rows[3].frame_ms),
+            _ => format!("{:+.2}", r.frame_ms - rows[i - 1].frame_ms),
+        };
         let _ = writeln!(s, "| {} | {:.2} | {} |", r.name, r.frame_ms, cost);
     }
-    let _ = writeln!(s, "\nTotal over the baseline: {:+.2} ms", rows.last().map(|r| r.frame_ms).unwrap_or(base) - base);
+    let total = rows.get(3).map(|r| r.frame_ms).unwrap_or(base) - base;
+    let _ = writeln!(s, "\nAll effects over the baseline: {total:+.2} ms");
     for r in rows {
         let _ = writeln!(s, "\n{} — per pass (median):\n\n| pass | CPU ms | GPU ms |\n|---|---|---|", r.name);
         for (name, cpu, gpu) in &r.passes {

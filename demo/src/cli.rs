@@ -28,7 +28,7 @@ OPTIONS:
         --screenshot <PATH>   write a PNG of the last frame (with --frames)
         --shader-dir <DIR>    read and hot-reload shaders from DIR
         --timing <MODE>       auto | sync | async (GPU pass timing)
-        --debug <LIST>        start with debug views: hud,normals,tangents,bitangents,uvs,tbn,buffers
+        --debug <LIST>        start with debug views: hud,normals,tangents,bitangents,uvs,tbn,buffers,naninf
         --json <PATH>         (bench) also write the table as JSON
         --all-presets         (bench) also time every pass under each preset
         --help                this text
@@ -37,6 +37,7 @@ KEYS:
     W/A/S/D move, Space up, Left Shift down, mouse look; G grabs the mouse
     wheel or +/- speed; Esc quits; F12 screenshot
     Alt+D overlay (FPS, passes, camera, scene); Ctrl+D vertex debug view; Ctrl+N TBN vectors
+    Ctrl+B intermediate buffers; Ctrl+I NaN/Inf view
     N normal maps, H shadows, B bloom, V light scattering, F lens flare, T next tone mapper";
 
 /// All options.
@@ -180,7 +181,7 @@ fn parse_effects(list: &str) -> Result<Vec<String>> {
 }
 
 /// Debug views `--debug` knows.
-pub const DEBUG_VIEWS: &[&str] = &["hud", "normals", "tangents", "bitangents", "uvs", "tbn", "buffers"];
+pub const DEBUG_VIEWS: &[&str] = &["hud", "normals", "tangents", "bitangents", "uvs", "tbn", "buffers", "naninf"];
 
 fn parse_debug(list: &str) -> Result<Vec<String>> {
     list.split(',')

@@ -13,7 +13,7 @@ use effects::debug::OverlayMode;
 use effects::flare::{Flare, FlareSettings};
 use effects::hdr::{HdrFormat, HdrTarget};
 use effects::scattering::{Scattering, ScatteringSettings};
-use effects::tonemap::{Operator, Tonemap, TonemapSettings};
+use effects::tonemap::{Operator, Tonemap, TonemapSettings, View};
 
 use crate::debug_views::Shown;
 
@@ -109,6 +109,14 @@ impl PostChain {
         self.settings.tonemap.operator = all[(i + 1) % all.len()];
         self.tonemap.set_settings(self.settings.tonemap.clone())?;
         Ok(self.settings.tonemap.operator)
+    }
+
+    /// Toggles the NaN/Inf debug view of the tone mapper's input; returns whether it is on.
+    pub fn toggle_nan_view(&mut self) -> Result<bool> {
+        let t = &mut self.settings.tonemap;
+        t.view = if t.view == View::NanInf { View::Tonemapped } else { View::NanInf };
+        self.tonemap.set_settings(t.clone())?;
+        Ok(t.view == View::NanInf)
     }
 
     fn ensure(&mut self, f: PostFeatures) -> Result<()> {

@@ -235,44 +235,38 @@ impl Texture2D {
     }
 
     /// Uploads tightly packed bytes for `level` in the format's pixel layout (bottom row first).
+    /// A slice of the wrong length is refused with a warning (GL would read past its end).
     pub fn upload_bytes(&self, level: u32, bytes: &[u8]) {
-        let (_, format, _) = self.desc.format.gl();
-        let (w, h) = self.level_size(level);
-        unsafe {
-            gl::BindTexture(gl::TEXTURE_2D, self.id);
-            gl::PixelStorei(gl::UNPACK_ALIGNMENT, 1);
-            gl::TexSubImage2D(
-                gl::TEXTURE_2D,
-                level as i32,
-                0,
-                0,
-                w as i32,
-                h as i32,
-                format,
-                gl::UNSIGNED_BYTE,
-                bytes.as_ptr() as *const _,
-            );
-        }
+        self.upload(level, gl::UNSIGNED_BYTE, 1, bytes.as_ptr() as *const _, bytes.len());
     }
 
     /// Uploads floats for `level` (bottom row first), as many channels as the format has.
+    /// A slice of the wrong length is refused with a warning.
     pub fn upload_f32(&self, level: u32, data: &[f32]) {
+        self.upload(level, gl::FLOAT, 4, data.as_ptr() as *const _, std::mem::size_of_val(data));
+    }
+
+    fn upload(&self, level: u32, ty: gl::types::GLenum, size: usize, ptr: *const std::ffi::c_void, bytes: usize) {
         let (_, format, _) = self.desc.format.gl();
         let (w, h) = self.level_size(level);
+        let channels = match format {
+            gl::RED | gl::DEPTH_COMPONENT => 1,
+            gl::RG => 2,
+            gl::RGB => 3,
+            _ => 4,
+        };
+        let expected = (w * h) as usize * channels * size;
+        if bytes != expected || level >= self.desc.mip_levels {
+            eprintln!(
+                "warning: texture '{}': upload of {bytes} bytes to level {level} ({w}x{h}, {channels} channels) expected {expected}; skipped",
+                self.desc.label
+            );
+            return;
+        }
         unsafe {
             gl::BindTexture(gl::TEXTURE_2D, self.id);
-            gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
-            gl::TexSubImage2D(
-                gl::TEXTURE_2D,
-                level as i32,
-                0,
-                0,
-                w as i32,
-                h as i32,
-                format,
-                gl::FLOAT,
-                data.as_ptr() as *const _,
-            );
+            gl::PixelStorei(gl::UNPACK_ALIGNMENT, if size == 1 { 1 } else { 4 });
+            gl::TexSubImage2D(gl::TEXTURE_2D, level as i32, 0, 0, w as i32, h as i32, format, ty, ptr);
         }
     }
 

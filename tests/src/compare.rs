@@ -108,3 +108,25 @@ pub fn save_png(path: &std::path::Path, rgba: &[u8], w: u32, h: u32) {
         eprintln!("could not write {}: {e}", path.display());
     }
 }
+
+/// Compares RGBA8 pixels (bottom row first, as GL reads them) with the golden image
+/// `tests/golden/NAME.png` under `tol` (`max_abs` in 0..1 units, e.g. 5/255). With
+/// `GLFX_UPDATE_GOLDEN=1` the golden is (re)written instead. A missing golden is a failure that
+/// says how to create it.
+pub fn assert_golden(name: &str, rgba8: &[u8], w: u32, h: u32, tol: Tolerance) -> Report {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden").join(format!("{name}.png"));
+    if std::env::var_os("GLFX_UPDATE_GOLDEN").is_some() {
+        save_png(&path, rgba8, w, h);
+        eprintln!("updated golden {}", path.display());
+    }
+    let golden = match image::open(&path) {
+        Ok(img) => img.to_rgba8(),
+        Err(e) => panic!("{name}: cannot read golden {}: {e}\n  create it with GLFX_UPDATE_GOLDEN=1", path.display()),
+    };
+    assert_eq!((golden.width(), golden.height()), (w, h), "{name}: golden {} has another size", path.display());
+    // The golden is stored top row first; flip it to GL's order and compare as floats.
+    let row = (w * 4) as usize;
+    let expected: Vec<f32> = golden.as_raw().chunks_exact(row).rev().flatten().map(|&b| b as f32 / 255.0).collect();
+    let actual: Vec<f32> = rgba8.iter().map(|&b| b as f32 / 255.0).collect();
+    assert_close(name, &actual, &expected, w, h, tol)
+}

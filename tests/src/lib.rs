@@ -16,7 +16,7 @@ use std::sync::Mutex;
 
 use gfx_gl::{Context, ContextConfig};
 
-pub use compare::{assert_close, compare, Tolerance};
+pub use compare::{assert_close, assert_golden, compare, Tolerance};
 
 static GL_LOCK: Mutex<()> = Mutex::new(());
 

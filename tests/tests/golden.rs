@@ -1,0 +1,63 @@
+//! Golden images (as in the wgpu examples): a lit, shadowed, tone-mapped frame compared with
+//! `tests/golden/*.png` under Filament's tolerance (5/255 per channel, 0.1% of pixels).
+//! Regenerate with `GLFX_UPDATE_GOLDEN=1 cargo test -p glfx-tests --test golden` after an
+//! intended change, and look at the new image before committing it.
+
+use gfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
+use gfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glam::{Mat4, Vec3};
+use glfx_tests::{assert_golden, with_gl, Tolerance};
+
+use effects::hdr::{HdrFormat, HdrTarget};
+use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use effects::shadow::{ShadowMap, ShadowSettings};
+use effects::tonemap::{Tonemap, TonemapSettings};
+
+const SIZE: u32 = 128;
+
+fn scene() -> Scene {
+    let cam = Camera::looking_at(Vec3::new(2.4, 2.0, 3.2), Vec3::new(0.0, 0.3, 0.0), 1.0, 1.0, 0.1, 50.0);
+    let mut s = Scene::new(cam);
+    let cube = s.add_mesh(primitives::cube(1.0));
+    let ground = s.add_mesh(primitives::plane(8.0, 8.0, 1, 1.0));
+    let orange = s.add_material(Material { albedo: Vec3::new(0.9, 0.35, 0.1), roughness: 0.35, ..Material::default() });
+    let metal = s.add_material(Material {
+        albedo: Vec3::new(0.9, 0.9, 0.95),
+        roughness: 0.2,
+        metallic: 1.0,
+        ..Material::default()
+    });
+    let grey = s.add_material(Material { albedo: Vec3::splat(0.5), roughness: 0.8, ..Material::default() });
+    s.add_draw(cube, orange, Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)) * Mat4::from_rotation_y(0.6));
+    s.add_draw(cube, metal, Mat4::from_translation(Vec3::new(-1.3, 0.25, 0.8)) * Mat4::from_scale(Vec3::splat(0.5)));
+    s.add_draw(ground, grey, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.4, -1.0, -0.6).normalize(), Vec3::ONE, 3.0));
+    s.point_lights.push(PointLight {
+        position: Vec3::new(1.2, 0.8, 1.2),
+        color: Vec3::new(0.3, 0.5, 1.0),
+        intensity: 3.0,
+        range: 5.0,
+    });
+    s.ambient = Vec3::splat(0.08);
+    s
+}
+
+#[test]
+fn lit_shadowed_tonemapped_scene_matches_its_golden() {
+    with_gl(|ctx| {
+        let s = scene();
+        let gpu = GpuScene::new(ctx, &s).unwrap();
+        let mut shadow = ShadowMap::new(ctx, ShadowSettings::MEDIUM).unwrap();
+        assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
+        let hdr = HdrTarget::new(ctx, (SIZE, SIZE), HdrFormat::Rgba16f).unwrap();
+        hdr.clear_to([0.3, 0.4, 0.6, 1.0]);
+        let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+        Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &frame, hdr.framebuffer()).unwrap();
+        let out = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba8, "ldr")).unwrap();
+        let out = Framebuffer::new(ctx, vec![out], None, "ldr").unwrap();
+        Tonemap::new(ctx, (SIZE, SIZE), TonemapSettings::FILMIC).unwrap().apply(hdr.color(), &out);
+        let px = out.read_rgba8(0);
+        let report = assert_golden("lit_scene", &px, SIZE, SIZE, Tolerance::FILAMENT);
+        println!("golden lit_scene: max diff {:.4}, {} failing pixels", report.max_diff, report.failing);
+    });
+}
