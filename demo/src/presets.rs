@@ -54,6 +54,8 @@ impl Preset {
                 HdrFormat::Rgba16f,
             ),
         };
+        // The showcase's sun disc is small; a wider, brighter source makes the shafts readable.
+        let scattering = ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..scattering };
         let post = PostSettings { bloom, scattering, flare, tonemap: TonemapSettings::FILMIC, hdr_format };
         Preset { shadow, post }
     }
