@@ -168,13 +168,18 @@ fn parse_effects(list: &str) -> Result<Vec<String>> {
         "none" | "" => return Ok(Vec::new()),
         _ => {}
     }
+    parse_list(list, ALL_EFFECTS, "--effects", "effect")
+}
+
+/// Splits a comma list, each name one of `known`.
+fn parse_list(list: &str, known: &[&str], flag: &str, what: &str) -> Result<Vec<String>> {
     list.split(',')
-        .map(|e| {
-            let e = e.trim();
-            if ALL_EFFECTS.contains(&e) {
-                Ok(e.to_string())
+        .map(|v| {
+            let v = v.trim();
+            if known.contains(&v) {
+                Ok(v.to_string())
             } else {
-                Err(anyhow!("--effects: unknown effect '{e}'; known: {}", ALL_EFFECTS.join(",")))
+                Err(anyhow!("{flag}: unknown {what} '{v}'; known: {}", known.join(",")))
             }
         })
         .collect()
@@ -184,16 +189,7 @@ fn parse_effects(list: &str) -> Result<Vec<String>> {
 pub const DEBUG_VIEWS: &[&str] = &["hud", "normals", "tangents", "bitangents", "uvs", "tbn", "buffers", "naninf"];
 
 fn parse_debug(list: &str) -> Result<Vec<String>> {
-    list.split(',')
-        .map(|v| {
-            let v = v.trim();
-            if DEBUG_VIEWS.contains(&v) {
-                Ok(v.to_string())
-            } else {
-                Err(anyhow!("--debug: unknown view '{v}'; known: {}", DEBUG_VIEWS.join(",")))
-            }
-        })
-        .collect()
+    parse_list(list, DEBUG_VIEWS, "--debug", "view")
 }
 
 fn parse_camera(s: &str) -> Result<[f32; 5]> {

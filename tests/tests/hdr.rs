@@ -137,14 +137,7 @@ fn extreme_values_in_an_rgba32f_input_give_a_finite_output_in_unit_range() {
         draw_into(ctx, &passthrough(ctx), &src, &hdr);
         let float_out = target(ctx, n, n, TextureFormat::Rgba32f);
         let byte_out = target(ctx, n, n, TextureFormat::Rgba8);
-        for settings in [
-            TonemapSettings::THESIS,
-            TonemapSettings::THESIS_REINHARD,
-            TonemapSettings::FILMIC,
-            TonemapSettings::AGX,
-            TonemapSettings::NEUTRAL,
-            TonemapSettings::AUTO,
-        ] {
+        for (_, settings) in TonemapSettings::PRESETS {
             for exposure in [1e-4, 1.0, 1e4] {
                 let s = TonemapSettings { exposure, ..settings.clone() };
                 let mut tm = Tonemap::new(ctx, (n, n), s.clone()).unwrap();

@@ -133,6 +133,16 @@ impl TonemapSettings {
     pub const AUTO: TonemapSettings =
         TonemapSettings { auto_exposure: Some(AutoExposureSettings::DEFAULT), ..Self::FILMIC };
 
+    /// Every named preset, with its name.
+    pub const PRESETS: [(&'static str, TonemapSettings); 6] = [
+        ("THESIS", Self::THESIS),
+        ("THESIS_REINHARD", Self::THESIS_REINHARD),
+        ("FILMIC", Self::FILMIC),
+        ("AGX", Self::AGX),
+        ("NEUTRAL", Self::NEUTRAL),
+        ("AUTO", Self::AUTO),
+    ];
+
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
         check("exposure", self.exposure, MIN_EXPOSURE, MAX_EXPOSURE, "1e-4..=1e4")?;
@@ -175,14 +185,7 @@ mod tests {
 
     #[test]
     fn presets_are_valid_and_out_of_range_values_are_errors() {
-        for s in [
-            TonemapSettings::THESIS,
-            TonemapSettings::THESIS_REINHARD,
-            TonemapSettings::FILMIC,
-            TonemapSettings::AGX,
-            TonemapSettings::NEUTRAL,
-            TonemapSettings::AUTO,
-        ] {
+        for (_, s) in TonemapSettings::PRESETS {
             s.validate().unwrap();
         }
         assert_eq!(TonemapSettings::default(), TonemapSettings::FILMIC);
