@@ -19,12 +19,6 @@ impl PbrSettings {
     /// Every feature on.
     pub const HIGH: PbrSettings =
         PbrSettings { lighting: true, normal_maps: true, point_lights: true, max_point_lights: 16, shadows: true };
-    /// Only the sun and scalar-or-mapped materials, no normal maps, no point lights.
-    pub const LOW: PbrSettings =
-        PbrSettings { lighting: true, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: true };
-}
-
-impl PbrSettings {
     /// Albedo only: the benchmark's "no effects" row.
     pub const UNLIT: PbrSettings =
         PbrSettings { lighting: false, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: false };
