@@ -50,6 +50,38 @@ pub fn apply_camera_flag(args: &Args, scene: &mut gfx_core::Scene) {
     }
 }
 
+/// The fixed update tick, decoupled from rendering: how many ticks of `dt` are due.
+struct FixedTick {
+    dt: Duration,
+    last: Instant,
+    lag: Duration,
+}
+
+impl FixedTick {
+    fn new(rate_hz: f64) -> FixedTick {
+        FixedTick { dt: Duration::from_secs_f64(1.0 / rate_hz), last: Instant::now(), lag: Duration::ZERO }
+    }
+
+    /// Ticks due since the last call.
+    fn due(&mut self) -> u32 {
+        let now = Instant::now();
+        self.lag += now - self.last;
+        self.last = now;
+        let mut n = 0;
+        while self.lag >= self.dt {
+            self.lag -= self.dt;
+            n += 1;
+        }
+        n
+    }
+}
+
+/// The `cube` scene's rotation, advanced per tick.
+fn spin_cube(scene: &mut gfx_core::Scene, angle: &mut f32, dt: f32) {
+    *angle += dt * 0.8;
+    scene.items[0].transform = Mat4::from_rotation_y(*angle) * Mat4::from_rotation_x(*angle * 0.5);
+}
+
 /// Runs the showcase until Esc, the window closes, or `--frames` frames were drawn.
 pub fn run(args: &Args) -> Result<()> {
     let ctx = open_context(args)?;
@@ -57,40 +89,28 @@ pub fn run(args: &Args) -> Result<()> {
     let mut scene = scenes::build(&args.scene, args.model.as_deref(), aspect)?;
     apply_camera_flag(args, &mut scene);
     let timer = PassTimer::new(&ctx, timing_mode(&args.timing, &ctx));
-    let mut renderer = Renderer::new(
-        &ctx,
-        &scene,
-        (args.width, args.height),
-        Features::from_list(&args.effects),
-        Preset::from_args(args)?,
-        timer,
-    )?;
+    let features = Features::from_list(&args.effects);
+    let mut renderer =
+        Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args)?, timer)?;
     apply_debug_flag(&args.debug, &mut renderer)?;
     let mut events = ctx.sdl().event_pump().map_err(anyhow::Error::msg)?;
-    let mut input = FlyInput::new();
-    let tick = Duration::from_secs_f64(1.0 / args.tick_rate);
-    let (mut last, mut lag, mut frames, mut title_at) = (Instant::now(), Duration::ZERO, 0u64, Instant::now());
-    let mut frame_times: Vec<f64> = Vec::new();
-    let mut spin = 0.0f32;
-    loop {
+    let (mut input, mut clock) = (FlyInput::new(), FixedTick::new(args.tick_rate));
+    let animated = args.scene == "cube" && args.model.is_none();
+    let (mut frames, mut title_at, mut frame_times, mut spin) = (0u64, Instant::now(), Vec::new(), 0.0f32);
+    'frames: while args.frames.is_none_or(|n| frames < n) {
         for event in events.poll_iter() {
             if !handle_event(&event, &ctx, &mut renderer, &mut input, &mut scene)? {
-                print_camera(&scene.camera);
-                return Ok(());
+                break 'frames;
             }
         }
-        let now = Instant::now();
-        lag += now - last;
-        last = now;
-        while lag >= tick {
-            input.tick(&events.keyboard_state(), &mut scene.camera, tick.as_secs_f32());
-            if args.scene == "cube" && args.model.is_none() {
-                spin += tick.as_secs_f32() * 0.8;
-                scene.items[0].transform = Mat4::from_rotation_y(spin) * Mat4::from_rotation_x(spin * 0.5);
+        for _ in 0..clock.due() {
+            let dt = clock.dt.as_secs_f32();
+            input.tick(&events.keyboard_state(), &mut scene.camera, dt);
+            if animated {
+                spin_cube(&mut scene, &mut spin, dt);
             }
-            lag -= tick;
         }
-        if args.scene == "cube" {
+        if animated {
             renderer.gpu_scene().update_transforms(&scene);
         }
         ctx.poll_shaders();
@@ -105,11 +125,8 @@ pub fn run(args: &Args) -> Result<()> {
             renderer.hud = vec![format!("{fps:.1} FPS ({:.2} ms)   tick {} Hz", 1e3 / fps.max(1e-9), args.tick_rate)];
             title_at = Instant::now();
         }
-        if args.frames.is_some_and(|n| frames >= n) {
-            break;
-        }
     }
-    if let Some(path) = &args.screenshot {
+    if let (Some(path), true) = (&args.screenshot, args.frames.is_some_and(|n| frames >= n)) {
         save_screenshot(&renderer, path)?;
     }
     print_camera(&scene.camera);

@@ -223,13 +223,9 @@ fn syntax(file: &str, line: u32, message: impl Into<String>) -> PreprocessError 
     PreprocessError::Syntax { file, line, message }
 }
 
-/// Preprocesses the file `name` (read through `loader`) into its stages, injecting
-/// `#define NAME VALUE` for each of `defines` (an empty value gives `#define NAME`).
-pub fn preprocess(
-    name: &str,
-    loader: &dyn SourceLoader,
-    defines: &[(String, String)],
-) -> Result<Preprocessed, PreprocessError> {
+/// `#version 430 core` and one `#define NAME VALUE` per define (an empty value gives
+/// `#define NAME`); names must be identifiers and values single lines.
+fn define_header(defines: &[(String, String)]) -> Result<String, PreprocessError> {
     let mut header = String::from("#version 430 core\n");
     for (k, v) in defines {
         let mut chars = k.chars();
@@ -247,30 +243,28 @@ pub fn preprocess(
         let (name, message) = (k.clone(), problem.to_string());
         return Err(PreprocessError::InvalidDefine { name, message });
     }
+    Ok(header)
+}
 
-    let Some(root) = normalize(name) else {
-        let file = name.to_string();
-        return Err(PreprocessError::NotFound { file, included_from: None });
-    };
-    let mut ctx = Ctx { loader, cache: HashMap::new(), files_read: Vec::new() };
-    let text = ctx.load(&root, None)?;
-    let lines: Vec<&str> = text.lines().collect();
+/// A section: (stage, marker line, body start index, body end index).
+type Section = (Stage, u32, usize, usize);
 
-    // Split into the prelude and (stage, marker line, body start index, body end index).
-    let mut sections: Vec<(Stage, u32, usize, usize)> = Vec::new();
+/// Splits `lines` into the prelude's end index and the sections, in file order.
+fn split_sections(root: &str, lines: &[&str]) -> Result<(usize, Vec<Section>), PreprocessError> {
+    let mut sections: Vec<Section> = Vec::new();
     let mut prelude_end = lines.len();
     for (i, line) in lines.iter().enumerate() {
         let (trimmed, n) = (line.trim(), i as u32 + 1);
         let Some(stage) = Stage::from_marker(trimmed) else {
             if is_marker_like(trimmed) {
                 let msg = format!("unknown section marker {trimmed}, {MARKERS}");
-                return Err(syntax(&root, n, msg));
+                return Err(syntax(root, n, msg));
             }
             continue;
         };
         if let Some(&(_, first, _, _)) = sections.iter().find(|s| s.0 == stage) {
             let msg = format!("duplicate #{} section (first at line {first})", stage.name());
-            return Err(syntax(&root, n, msg));
+            return Err(syntax(root, n, msg));
         }
         match sections.last_mut() {
             Some(last) => last.3 = i,
@@ -278,6 +272,11 @@ pub fn preprocess(
         }
         sections.push((stage, n, i + 1, lines.len()));
     }
+    Ok((prelude_end, sections))
+}
+
+/// Either compute alone, or vertex + fragment with an optional geometry stage.
+fn check_stages(root: &str, sections: &[Section]) -> Result<(), PreprocessError> {
     let line_of = |s: Stage| sections.iter().find(|x| x.0 == s).map(|x| x.1);
     let problem = match (line_of(Stage::Vertex), line_of(Stage::Fragment)) {
         _ if sections.is_empty() => Some((1, NO_SECTIONS)),
@@ -289,9 +288,29 @@ pub fn preprocess(
         (None, Some(l)) => Some((l, "#FRAGMENT section has no #VERTEX section")),
         (None, None) => Some((sections[0].1, "#GEOMETRY section needs #VERTEX and #FRAGMENT")),
     };
-    if let Some((line, message)) = problem {
-        return Err(syntax(&root, line, message));
+    match problem {
+        Some((line, message)) => Err(syntax(root, line, message)),
+        None => Ok(()),
     }
+}
+
+/// Preprocesses the file `name` (read through `loader`) into its stages, injecting
+/// `#define NAME VALUE` for each of `defines` (an empty value gives `#define NAME`).
+pub fn preprocess(
+    name: &str,
+    loader: &dyn SourceLoader,
+    defines: &[(String, String)],
+) -> Result<Preprocessed, PreprocessError> {
+    let header = define_header(defines)?;
+    let Some(root) = normalize(name) else {
+        let file = name.to_string();
+        return Err(PreprocessError::NotFound { file, included_from: None });
+    };
+    let mut ctx = Ctx { loader, cache: HashMap::new(), files_read: Vec::new() };
+    let text = ctx.load(&root, None)?;
+    let lines: Vec<&str> = text.lines().collect();
+    let (prelude_end, mut sections) = split_sections(&root, &lines)?;
+    check_stages(&root, &sections)?;
     sections.sort_by_key(|s| Stage::ALL.iter().position(|&x| x == s.0));
 
     let mut stages = Vec::with_capacity(sections.len());
