@@ -8,25 +8,36 @@ use glam::{Vec2, Vec3};
 
 use super::settings::{PcfKernel, ShadowSettings};
 
-/// One cascade: its light matrices and the view distance where it ends.
+/// One cascade: its light matrices and the view distances it covers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Cascade {
     /// The light's view, projection and texel size for this tile.
     pub matrices: LightMatrices,
-    /// View distance (along the camera's forward axis) where the cascade ends; `f32::MAX` for
-    /// the single caster-fitted map.
+    /// View distance (along the camera's forward axis) where the cascade's fitted slice
+    /// begins: the camera's near plane for the first cascade, else the start of the previous
+    /// cascade's blend band (the slices overlap by that band); 0 for the single caster-fitted
+    /// map.
+    pub split_near: f32,
+    /// View distance where the cascade ends; `f32::MAX` for the single caster-fitted map.
     pub split_far: f32,
+    /// View distance where the lookup starts blending into the next cascade (`blend_start ..
+    /// split_far` is the blend band); equal to `split_far` for the last cascade and without
+    /// blending.
+    pub blend_start: f32,
 }
 
 /// Fits every cascade for a sun travelling along `direction`.
 ///
 /// One cascade: the light box is fitted to `casters` ([`fit_directional`]). Several: the
-/// camera frustum up to `min(camera.far, max_distance)` is split by [`cascade_splits`] and each
-/// slice gets its own box, either its tight light-space box cut to the casters' box
+/// camera frustum up to `min(camera.far, max_distance)` is split by [`cascade_splits`]; each
+/// cascade but the last ends in a blend band of `cascade_blend` × its depth range, and the next
+/// cascade's slice is extended back to the start of that band so it covers it. Each slice gets
+/// its own box, either its tight light-space box cut to the casters' box
 /// ([`fit_directional_points`]) or, with `snap_to_texels`, the box of its bounding sphere
 /// ([`fit_directional_sphere`], a fixed size, so snapping makes it stable under rotation
-/// too) unless the casters' own box is smaller. Each cascade's depth range then covers the casters' box, so casters between the sun
-/// and the slice are never clipped away. `tile` is the tile side in texels.
+/// too) unless the casters' own box is smaller. Each cascade's depth range then covers the
+/// casters' box, so casters between the sun and the slice are never clipped away. `tile` is
+/// the tile side in texels.
 pub fn fit_cascades(
     settings: &ShadowSettings,
     tile: u32,
@@ -37,23 +48,28 @@ pub fn fit_cascades(
     let snap = settings.snap_to_texels;
     if settings.cascades <= 1 {
         let matrices = fit_directional(direction, casters, tile, snap);
-        return vec![Cascade { matrices, split_far: f32::MAX }];
+        return vec![Cascade { matrices, split_near: 0.0, split_far: f32::MAX, blend_start: f32::MAX }];
     }
     let (_, _, near, far) = camera.sanitized_params();
     let far = far.min(settings.max_distance).max(near * 2.0);
     let splits = cascade_splits(near, far, settings.cascades, settings.cascade_lambda);
-    splits
-        .windows(2)
-        .map(|s| {
+    let blend = if settings.cascade_blend.is_finite() { settings.cascade_blend.clamp(0.0, 0.5) } else { 0.0 };
+    let last = splits.len() - 2;
+    // Where cascade i's blend band starts (its far end when it is the last).
+    let band = |i: usize| if i < last { splits[i + 1] - blend * (splits[i + 1] - splits[i]) } else { splits[i + 1] };
+    (0..=last)
+        .map(|i| {
+            let (d0, d1) = (if i == 0 { splits[0] } else { band(i - 1) }, splits[i + 1]);
             let m = if snap {
-                let (c, r) = slice_sphere(camera, s[0], s[1]);
+                let (c, r) = slice_sphere(camera, d0, d1);
                 let sphere = fit_directional_sphere(direction, camera.position + camera.forward() * c, r, tile, true);
                 smaller(sphere, fit_directional(direction, casters, tile, true), casters)
             } else {
-                let corners = camera.frustum_corners_world(s[0], s[1]);
+                let corners = camera.frustum_corners_world(d0, d1);
                 fit_directional_points(direction, &clipped_box_points(direction, &corners, casters), tile, false)
             };
-            Cascade { matrices: with_depth_range(m, casters), split_far: s[1] }
+            let matrices = with_depth_range(m, casters);
+            Cascade { matrices, split_near: d0, split_far: d1, blend_start: band(i) }
         })
         .collect()
 }
@@ -162,12 +178,10 @@ mod tests {
             assert!((cs[3].split_far - 60.0).abs() < 1e-3, "{}", cs[3].split_far);
             let mut d0 = 0.1;
             for c in &cs {
+                // The slice starts at the previous cascade's blend band (the near plane first).
+                assert!(c.split_near <= d0 && c.split_near < c.split_far, "snap {snap}: {c:?}");
                 // Every slice corner that lies inside the casters' box is inside the tile.
-                let corners = cam.frustum_corners_world(d0, c.split_far);
-                let grown = Aabb::new(casters().min - 1e-3, casters().max + 1e-3);
-                for p in corners.iter().filter(|p| grown.contains(**p)) {
-                    assert!(inside(&c.matrices, *p, 1e-3), "snap {snap}: corner {p} outside");
-                }
+                assert_slice_inside(c, &cam, c.split_near, c.split_far, &format!("snap {snap}"));
                 // Every caster corner is inside the depth range.
                 for p in casters().corners() {
                     let z = (c.matrices.view_projection * p.extend(1.0)).z;
@@ -178,6 +192,48 @@ mod tests {
             // Nearer cascades have finer texels.
             let t: Vec<f32> = cs.iter().map(|c| c.matrices.texel_world_size.max_element()).collect();
             assert!(t.windows(2).all(|w| w[0] <= w[1] * 1.0001), "snap {snap}: {t:?}");
+        }
+    }
+
+    /// Asserts that every corner of the view slice `d0..d1` inside the casters' box is inside
+    /// cascade `c`'s light box.
+    fn assert_slice_inside(c: &Cascade, cam: &Camera, d0: f32, d1: f32, what: &str) {
+        let grown = Aabb::new(casters().min - 1e-3, casters().max + 1e-3);
+        for p in cam.frustum_corners_world(d0, d1).iter().filter(|p| grown.contains(**p)) {
+            assert!(inside(&c.matrices, *p, 1e-3), "{what}: corner {p} of {d0}..{d1} outside");
+        }
+    }
+
+    #[test]
+    fn each_blend_band_is_covered_by_the_next_cascade() {
+        let dir = Vec3::new(0.3, -1.0, 0.5).normalize();
+        for (snap, blend) in [(true, 0.1), (false, 0.1), (true, 0.5), (false, 0.5)] {
+            let s = ShadowSettings { cascades: 4, snap_to_texels: snap, cascade_blend: blend, ..ShadowSettings::ULTRA };
+            let cam = camera();
+            let cs = fit_cascades(&s, 2048, dir, &casters(), &cam);
+            // Cascade i's own depth range starts where cascade i-1 ends (the near plane first).
+            let mut start = 0.1;
+            for (i, pair) in cs.windows(2).enumerate() {
+                let (c, next) = (&pair[0], &pair[1]);
+                let expected = c.split_far - blend * (c.split_far - start);
+                assert!(
+                    (c.blend_start - expected).abs() < 1e-4,
+                    "{i}: band starts at {} not {expected}",
+                    c.blend_start
+                );
+                assert_eq!(next.split_near, c.blend_start, "{i}: the next slice starts at the band");
+                let what = format!("snap {snap} blend {blend} cascade {}", i + 1);
+                assert_slice_inside(next, &cam, c.blend_start, c.split_far, &what);
+                start = c.split_far;
+            }
+            let end = cs.last().unwrap();
+            assert_eq!(end.blend_start, end.split_far, "the last cascade does not blend");
+        }
+        // Without blending the slices only touch.
+        let s = ShadowSettings { cascade_blend: 0.0, ..ShadowSettings::ULTRA };
+        let cs = fit_cascades(&s, 2048, dir, &casters(), &camera());
+        for pair in cs.windows(2) {
+            assert_eq!((pair[0].blend_start, pair[1].split_near), (pair[0].split_far, pair[0].split_far));
         }
     }
 

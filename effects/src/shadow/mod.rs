@@ -19,8 +19,16 @@
 //! **Filtering.** The atlas is sampled through `sampler2DShadow` with linear filtering, so one
 //! tap is a hardware 2×2 PCF (Reeves et al. 1987, "Rendering antialiased shadows with depth
 //! maps"). Larger kernels, chosen by `#define`: 3×3 or 5×5 grids of hardware taps (Castaño
-//! 2013, "Shadow Mapping Summary") or a 16-tap Poisson disk of radius 2 texels. Taps are
-//! clamped half a texel inside their tile.
+//! 2013, "Shadow Mapping Summary") or a 16-tap Poisson disk of radius 2 texels, rotated per
+//! pixel by an interleaved-gradient-noise angle (Jimenez 2014, "Next Generation Post Processing
+//! in Call of Duty: Advanced Warfare") so its fixed pattern turns into fine noise instead of
+//! banding. Taps are clamped half a texel inside their tile.
+//!
+//! **Cascade blending.** With `cascade_blend > 0`, the last `cascade_blend` of each cascade's
+//! depth range (but the last cascade's) is a band where the lookup samples both that cascade
+//! and the next and mixes them linearly by the position in the band, so the texel size does
+//! not step at a split. The next cascade's slice is fitted from the start of the band, so it
+//! covers it ([`fit_cascades`]).
 //!
 //! **Lit shader.** `shadow/shadow_sample.glsl` defines
 //! `float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth)`; build the
@@ -75,6 +83,8 @@ const OFFSET: [&str; 4] = [
     "u_shadow_normal_offset[3]",
 ];
 const SPLIT: [&str; 4] = ["u_shadow_split[0]", "u_shadow_split[1]", "u_shadow_split[2]", "u_shadow_split[3]"];
+const BLEND: [&str; 4] =
+    ["u_shadow_blend_start[0]", "u_shadow_blend_start[1]", "u_shadow_blend_start[2]", "u_shadow_blend_start[3]"];
 
 /// A sun shadow map: the depth atlas, its depth program and the current cascades.
 pub struct ShadowMap {
@@ -202,13 +212,17 @@ impl ShadowMap {
     }
 
     /// The `#define`s `shadow/shadow_sample.glsl` needs: `HAS_SHADOWS`, `SHADOW_CASCADES N`,
-    /// the kernel's `SHADOW_PCF_*` (and the Poisson taps).
+    /// `SHADOW_CASCADE_BLEND` when [`ShadowSettings::blends_cascades`], the kernel's
+    /// `SHADOW_PCF_*` (and the Poisson taps).
     pub fn defines(&self) -> Vec<(&'static str, String)> {
         let mut d = vec![
             ("HAS_SHADOWS", String::new()),
             ("SHADOW_CASCADES", self.settings.cascades.to_string()),
             (self.settings.pcf.define(), String::new()),
         ];
+        if self.settings.blends_cascades() {
+            d.push(("SHADOW_CASCADE_BLEND", String::new()));
+        }
         if self.settings.pcf == PcfKernel::Poisson16 {
             d.push(("SHADOW_POISSON_TAPS", poisson::glsl_list(&poisson::kernel16())));
             d.push(("SHADOW_POISSON_RADIUS", format!("{POISSON_RADIUS_TEXELS:.1}")));
@@ -238,6 +252,7 @@ impl ShadowMap {
             let offset = normal_offset_world(texel, self.settings.normal_offset_texels, self.settings.pcf);
             program.set_f32(OFFSET[i], offset);
             program.set_f32(SPLIT[i], c.map_or(0.0, |c| c.split_far));
+            program.set_f32(BLEND[i], c.map_or(0.0, |c| c.blend_start));
         }
     }
 }

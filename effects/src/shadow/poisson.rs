@@ -4,6 +4,11 @@
 //! farthest from the points so far) with a fixed seed, so every build gets the same kernel.
 //! The set is then centred on the origin (a kernel whose mean is off-centre would shift every
 //! shadow edge) and scaled so its farthest point lies on the unit circle.
+//!
+//! The shader rotates the disk per pixel by `2π ×` [`interleaved_gradient_noise`] of the pixel
+//! centre (Jimenez 2014, "Next Generation Post Processing in Call of Duty: Advanced Warfare"):
+//! a fixed kernel gives every pixel the same sampling pattern, which shows as bands along soft
+//! edges; the rotation turns them into fine, deterministic per-pixel noise.
 
 use glam::Vec2;
 
@@ -59,9 +64,43 @@ pub fn poisson_disk(count: usize, seed: u32) -> Vec<Vec2> {
     centred.into_iter().map(|p| p * scale).collect()
 }
 
-/// The 16-tap kernel the shader uses (seed fixed at 1).
+/// `2 × pairs` well-spread points in the unit disk in antipodal pairs (`p` and `-p`), the
+/// farthest at radius 1: best-candidate as [`poisson_disk`], each candidate scored against
+/// the points so far, their mirrors and its own mirror. Point-symmetric, so the mean is exactly
+/// 0 and, under any rotation, a straight edge through the centre splits the taps in half.
+pub fn symmetric_poisson_disk(pairs: usize, seed: u32) -> Vec<Vec2> {
+    let mut rng = XorShift(seed.max(1));
+    let mut points: Vec<Vec2> = Vec::with_capacity(2 * pairs);
+    for _ in 0..pairs {
+        let mut best = (f32::NEG_INFINITY, Vec2::ZERO);
+        for _ in 0..CANDIDATES {
+            let c = rng.in_disk();
+            let own = (2.0 * c).length_squared();
+            let d = points.iter().map(|p| p.distance_squared(c)).fold(own, f32::min);
+            if d > best.0 {
+                best = (d, c);
+            }
+        }
+        points.push(best.1);
+        points.push(-best.1);
+    }
+    let r = points.iter().map(|p| p.length()).fold(0.0, f32::max);
+    let scale = if r > 1e-6 { 1.0 / r } else { 1.0 };
+    points.into_iter().map(|p| p * scale).collect()
+}
+
+/// The 16-tap kernel the shader uses: 8 antipodal pairs (seed fixed at 1). The symmetry keeps
+/// the per-pixel rotation from moving the 0.5 crossing of a straight shadow edge.
 pub fn kernel16() -> Vec<Vec2> {
-    poisson_disk(16, 1)
+    symmetric_poisson_disk(8, 1)
+}
+
+/// Interleaved gradient noise (Jimenez 2014) at pixel centre `(x, y)` (`gl_FragCoord.xy`), in
+/// [0, 1): `fract(52.9829189 · fract(0.06711056 x + 0.00583715 y))`. The CPU twin of
+/// `shadow_poisson_rotation()` in `shadow_sample.glsl`, whose angle is `2π ×` this.
+pub fn interleaved_gradient_noise(x: f32, y: f32) -> f32 {
+    let f = (0.067_110_56 * x + 0.005_837_15 * y).fract();
+    (52.982_918 * f).fract()
 }
 
 /// `vec2(x, y), ...` for a GLSL array constructor.
@@ -104,6 +143,26 @@ mod tests {
         assert_ne!(poisson_disk(16, 1), poisson_disk(16, 2));
         assert!(poisson_disk(0, 1).is_empty());
         assert_eq!(poisson_disk(1, 7), vec![Vec2::ZERO]);
+    }
+
+    #[test]
+    fn interleaved_gradient_noise_spreads_the_angles_evenly() {
+        // Over a 64x64 block every sixteenth of the circle gets about its share of the pixels,
+        // and horizontally adjacent pixels rarely get similar angles.
+        let mut bins = [0u32; 16];
+        let mut close = 0;
+        for y in 0..64 {
+            for x in 0..64 {
+                let n = interleaved_gradient_noise(x as f32 + 0.5, y as f32 + 0.5);
+                assert!((0.0..1.0).contains(&n), "{n} at {x},{y}");
+                bins[(n * 16.0) as usize] += 1;
+                let right = interleaved_gradient_noise(x as f32 + 1.5, y as f32 + 0.5);
+                let d = (n - right).abs();
+                close += (d.min(1.0 - d) < 1.0 / 32.0) as u32;
+            }
+        }
+        assert!(bins.iter().all(|&b| (192..=320).contains(&b)), "{bins:?}");
+        assert!(close < 64 * 64 / 16, "{close} neighbours within 1/32 turn");
     }
 
     #[test]

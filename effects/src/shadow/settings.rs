@@ -12,7 +12,8 @@ pub enum PcfKernel {
     Grid3x3,
     /// 5×5 hardware taps one texel apart (a 6×6 texel tent). `#define SHADOW_PCF_GRID5`.
     Grid5x5,
-    /// 16 hardware taps on a fixed Poisson disk of radius [`POISSON_RADIUS_TEXELS`].
+    /// 16 hardware taps on a Poisson disk of radius [`POISSON_RADIUS_TEXELS`], rotated per
+    /// pixel by an interleaved-gradient-noise angle (see [`poisson`](super::poisson)).
     /// `#define SHADOW_PCF_POISSON16`.
     Poisson16,
 }
@@ -88,6 +89,11 @@ pub struct ShadowSettings {
     /// View distance where the last cascade ends; farther surfaces get no shadow. Only used
     /// with `cascades > 1`. Default 100, range (0, 1e6].
     pub max_distance: f32,
+    /// Width of the band at the far end of every cascade but the last where the lookup blends
+    /// into the next cascade, as a fraction of the cascade's own depth range (the next cascade
+    /// is fitted to start at the band, so it covers it). 0 turns blending off (and the shader
+    /// has no blend code). Only used with `cascades > 1`. Default 0.1, range 0..=0.5.
+    pub cascade_blend: f32,
 }
 
 impl ShadowSettings {
@@ -103,14 +109,17 @@ impl ShadowSettings {
         snap_to_texels: true,
         cascade_lambda: 0.75,
         max_distance: 100.0,
+        cascade_blend: 0.1,
     };
     /// 2048² map, one cascade, 3×3 hardware taps.
     pub const MEDIUM: ShadowSettings =
         ShadowSettings { map_size: 2048, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
-    /// 4096×2048 atlas, two 2048² cascades, 16-tap Poisson disk.
+    /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first, 16-tap rotated
+    /// Poisson disk.
     pub const HIGH: ShadowSettings =
         ShadowSettings { map_size: 4096, cascades: 2, pcf: PcfKernel::Poisson16, ..ShadowSettings::LOW };
-    /// 4096² atlas, four 2048² cascades, 5×5 hardware taps.
+    /// 4096² atlas, four 2048² cascades each blended into the next over 10% of its depth
+    /// range, 5×5 hardware taps.
     pub const ULTRA: ShadowSettings =
         ShadowSettings { map_size: 4096, cascades: 4, pcf: PcfKernel::Grid5x5, ..ShadowSettings::LOW };
 
@@ -135,7 +144,14 @@ impl ShadowSettings {
         let l = self.cascade_lambda;
         check("cascade_lambda", l, (0.0..=1.0).contains(&l), "0..=1")?;
         let d = self.max_distance;
-        check("max_distance", d, d > 0.0 && d <= 1e6, "(0, 1e6]")
+        check("max_distance", d, d > 0.0 && d <= 1e6, "(0, 1e6]")?;
+        let b = self.cascade_blend;
+        check("cascade_blend", b, (0.0..=0.5).contains(&b), "0..=0.5")
+    }
+
+    /// Whether the lookup blends between cascades (`cascade_blend > 0` and `cascades > 1`).
+    pub fn blends_cascades(&self) -> bool {
+        self.cascades > 1 && self.cascade_blend > 0.0
     }
 }
 
@@ -168,6 +184,10 @@ mod tests {
         assert_eq!(ShadowSettings::default(), ShadowSettings::HIGH);
         let sizes: Vec<u32> = ShadowSettings::PRESETS.iter().map(|(_, s)| s.map_size).collect();
         assert!(sizes.windows(2).all(|w| w[0] <= w[1]), "{sizes:?}");
+        // The cascaded presets blend; the single-map ones have nothing to blend.
+        let blends: Vec<bool> = ShadowSettings::PRESETS.iter().map(|(_, s)| s.blends_cascades()).collect();
+        assert_eq!(blends, [false, false, true, true]);
+        assert!(!ShadowSettings { cascade_blend: 0.0, ..ShadowSettings::HIGH }.blends_cascades());
     }
 
     #[test]
@@ -181,6 +201,9 @@ mod tests {
             ShadowSettings { cascade_lambda: 1.5, ..ShadowSettings::LOW },
             ShadowSettings { max_distance: f32::INFINITY, ..ShadowSettings::LOW },
             ShadowSettings { max_distance: 0.0, ..ShadowSettings::LOW },
+            ShadowSettings { cascade_blend: -0.1, ..ShadowSettings::LOW },
+            ShadowSettings { cascade_blend: 0.6, ..ShadowSettings::LOW },
+            ShadowSettings { cascade_blend: f32::NAN, ..ShadowSettings::LOW },
         ];
         for s in bad {
             assert!(matches!(s.validate(), Err(EffectError::Setting { .. })), "{s:?}");

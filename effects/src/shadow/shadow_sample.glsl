@@ -8,8 +8,11 @@
 // facing away from the sun get 0 (they receive no direct sun light anyway). Without
 // HAS_SHADOWS it returns 1.
 //
-// Defines: HAS_SHADOWS, SHADOW_CASCADES (1..4), one of SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3,
-// SHADOW_PCF_GRID5, SHADOW_PCF_POISSON16 (+ SHADOW_POISSON_TAPS, SHADOW_POISSON_RADIUS).
+// Defines: HAS_SHADOWS, SHADOW_CASCADES (1..4), SHADOW_CASCADE_BLEND (only with cascades > 1:
+// blend each cascade into the next over u_shadow_blend_start[i] .. u_shadow_split[i]), one of
+// SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3, SHADOW_PCF_GRID5, SHADOW_PCF_POISSON16 (+
+// SHADOW_POISSON_TAPS, SHADOW_POISSON_RADIUS; the disk is rotated per pixel by interleaved
+// gradient noise of gl_FragCoord, Jimenez 2014).
 #ifdef HAS_SHADOWS
 #ifndef SHADOW_CASCADES
 #define SHADOW_CASCADES 1
@@ -24,6 +27,10 @@ uniform vec4 u_shadow_clamp[SHADOW_CASCADES];
 uniform float u_shadow_normal_offset[SHADOW_CASCADES];
 // View distance where each cascade ends.
 uniform float u_shadow_split[SHADOW_CASCADES];
+#ifdef SHADOW_CASCADE_BLEND
+// View distance where each cascade starts blending into the next (= its split for the last).
+uniform float u_shadow_blend_start[SHADOW_CASCADES];
+#endif
 // 1 / atlas size.
 uniform vec2 u_shadow_texel;
 // Unit vector toward the sun.
@@ -39,6 +46,16 @@ uniform float u_shadow_active;
 
 #ifdef SHADOW_PCF_POISSON16
 const vec2 SHADOW_POISSON[16] = vec2[16](SHADOW_POISSON_TAPS);
+
+// The disk's per-pixel rotation: interleaved gradient noise (Jimenez 2014) of the pixel
+// centre, a cheap deterministic hash whose neighbouring values are well spread, as a rotation
+// by 2*pi*noise. Mirrored by effects::shadow::poisson::interleaved_gradient_noise.
+mat2 shadow_poisson_rotation() {
+    float noise = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+    float a = 6.28318531 * noise;
+    float c = cos(a), s = sin(a);
+    return mat2(c, s, -s, c);
+}
 #endif
 
 // One hardware-filtered compare (2x2 texels), kept inside the cascade's tile.
@@ -59,13 +76,26 @@ float shadow_filter(vec3 p, vec4 clamp_rect) {
 #elif defined(SHADOW_PCF_POISSON16)
     float sum = 0.0;
     vec2 scale = u_shadow_texel * SHADOW_POISSON_RADIUS;
+    mat2 rotation = shadow_poisson_rotation();
     for (int i = 0; i < 16; ++i) {
-        sum += shadow_tap(p.xy + SHADOW_POISSON[i] * scale, p.z, clamp_rect);
+        sum += shadow_tap(p.xy + (rotation * SHADOW_POISSON[i]) * scale, p.z, clamp_rect);
     }
     return sum / 16.0;
 #else
     return shadow_tap(p.xy, p.z, clamp_rect);
 #endif
+}
+
+// Visibility of world_pos (unit normal n) in cascade c, before u_shadow_active.
+float shadow_cascade_visibility(int c, vec3 world_pos, vec3 n) {
+    vec3 p = (u_shadow_matrix[c] * vec4(world_pos + n * u_shadow_normal_offset[c], 1.0)).xyz;
+    vec4 tile = u_shadow_tile[c];
+    if (any(lessThan(p.xy, tile.xy)) || any(greaterThan(p.xy, tile.zw)) || any(isnan(p))) {
+        return 1.0; // outside the light box: no caster can reach it
+    }
+    // Nearer than every caster: lit; beyond them all: compare against the farthest depth.
+    p.z = clamp(p.z, 0.0, 1.0);
+    return clamp(shadow_filter(p, u_shadow_clamp[c]), 0.0, 1.0);
 }
 
 float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
@@ -85,14 +115,16 @@ float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
         return u_shadow_active; // beyond the last cascade: no shadow
     }
 #endif
-    vec3 p = (u_shadow_matrix[c] * vec4(world_pos + n * u_shadow_normal_offset[c], 1.0)).xyz;
-    vec4 tile = u_shadow_tile[c];
-    if (any(lessThan(p.xy, tile.xy)) || any(greaterThan(p.xy, tile.zw)) || any(isnan(p))) {
-        return u_shadow_active; // outside the light box: no caster can reach it
+    float vis = shadow_cascade_visibility(c, world_pos, n);
+#ifdef SHADOW_CASCADE_BLEND
+    // In the band at the far end of cascade c, mix in cascade c + 1 (fitted to cover the band).
+    float start = u_shadow_blend_start[c];
+    float t = (view_depth - start) / max(u_shadow_split[c] - start, 1e-20);
+    if (c < SHADOW_CASCADES - 1 && t > 0.0) {
+        vis = mix(vis, shadow_cascade_visibility(c + 1, world_pos, n), min(t, 1.0));
     }
-    // Nearer than every caster: lit; beyond them all: compare against the farthest depth.
-    p.z = clamp(p.z, 0.0, 1.0);
-    return clamp(shadow_filter(p, u_shadow_clamp[c]), 0.0, 1.0) * u_shadow_active;
+#endif
+    return vis * u_shadow_active;
 }
 #else
 float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {

@@ -1,10 +1,13 @@
 //! Render tests of `effects::shadow`: shadow visibility against an analytic ray-traced
-//! reference, acne, peter-panning, degenerate suns, the below-horizon contract, and (ignored)
-//! the presets' cost.
+//! reference, acne, peter-panning, degenerate suns, the below-horizon contract, the cascade
+//! seam with and without blending (`blend`), the Poisson kernel's per-pixel rotation
+//! (`rotation`), and (ignored) the presets' cost.
 
+mod blend;
 mod cost;
 mod gpu;
 mod raycast;
+mod rotation;
 mod scene;
 
 use effects::shadow::{ShadowMap, ShadowSettings};
@@ -24,14 +27,17 @@ const SIZE: u32 = 256;
 
 /// Misclassified-pixel bounds per view: (LOW, HIGH, every other configuration). About 1.5x
 /// the figures measured on llvmpipe (see docs/effects/shadow.md).
-/// Measured: overview LOW 0.167%, HIGH 0.181%, worst other 0.226% (LOW+cull_front); close-up
-/// LOW 0.334%, HIGH 0.257%, worst other 0.507% (LOW+cull_front).
+/// Measured: overview LOW 0.167%, HIGH 0.179%, worst other 0.226% (LOW+cull_front); close-up
+/// LOW 0.334%, HIGH 0.239%, worst other 0.507% (LOW+cull_front).
 const ACCURACY_BOUNDS: [(f64, f64, f64); 2] = [(0.0025, 0.0028, 0.0035), (0.005, 0.004, 0.0075)];
 
 fn accuracy_configs() -> Vec<(String, ShadowSettings)> {
     let mut configs: Vec<(String, ShadowSettings)> =
         ShadowSettings::PRESETS.iter().map(|(n, s)| (n.to_string(), s.clone())).collect();
     configs.push(("LOW+cull_front".into(), ShadowSettings { cull_front_faces: true, ..ShadowSettings::LOW }));
+    // HIGH and ULTRA blend their cascades (0.1); also the widest band, and no blending.
+    configs.push(("HIGH+blend_0".into(), ShadowSettings { cascade_blend: 0.0, ..ShadowSettings::HIGH }));
+    configs.push(("ULTRA+blend_0.5".into(), ShadowSettings { cascade_blend: 0.5, ..ShadowSettings::ULTRA }));
     configs
 }
 
@@ -267,8 +273,14 @@ fn measure_preset_cost() {
         println!("renderer: {}", ctx.info().renderer);
         let plain = ShadowMap::new(ctx, ShadowSettings::LOW).unwrap();
         let base_shader = test_shader(ctx, "shadowtest/visibility.glsl", VISIBILITY_GLSL, Vec::new());
-        for (name, settings) in ShadowSettings::PRESETS.iter() {
-            let mut shadow = ShadowMap::new(ctx, settings.clone()).unwrap();
+        // The presets, and the blended ones without blending (what the blend band costs).
+        let unblended = |s: &ShadowSettings| ShadowSettings { cascade_blend: 0.0, ..s.clone() };
+        let configs = ShadowSettings::PRESETS.iter().map(|(n, s)| (n.to_string(), s.clone())).chain([
+            ("HIGH+blend_0".to_string(), unblended(&ShadowSettings::HIGH)),
+            ("ULTRA+blend_0".to_string(), unblended(&ShadowSettings::ULTRA)),
+        ]);
+        for (name, settings) in configs {
+            let mut shadow = ShadowMap::new(ctx, settings).unwrap();
             assert!(shadow.render(&caster, &sun, &camera));
             let shader = test_shader(ctx, "shadowtest/visibility.glsl", VISIBILITY_GLSL, shadow.defines());
             let mut pass = || assert!(shadow.render(&caster, &sun, &camera));
