@@ -261,13 +261,8 @@ fn num(x: f64) -> String {
 /// Median ms of one full-screen copy pass: the floor for any post effect, and the unit of the
 /// relative costs in docs/EFFECTS.md.
 fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
-    let mk = |label: &str| -> Result<gfx_gl::Framebuffer> {
-        let t = gfx_gl::Texture2D::new(
-            ctx,
-            &gfx_gl::TextureDesc::target(size.0, size.1, gfx_gl::TextureFormat::Rgba16f, label),
-        )?;
-        Ok(gfx_gl::Framebuffer::new(ctx, vec![t], None, label)?)
-    };
+    let mk =
+        |label: &str| gfx_gl::Framebuffer::color_target(ctx, size.0, size.1, gfx_gl::TextureFormat::Rgba16f, label);
     let (a, b) = (mk("copy-src")?, mk("copy-dst")?);
     let blit = effects::tonemap::Blit::new(ctx)?;
     let mut times = Vec::new();

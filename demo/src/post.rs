@@ -5,7 +5,7 @@
 
 use anyhow::Result;
 use gfx_core::{Camera, Scene};
-use gfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureDesc};
+use gfx_gl::{Context, Framebuffer, PassTimer, Texture2D};
 
 use effects::bloom::{Bloom, BloomSettings};
 use effects::common::sun::{sun_screen, SunScreen};
@@ -58,8 +58,8 @@ pub struct PostChain {
 fn ping_targets(ctx: &Context, size: (u32, u32), format: HdrFormat) -> Result<Vec<Framebuffer>> {
     (0..2)
         .map(|i| {
-            let tex = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, format.texture_format(), "post-ping"))?;
-            Ok(Framebuffer::new(ctx, vec![tex], None, &format!("post-ping-{i}"))?)
+            let label = format!("post-ping-{i}");
+            Ok(Framebuffer::color_target(ctx, size.0, size.1, format.texture_format(), &label)?)
         })
         .collect()
 }

@@ -5,7 +5,7 @@ use gl::types::{GLenum, GLuint};
 use crate::context::Context;
 use crate::debug;
 use crate::error::{GlError, Result};
-use crate::texture::Texture2D;
+use crate::texture::{Texture2D, TextureDesc, TextureFormat};
 
 /// A framebuffer object with its colour and depth textures. Completeness is checked on
 /// creation; the FBO and its textures are deleted on drop.
@@ -61,6 +61,19 @@ impl Framebuffer {
             }
         }
         Ok(fb)
+    }
+
+    /// An FBO with one single-level, linear, clamped colour texture of `format` (labelled
+    /// `label` too) and no depth: the usual post-processing target.
+    pub fn color_target(
+        ctx: &Context,
+        width: u32,
+        height: u32,
+        format: TextureFormat,
+        label: &str,
+    ) -> Result<Framebuffer> {
+        let tex = Texture2D::new(ctx, &TextureDesc::target(width, height, format, label))?;
+        Framebuffer::new(ctx, vec![tex], None, label)
     }
 
     /// Binds for drawing and sets the viewport to the full size.

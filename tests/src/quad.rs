@@ -1,7 +1,7 @@
 //! A full-screen pass helper for tests: compile a fragment body and draw it into a target.
 
 use gfx_gl::preprocess::preprocess;
-use gfx_gl::{Context, Framebuffer, Program, Texture2D, TextureDesc, TextureFormat, VertexArray};
+use gfx_gl::{Context, Framebuffer, Program, TextureFormat, VertexArray};
 use std::collections::HashMap;
 
 /// The vertex stage of a full-screen triangle drawn from `gl_VertexID`, with `v_uv` in [0,1].
@@ -18,8 +18,7 @@ pub fn fullscreen_program(ctx: &Context, name: &str, fragment: &str) -> Program 
 
 /// A framebuffer with one colour texture of `format`.
 pub fn target(ctx: &Context, w: u32, h: u32, format: TextureFormat) -> Framebuffer {
-    let tex = Texture2D::new(ctx, &TextureDesc::target(w, h, format, "test-target")).expect("texture");
-    Framebuffer::new(ctx, vec![tex], None, "test-fbo").expect("framebuffer")
+    Framebuffer::color_target(ctx, w, h, format, "test-target").expect("colour target")
 }
 
 /// Draws a full-screen triangle with `program` (already bound, uniforms set) into `fb`.

@@ -25,8 +25,7 @@ struct Chain {
 }
 
 fn float_target(ctx: &Context, size: (u32, u32), format: TextureFormat, label: &str) -> Framebuffer {
-    let t = Texture2D::new(ctx, &TextureDesc::target(size.0.max(1), size.1.max(1), format, label)).unwrap();
-    Framebuffer::new(ctx, vec![t], None, label).unwrap()
+    Framebuffer::color_target(ctx, size.0.max(1), size.1.max(1), format, label).unwrap()
 }
 
 impl Chain {

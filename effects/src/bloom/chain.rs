@@ -1,7 +1,7 @@
 //! The mip-chain mode: 13-tap downsamples from the input to `mip_count` mips (half resolution
 //! first), then tent upsamples added back up the chain, ending in a half-resolution bloom texture.
 
-use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat, VertexArray};
+use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat, VertexArray};
 
 use super::kernels::threshold_params;
 use super::settings::BloomSettings;
@@ -61,8 +61,7 @@ impl MipChain {
             return Ok(());
         }
         let fb = |w: u32, h: u32, label: String| -> Result<Framebuffer> {
-            let tex = Texture2D::new(ctx, &TextureDesc::target(w, h, self.format, &label))?;
-            Ok(Framebuffer::new(ctx, vec![tex], None, &label)?)
+            Ok(Framebuffer::color_target(ctx, w, h, self.format, &label)?)
         };
         let mut mips = Vec::new();
         for k in 0..self.mip_count {

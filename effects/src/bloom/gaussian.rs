@@ -1,6 +1,6 @@
 //! The Gaussian mode: bright pass at reduced resolution, then a separable Gaussian (two passes).
 
-use gfx_gl::{DebugGroup, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
+use gfx_gl::{DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat};
 
 use super::kernels::{gaussian_radius, gaussian_weights, integer_taps, linear_taps, threshold_params};
 use super::settings::BloomSettings;
@@ -69,10 +69,7 @@ impl GaussianBloom {
             return Ok(());
         }
         let (w, h) = ((size.0 / self.factor).max(1), (size.1 / self.factor).max(1));
-        let fb = |label: &str| -> Result<Framebuffer> {
-            let tex = Texture2D::new(ctx, &TextureDesc::target(w, h, self.format, label))?;
-            Ok(Framebuffer::new(ctx, vec![tex], None, label)?)
-        };
+        let fb = |label: &str| -> Result<Framebuffer> { Ok(Framebuffer::color_target(ctx, w, h, self.format, label)?) };
         self.targets = Some(Targets {
             bright: fb("bloom-bright")?,
             horizontal: fb("bloom-blur-h")?,
