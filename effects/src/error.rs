@@ -20,5 +20,21 @@ pub enum EffectError {
     },
 }
 
+/// `Ok` when `ok`; otherwise [`EffectError::Setting`] for `effect`'s `field` set to `value`,
+/// outside `range`. Every settings struct's `validate` goes through this one check.
+pub(crate) fn check_setting(
+    effect: &'static str,
+    field: &'static str,
+    value: impl std::fmt::Display,
+    ok: bool,
+    range: &'static str,
+) -> Result<()> {
+    if ok {
+        Ok(())
+    } else {
+        Err(EffectError::Setting { effect, field, value: value.to_string(), range })
+    }
+}
+
 /// Shorthand result type.
 pub type Result<T, E = EffectError> = std::result::Result<T, E>;

@@ -2,7 +2,8 @@
 
 use gfx_gl::TextureFormat;
 
-use crate::{EffectError, Result};
+use crate::error::check_setting;
+use crate::Result;
 
 /// Which bloom technique runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,10 +137,7 @@ impl BloomSettings {
         check("highlight_clamp", self.highlight_clamp, (1.0, 8000.0, "[1, 8000]"))?;
         check("sigma", self.sigma, (0.5, 32.0, "[0.5, 32]"))?;
         check("upsample_radius", self.upsample_radius, (0.25, 4.0, "[0.25, 4]"))?;
-        if !(2..=8).contains(&self.mip_count) {
-            return Err(setting("mip_count", self.mip_count.to_string(), "[2, 8]"));
-        }
-        Ok(())
+        check_setting("bloom", "mip_count", self.mip_count, (2..=8).contains(&self.mip_count), "[2, 8]")
     }
 }
 
@@ -151,20 +149,13 @@ impl Default for BloomSettings {
 
 fn check(field: &'static str, v: f32, (lo, hi, range): (f32, f32, &'static str)) -> Result<()> {
     // Written so that NaN fails.
-    if v >= lo && v <= hi {
-        Ok(())
-    } else {
-        Err(setting(field, v.to_string(), range))
-    }
-}
-
-fn setting(field: &'static str, value: String, range: &'static str) -> EffectError {
-    EffectError::Setting { effect: "bloom", field, value, range }
+    check_setting("bloom", field, v, v >= lo && v <= hi, range)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EffectError;
 
     #[test]
     fn presets_are_valid_and_default_is_high() {

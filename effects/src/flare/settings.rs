@@ -1,6 +1,6 @@
 //! Settings and presets of the lens flare.
 
-use crate::error::{EffectError, Result};
+use crate::error::{check_setting, Result};
 
 use super::layout::GHOSTS;
 
@@ -48,22 +48,11 @@ impl FlareSettings {
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
-        let err = |field: &'static str, value: String, range: &'static str| {
-            Err(EffectError::Setting { effect: "flare", field, value, range })
-        };
-        if self.ghost_count as usize > GHOSTS.len() {
-            return err("ghost_count", self.ghost_count.to_string(), "0..=8");
-        }
-        if !(0.0..=16.0).contains(&self.intensity) {
-            return err("intensity", self.intensity.to_string(), "[0, 16]");
-        }
-        if !(0.1..=4.0).contains(&self.scale) {
-            return err("scale", self.scale.to_string(), "[0.1, 4]");
-        }
-        if !(2..=64).contains(&self.query_size) {
-            return err("query_size", self.query_size.to_string(), "2..=64");
-        }
-        Ok(())
+        let check = |field, value: &dyn std::fmt::Display, ok, range| check_setting("flare", field, value, ok, range);
+        check("ghost_count", &self.ghost_count, self.ghost_count as usize <= GHOSTS.len(), "0..=8")?;
+        check("intensity", &self.intensity, (0.0..=16.0).contains(&self.intensity), "[0, 16]")?;
+        check("scale", &self.scale, (0.1..=4.0).contains(&self.scale), "[0.1, 4]")?;
+        check("query_size", &self.query_size, (2..=64).contains(&self.query_size), "2..=64")
     }
 }
 
@@ -77,6 +66,7 @@ impl Default for FlareSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EffectError;
 
     #[test]
     fn presets_valid_and_bad_values_rejected() {

@@ -1,6 +1,6 @@
 //! Settings and presets of the light-scattering effect.
 
-use crate::error::{EffectError, Result};
+use crate::error::{check_setting, Result};
 
 /// The sample count the demo values (GPU Gems 3, ch. 13) were tuned for. The blur's sum is
 /// normalised to it: `exposure * weight * REFERENCE_SAMPLES / samples`, and `decay` is the
@@ -60,15 +60,10 @@ impl ScatteringSettings {
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {
-        let err = |field: &'static str, value: String, range: &'static str| {
-            Err(EffectError::Setting { effect: "scattering", field, value, range })
-        };
-        if self.downsample != 2 && self.downsample != 4 {
-            return err("downsample", self.downsample.to_string(), "{2, 4}");
-        }
-        if !(1..=MAX_SAMPLES).contains(&self.samples) {
-            return err("samples", self.samples.to_string(), "1..=512");
-        }
+        let d = self.downsample;
+        check_setting("scattering", "downsample", d, d == 2 || d == 4, "{2, 4}")?;
+        let n = self.samples;
+        check_setting("scattering", "samples", n, (1..=MAX_SAMPLES).contains(&n), "1..=512")?;
         let checks: [(&'static str, f32, bool, &'static str); 6] = [
             ("density", self.density, self.density > 0.0 && self.density <= 1.0, "(0, 1]"),
             ("weight", self.weight, (0.0..=100.0).contains(&self.weight), "[0, 100]"),
@@ -77,11 +72,9 @@ impl ScatteringSettings {
             ("sun_radius", self.sun_radius, self.sun_radius > 0.0 && self.sun_radius <= 0.5, "(0, 0.5]"),
             ("sun_intensity", self.sun_intensity, (0.0..=65504.0).contains(&self.sun_intensity), "[0, 65504]"),
         ];
+        // NaN fails every comparison above, so it is rejected here too.
         for (field, value, ok, range) in checks {
-            // NaN fails every comparison above, so it is rejected here too.
-            if !ok {
-                return err(field, value.to_string(), range);
-            }
+            check_setting("scattering", field, value, ok, range)?;
         }
         Ok(())
     }
@@ -124,6 +117,7 @@ impl Default for ScatteringSettings {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EffectError;
 
     #[test]
     fn presets_are_valid_and_default_is_high() {

@@ -1,6 +1,6 @@
 //! Settings of the shadow map: resolution, cascades, filtering and bias.
 
-use crate::{EffectError, Result};
+use crate::Result;
 
 /// The percentage-closer filter run per shaded pixel. Each tap is one hardware depth compare
 /// with bilinear filtering (a 2×2 texel footprint), so even `Hardware2x2` is smoothed.
@@ -165,16 +165,13 @@ impl Default for ShadowSettings {
 }
 
 fn check(field: &'static str, value: f32, ok: bool, range: &'static str) -> Result<()> {
-    if ok {
-        Ok(())
-    } else {
-        Err(EffectError::Setting { effect: "shadow", field, value: value.to_string(), range })
-    }
+    crate::error::check_setting("shadow", field, value, ok, range)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EffectError;
 
     #[test]
     fn presets_are_valid_and_ordered() {

@@ -1,7 +1,7 @@
 //! Settings of the tone-mapping pass: operator, exposure, display encode, auto exposure and the
 //! NaN/Inf debug view, with named presets.
 
-use crate::error::{EffectError, Result};
+use crate::error::Result;
 
 /// Smallest allowed [`TonemapSettings::exposure`].
 pub const MIN_EXPOSURE: f32 = 1e-4;
@@ -172,16 +172,13 @@ impl Default for TonemapSettings {
 }
 
 fn check(field: &'static str, v: f32, lo: f32, hi: f32, range: &'static str) -> Result<()> {
-    if v.is_finite() && (lo..=hi).contains(&v) {
-        Ok(())
-    } else {
-        Err(EffectError::Setting { effect: "tonemap", field, value: v.to_string(), range })
-    }
+    crate::error::check_setting("tonemap", field, v, v.is_finite() && (lo..=hi).contains(&v), range)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::EffectError;
 
     #[test]
     fn presets_are_valid_and_out_of_range_values_are_errors() {
