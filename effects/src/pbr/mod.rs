@@ -71,10 +71,10 @@ pub struct Frame<'a> {
     pub shadow: Option<&'a dyn ShadowSource>,
 }
 
+/// The frame-level half of a program variant: the same for every draw group of a frame.
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-struct ProgramKey {
+struct SceneVariant {
     lit: bool,
-    features: MaterialFeatures,
     sun: bool,
     points: usize,
     shadow: Vec<(&'static str, String)>,
@@ -84,7 +84,8 @@ struct ProgramKey {
 pub struct Pbr {
     ctx: Context,
     settings: PbrSettings,
-    programs: HashMap<ProgramKey, Shader>,
+    /// Programs by scene variant, then by the material's features.
+    programs: HashMap<SceneVariant, HashMap<MaterialFeatures, Shader>>,
 }
 
 impl Pbr {
@@ -106,15 +107,12 @@ impl Pbr {
 
     /// Number of programs built so far.
     pub fn program_count(&self) -> usize {
-        self.programs.len()
+        self.programs.values().map(HashMap::len).sum()
     }
 
-    fn key(&self, group: &DrawGroup, frame: &Frame) -> ProgramKey {
+    /// The variant parts decided by the frame (lights, shadows), computed once per render.
+    fn scene_variant(&self, frame: &Frame) -> SceneVariant {
         let lit = self.settings.lighting;
-        let mut features = group.features;
-        features.normal_map &= self.settings.normal_maps && lit;
-        features.roughness_map &= lit;
-        features.metallic_map &= lit;
         let sun = lit && frame.scene.sun.is_some_and(|s| s.is_above_horizon());
         let points = if lit && self.settings.point_lights {
             frame.scene.point_lights.len().min(self.settings.max_point_lights)
@@ -125,24 +123,34 @@ impl Pbr {
             Some(s) if sun && self.settings.shadows && s.is_active() => s.defines(),
             _ => Vec::new(),
         };
-        ProgramKey { lit, features, sun, points, shadow }
+        SceneVariant { lit, sun, points, shadow }
     }
 
-    fn program(&mut self, key: &ProgramKey) -> Result<Shader> {
-        if let Some(s) = self.programs.get(key) {
+    /// The maps a group samples under the current settings.
+    fn features(&self, group: &DrawGroup) -> MaterialFeatures {
+        let lit = self.settings.lighting;
+        let mut f = group.features;
+        f.normal_map &= self.settings.normal_maps && lit;
+        f.roughness_map &= lit;
+        f.metallic_map &= lit;
+        f
+    }
+
+    fn program(&mut self, scene: &SceneVariant, features: MaterialFeatures) -> Result<Shader> {
+        if let Some(s) = self.programs.get(scene).and_then(|m| m.get(&features)) {
             return Ok(s.clone());
         }
-        let mut defines = key.features.defines();
-        if !key.lit {
+        let mut defines = features.defines();
+        if !scene.lit {
             defines.push(("UNLIT", String::new()));
         }
-        if key.sun {
+        if scene.sun {
             defines.push(("HAS_SUN", String::new()));
         }
-        defines.push(("NUM_POINT_LIGHTS", key.points.to_string()));
-        defines.extend(key.shadow.iter().cloned());
+        defines.push(("NUM_POINT_LIGHTS", scene.points.to_string()));
+        defines.extend(scene.shadow.iter().cloned());
         let shader = crate::shader(&self.ctx, "pbr/pbr.glsl", &defines)?;
-        self.programs.insert(key.clone(), shader.clone());
+        self.programs.entry(scene.clone()).or_default().insert(features, shader.clone());
         Ok(shader)
     }
 
@@ -159,16 +167,17 @@ impl Pbr {
             gl::Disable(gl::BLEND);
         }
         gpu.bind();
-        let mut current: Option<ProgramKey> = None;
+        let scene = self.scene_variant(frame);
+        let mut current: Option<MaterialFeatures> = None;
         for group in gpu.groups() {
-            let key = self.key(group, frame);
-            let shader = self.program(&key)?;
+            let features = self.features(group);
+            let shader = self.program(&scene, features)?;
             let program = shader.bind();
-            if current.as_ref() != Some(&key) {
-                set_frame_uniforms(&program, frame, &key);
-                current = Some(key.clone());
+            if current != Some(features) {
+                set_frame_uniforms(&program, frame, &scene);
+                current = Some(features);
             }
-            set_material(&program, gpu, frame.scene, group, &key.features);
+            set_material(&program, gpu, frame.scene, group, &features);
             gpu.draw_group(group);
         }
         unsafe { gl::Disable(gl::CULL_FACE) };
@@ -176,7 +185,7 @@ impl Pbr {
     }
 }
 
-fn set_frame_uniforms(p: &Program, frame: &Frame, key: &ProgramKey) {
+fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
     let cam = frame.camera;
     p.set_mat4("u_view_proj", &cam.view_projection());
     p.set_mat4("u_view", &cam.view());
