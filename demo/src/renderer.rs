@@ -168,7 +168,7 @@ impl Renderer {
         self.debug_pass(scene, camera, shadows)?;
         let (w, h) = self.size;
         let ldr = &self.ldr;
-        self.timer.time("present", || blit_to_default(ldr, w, h));
+        self.timer.time("present", || blit(ldr, 0, (w, h), gl::COLOR_BUFFER_BIT, gl::LINEAR));
         self.timer.end_frame();
         Ok(())
     }
@@ -176,7 +176,8 @@ impl Renderer {
     fn debug_pass(&mut self, scene: &Scene, camera: &Camera, shadows: bool) -> Result<()> {
         let vp = camera.view_projection();
         if self.debug.tbn && self.debug.vertex.is_none() {
-            copy_depth(self.hdr.framebuffer(), &self.ldr);
+            // The scene depth, so debug lines hide behind geometry (same depth format).
+            blit(self.hdr.framebuffer(), self.ldr.id(), self.ldr.size(), gl::DEPTH_BUFFER_BIT, gl::NEAREST);
         }
         self.debug.draw_scene_views(&self.ctx, &self.gpu, &vp, &self.ldr)?;
         let mut shown = Vec::new();
@@ -223,23 +224,13 @@ impl Renderer {
     }
 }
 
-/// Copies the scene depth so debug lines are hidden behind geometry (same depth format).
-fn copy_depth(src: &Framebuffer, dst: &Framebuffer) {
-    let (w, h) = src.size();
-    unsafe {
-        gl::BindFramebuffer(gl::READ_FRAMEBUFFER, src.id());
-        gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, dst.id());
-        gl::BlitFramebuffer(0, 0, w as i32, h as i32, 0, 0, w as i32, h as i32, gl::DEPTH_BUFFER_BIT, gl::NEAREST);
-        gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
-    }
-}
-
-fn blit_to_default(src: &Framebuffer, w: u32, h: u32) {
+/// Blits all of `src` onto framebuffer `dst` (0 = the window) scaled to `w` x `h`.
+fn blit(src: &Framebuffer, dst: u32, (w, h): (u32, u32), mask: gl::types::GLbitfield, filter: gl::types::GLenum) {
     let (sw, sh) = src.size();
     unsafe {
         gl::BindFramebuffer(gl::READ_FRAMEBUFFER, src.id());
-        gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, 0);
-        gl::BlitFramebuffer(0, 0, sw as i32, sh as i32, 0, 0, w as i32, h as i32, gl::COLOR_BUFFER_BIT, gl::LINEAR);
+        gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, dst);
+        gl::BlitFramebuffer(0, 0, sw as i32, sh as i32, 0, 0, w as i32, h as i32, mask, filter);
         gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
     }
 }
