@@ -183,8 +183,11 @@ impl ShaderLibrary {
         }
         self.slots.retain(|w| w.strong_count() > 0);
         let mut events = Vec::new();
+        // Programs share files (common/*.glsl): stat each file once per poll.
+        let mut stamps: HashMap<PathBuf, Stamp> = HashMap::new();
+        let mut current = |p: &Path| *stamps.entry(p.to_path_buf()).or_insert_with(|| stamp(p));
         for slot in self.slots.iter().filter_map(Weak::upgrade) {
-            let changed = slot.files.borrow().iter().any(|(p, s)| stamp(p) != *s);
+            let changed = slot.files.borrow().iter().any(|(p, s)| current(p) != *s);
             if !changed {
                 continue;
             }
