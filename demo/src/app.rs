@@ -3,7 +3,7 @@
 use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
-use gfx_gl::{Context, ContextConfig, PassTimer, TimingMode};
+use gfx_gl::{Context, ContextConfig, PassTimer, SdlWindow, TimingMode};
 use glam::{Mat4, Vec3};
 use sdl2::event::{Event, WindowEvent};
 use sdl2::keyboard::{Keycode, Mod};
@@ -35,9 +35,14 @@ pub fn open_context(args: &Args) -> Result<Context> {
     eprintln!("GL: {} | {} | {}", ctx.info().renderer, ctx.info().version, ctx.info().vendor);
     if let Some(dir) = &args.shader_dir {
         anyhow::ensure!(dir.is_dir(), "--shader-dir {}: not a folder", dir.display());
-        ctx.shaders().set_override_root(dir);
+        ctx.shaders().borrow_mut().set_override_root(dir);
     }
     Ok(ctx)
+}
+
+/// The SDL window of a context made by [`open_context`].
+fn window(ctx: &Context) -> Result<&SdlWindow> {
+    ctx.window().context("the demo's GL context has no SDL window")
 }
 
 /// Applies `--camera x,y,z,yaw,pitch` (degrees) to the scene's camera.
@@ -93,7 +98,7 @@ pub fn run(args: &Args) -> Result<()> {
     let mut renderer =
         Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args)?, timer)?;
     apply_debug_flag(&args.debug, &mut renderer)?;
-    let mut events = ctx.sdl().event_pump().map_err(anyhow::Error::msg)?;
+    let mut events = window(&ctx)?.sdl().event_pump().map_err(anyhow::Error::msg)?;
     let (mut input, mut clock) = (FlyInput::new(), FixedTick::new(args.tick_rate));
     let animated = args.scene == "cube" && args.model.is_none();
     let (mut frames, mut title_at, mut frame_times, mut spin) = (0u64, Instant::now(), Vec::new(), 0.0f32);
@@ -117,7 +122,7 @@ pub fn run(args: &Args) -> Result<()> {
         let start = Instant::now();
         let camera = scene.camera;
         renderer.render(&scene, &camera)?;
-        ctx.swap();
+        window(&ctx)?.swap();
         frame_times.push(start.elapsed().as_secs_f64());
         frames += 1;
         if title_at.elapsed() > Duration::from_millis(500) {
@@ -168,12 +173,14 @@ fn update_title(ctx: &Context, r: &Renderer, frame_times: &mut Vec<f64>) -> f64 
     let cpu: f64 = r.timer.latest().iter().map(|t| t.cpu_ms).sum();
     let gpu: f64 = r.timer.latest().iter().filter_map(|t| t.gpu_ms).sum();
     let fps = 1.0 / avg.max(1e-9);
-    ctx.set_title(&format!(
-        "glfx | {fps:.0} FPS | frame {:.0} us | CPU {:.0} us | GPU {:.0} us",
-        avg * 1e6,
-        cpu * 1e3,
-        gpu * 1e3
-    ));
+    if let Some(w) = ctx.window() {
+        w.set_title(&format!(
+            "glfx | {fps:.0} FPS | frame {:.0} us | CPU {:.0} us | GPU {:.0} us",
+            avg * 1e6,
+            cpu * 1e3,
+            gpu * 1e3
+        ));
+    }
     fps
 }
 
@@ -198,7 +205,7 @@ fn handle_event(
         Event::Quit { .. } => return Ok(false),
         Event::KeyDown { keycode: Some(Keycode::Escape), .. } => return Ok(false),
         Event::KeyDown { keycode: Some(key), keymod, repeat: false, .. } => on_key(*key, *keymod, ctx, r, input)?,
-        Event::MouseMotion { xrel, yrel, .. } if ctx.sdl().mouse().relative_mouse_mode() => {
+        Event::MouseMotion { xrel, yrel, .. } if window(ctx)?.sdl().mouse().relative_mouse_mode() => {
             input.mouse_moved(*xrel, *yrel)
         }
         Event::MouseWheel { y, .. } => input.scale_speed(1.2f32.powi(*y)),
@@ -224,7 +231,7 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         Keycode::B if ctrl => r.debug.buffers = !r.debug.buffers,
         Keycode::I if ctrl => eprintln!("NaN/Inf view: {}", r.post().toggle_nan_view()?),
         Keycode::G => {
-            let mouse = ctx.sdl().mouse();
+            let mouse = window(ctx)?.sdl().mouse();
             mouse.set_relative_mouse_mode(!mouse.relative_mouse_mode());
         }
         Keycode::Plus | Keycode::KpPlus | Keycode::Equals => input.scale_speed(1.25),

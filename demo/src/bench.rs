@@ -11,10 +11,10 @@ use glam::{Mat4, Vec3};
 
 use crate::app::{open_context, timing_mode};
 use crate::cli::Args;
-use crate::post::PostFeatures;
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
 use crate::scenes;
+use effects::post::PostFeatures;
 
 /// Warm-up frames before measuring each step.
 const WARMUP: usize = 3;

@@ -5,7 +5,6 @@ mod bench;
 mod cli;
 mod debug_views;
 mod input;
-mod post;
 mod presets;
 mod renderer;
 mod scenes;

@@ -9,7 +9,7 @@ use effects::shadow::ShadowSettings;
 use effects::tonemap::{Encode, Operator, TonemapSettings};
 
 use crate::cli::Args;
-use crate::post::PostSettings;
+use effects::post::{PostFeatures, PostSettings};
 
 /// The quality preset of every effect.
 #[derive(Clone, Debug)]
@@ -56,7 +56,14 @@ impl Preset {
         };
         // The showcase's sun disc is small; a wider, brighter source makes the shafts readable.
         let scattering = ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..scattering };
-        let post = PostSettings { bloom, scattering, flare, tonemap: TonemapSettings::FILMIC, hdr_format };
+        let post = PostSettings {
+            features: PostFeatures::ALL,
+            bloom,
+            scattering,
+            flare,
+            tonemap: TonemapSettings::FILMIC,
+            hdr_format,
+        };
         Preset { shadow, post }
     }
 

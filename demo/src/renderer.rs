@@ -9,8 +9,9 @@ use effects::hdr::HdrTarget;
 use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use effects::shadow::ShadowMap;
 
+use effects::post::{PostChain, PostFeatures, PostInput};
+
 use crate::debug_views::{DebugViews, Shown};
-use crate::post::{PostChain, PostFeatures};
 use crate::presets::Preset;
 use crate::sky::Sky;
 
@@ -164,7 +165,15 @@ impl Renderer {
         self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
         let (sky, sun) = (&self.sky, scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting));
         self.timer.time("sky", || sky.draw(hdr.framebuffer(), camera, sun));
-        self.post.run(&mut self.timer, &self.hdr, scene, camera, self.features.post, &self.ldr)?;
+        self.post.set_features(self.features.post);
+        let input = PostInput {
+            color: self.hdr.color(),
+            depth: Some(self.hdr.depth()),
+            view_projection: camera.view_projection(),
+            eye: camera.position,
+            sun: scene.sun,
+        };
+        self.post.apply_timed(&input, &self.ldr, &mut self.timer)?;
         self.debug_pass(scene, camera, shadows)?;
         let (w, h) = self.size;
         let ldr = &self.ldr;
@@ -188,7 +197,7 @@ impl Renderer {
                 mode: OverlayMode::Depth { power: 1.0 },
             });
         }
-        shown.extend(self.post.shown());
+        shown.extend(post_shown(&self.post));
         let lines = if self.debug.hud { self.hud_lines(scene, camera) } else { Vec::new() };
         self.debug.draw_overlays(&self.ctx, &self.ldr, &shown, &lines)
     }
@@ -222,6 +231,21 @@ impl Renderer {
         let row = (w * 4) as usize;
         (w, h, px.chunks_exact(row).rev().flatten().copied().collect())
     }
+}
+
+/// The chain's intermediate buffers for the debug overlay.
+fn post_shown(post: &PostChain) -> Vec<Shown<'_>> {
+    let mut v = Vec::new();
+    if let Some(t) = post.bloom().and_then(|b| b.bright_texture()) {
+        v.push(Shown { name: "bright pass", texture: t, mode: OverlayMode::Color { scale: 1.0 } });
+    }
+    if let Some(t) = post.scattering().and_then(|s| s.occlusion_texture()) {
+        v.push(Shown { name: "light / occlusion", texture: t, mode: OverlayMode::Color { scale: 1.0 } });
+    }
+    if let Some(t) = post.bloom().and_then(|b| b.mip_textures().get(2).copied()) {
+        v.push(Shown { name: "bloom mip 2", texture: t, mode: OverlayMode::Color { scale: 4.0 } });
+    }
+    v
 }
 
 /// Blits all of `src` onto framebuffer `dst` (0 = the window) scaled to `w` x `h`.

@@ -19,7 +19,8 @@ impl Sky {
     pub fn new(ctx: &Context) -> Result<Sky> {
         effects::register_shaders(ctx);
         {
-            let mut lib = ctx.shaders();
+            let lib = ctx.shaders();
+            let mut lib = lib.borrow_mut();
             lib.add_embedded(&[("sky.glsl", include_str!("sky.glsl"))]);
             lib.add_root(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src").as_path());
         }

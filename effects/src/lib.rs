@@ -23,6 +23,7 @@ pub mod error;
 pub mod flare;
 pub mod hdr;
 pub mod pbr;
+pub mod post;
 pub mod scattering;
 pub mod shadow;
 pub mod tonemap;
@@ -44,14 +45,19 @@ pub const SHADERS: &[&[(&str, &str)]] = &[
     debug::SHADERS,
 ];
 
-/// Registers this crate's shaders with the context's library, and its source folder as a hot
-/// reload root when it exists. Idempotent; every effect calls it from `new`.
+/// Registers this crate's shaders with the context's library and, when the context allows hot
+/// reload (`ContextConfig::hot_reload`, [`gfx_gl::AdoptOptions::hot_reload`]), this crate's source
+/// folder as a hot-reload root when it exists. An adopted context without hot reload uses only
+/// the embedded sources. Idempotent; every effect calls it from `new`.
 pub fn register_shaders(ctx: &Context) {
-    let mut lib = ctx.shaders();
+    let lib = ctx.shaders();
+    let mut lib = lib.borrow_mut();
     for files in SHADERS {
         lib.add_embedded(files);
     }
-    lib.add_root(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src")));
+    if ctx.hot_reload() {
+        lib.add_root(std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src")));
+    }
 }
 
 /// Builds `name` with `defines` (name-value pairs) after registering the crate's shaders.

@@ -147,6 +147,7 @@ impl Buffer {
 
 impl Drop for Buffer {
     fn drop(&mut self) {
+        self.ctx.state().forget(crate::state::Kind::Buffer, self.id);
         unsafe { gl::DeleteBuffers(1, &self.id) };
         self.ctx.track(-1);
     }

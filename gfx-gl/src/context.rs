@@ -1,55 +1,33 @@
-//! The SDL2 window and the OpenGL 4.3 core context.
+//! The OpenGL context handle.
 //!
-//! [`Context`] is a cheap `Rc` handle. Every GL object keeps one, so the context (and the SDL
-//! window behind it) is destroyed only after the last object that lives in it.
+//! [`Context`] is a cheap `Rc` handle to a GL 4.3 context that is current on the calling thread.
+//! Every GL object keeps one, so the context (and, for a context gfx-gl created, the window
+//! behind it) is destroyed only after the last object that lives in it.
+//!
+//! Two ways to get one:
+//! - [`Context::from_loader`] adopts the context a host made current (its own SDL window,
+//!   glutin/winit, GLFW, Qt, an egui paint callback). Nothing about the host is replaced unless
+//!   [`AdoptOptions`] asks for it.
+//! - `Context::new` (cargo feature `sdl`, on by default) opens an SDL2 window or a headless
+//!   surface and creates the context itself; see [`crate::window`].
 
+use std::any::{Any, TypeId};
 use std::cell::{Cell, RefCell};
-use std::ffi::CStr;
+use std::ffi::{c_void, CStr};
 use std::rc::Rc;
-
-use sdl2::video::{GLContext, GLProfile, SwapInterval, Window};
 
 use crate::debug::DebugState;
 use crate::error::{GlError, Result};
-use crate::shader_lib::ShaderLibrary;
+use crate::state::StateTracker;
 
-/// How to create a [`Context`].
-#[derive(Clone, Debug)]
-pub struct ContextConfig {
-    /// Window title.
-    pub title: String,
-    /// Drawable width in pixels (at least 1).
-    pub width: u32,
-    /// Drawable height in pixels (at least 1).
-    pub height: u32,
-    /// Use SDL's `offscreen` driver (EGL, no display server) and a hidden window.
-    pub headless: bool,
-    /// Request a debug context and install the KHR_debug callback. Default: on in debug builds.
-    pub debug: bool,
-    /// Synchronise swaps with the display.
-    pub vsync: bool,
-    /// Allow the window to be resized.
-    pub resizable: bool,
-}
-
-impl ContextConfig {
-    /// A headless context of the given size, as used by the render tests.
-    pub fn headless(width: u32, height: u32) -> Self {
-        ContextConfig {
-            title: "glfx (headless)".into(),
-            width,
-            height,
-            headless: true,
-            debug: cfg!(debug_assertions),
-            vsync: false,
-            resizable: false,
-        }
-    }
-
-    /// A visible, resizable window.
-    pub fn windowed(title: &str, width: u32, height: u32) -> Self {
-        ContextConfig { title: title.into(), headless: false, resizable: true, ..Self::headless(width, height) }
-    }
+/// What an adopted context may do to the host's GL context.
+#[derive(Clone, Debug, Default)]
+pub struct AdoptOptions {
+    /// Install glfx's KHR_debug callback (it replaces the host's). Default: off.
+    pub debug_callback: bool,
+    /// Read shaders from the disk roots added to [`Context::shaders`] and reload them when they
+    /// change. Default: off, so only the embedded sources are used.
+    pub hot_reload: bool,
 }
 
 /// Strings the driver reports about itself.
@@ -65,6 +43,8 @@ pub struct GlInfo {
     pub glsl: String,
     /// Major and minor version from `GL_MAJOR_VERSION` / `GL_MINOR_VERSION`.
     pub major_minor: (i32, i32),
+    /// True for a core profile, false for a compatibility one (a superset of core).
+    pub core_profile: bool,
 }
 
 impl GlInfo {
@@ -75,26 +55,28 @@ impl GlInfo {
     }
 }
 
-/// An OpenGL 4.3 core context and its window. Clone it freely: clones share one context.
+/// A GL 4.3 context current on this thread. Clone it freely: clones share one context.
 #[derive(Clone)]
 pub struct Context {
     inner: Rc<Inner>,
 }
 
-// Field order is drop order: the GL context goes before the window, the window before SDL.
+// Field order is drop order: everything GL goes before `platform` (the SDL window and its GL
+// context, when gfx-gl created them).
 struct Inner {
-    shaders: RefCell<ShaderLibrary>,
+    extensions: RefCell<Vec<(TypeId, Rc<dyn Any>)>>,
     live_objects: Cell<i64>,
+    state: StateTracker,
     debug: Box<DebugState>,
     info: GlInfo,
-    gl_context: GLContext,
-    window: Window,
-    video: sdl2::VideoSubsystem,
-    sdl: sdl2::Sdl,
+    hot_reload: bool,
+    #[cfg_attr(not(feature = "sdl"), allow(dead_code))]
+    platform: Option<Box<dyn Any>>,
 }
 
 impl Drop for Inner {
     fn drop(&mut self) {
+        self.extensions.get_mut().clear();
         // The callback points at `debug`; unhook it before that box is freed.
         if self.debug.enabled() {
             unsafe { gl::DebugMessageCallback(None, std::ptr::null()) };
@@ -103,61 +85,47 @@ impl Drop for Inner {
 }
 
 impl Context {
-    /// Creates the window and a GL 4.3 core context, loads the GL functions and installs the
-    /// debug callback when `config.debug` is set.
-    pub fn new(config: &ContextConfig) -> Result<Context> {
-        if config.width == 0 || config.height == 0 {
-            return Err(GlError::Invalid {
-                what: "Context::new".into(),
-                message: format!("window size {}x{} must be at least 1x1", config.width, config.height),
-            });
+    /// Adopts the GL context that is current on this thread.
+    ///
+    /// `loader` maps a GL function name to its address (the host's `get_proc_address`:
+    /// `SDL_GL_GetProcAddress`, glutin's `get_proc_address`, eframe's `get_proc_address`,
+    /// `glfwGetProcAddress`). The context must be OpenGL 4.3 or newer, core or compatibility
+    /// profile; anything older is a [`GlError::Version`] naming what the driver gave.
+    ///
+    /// The host keeps owning the context: dropping every clone of the returned handle destroys
+    /// nothing of the host's. Every glfx pass leaves the GL state as it found it (see
+    /// [`crate::state`]).
+    ///
+    /// # Safety
+    /// A GL context must be current on the calling thread, `loader` must return that context's
+    /// function pointers (or null), and every later use of the returned handle and of the
+    /// objects made from it must happen while that same context is current on this thread.
+    pub unsafe fn from_loader(loader: impl FnMut(&str) -> *const c_void, options: AdoptOptions) -> Result<Context> {
+        gl::load_with(loader);
+        if !gl::GetString::is_loaded() || !gl::GetIntegerv::is_loaded() {
+            return Err(GlError::Version { obtained: "no GL functions from the loader".into() });
         }
-        if config.headless {
-            sdl2::hint::set("SDL_VIDEODRIVER", "offscreen");
-        }
-        let sdl = sdl2::init().map_err(GlError::Sdl)?;
-        let video = sdl.video().map_err(GlError::Sdl)?;
-        let attr = video.gl_attr();
-        attr.set_context_profile(GLProfile::Core);
-        attr.set_context_version(4, 3);
-        attr.set_depth_size(24);
-        attr.set_framebuffer_srgb_compatible(true);
-        if config.debug {
-            attr.set_context_flags().debug().set();
-        }
-        let mut builder = video.window(&config.title, config.width, config.height);
-        builder.opengl();
-        if config.headless {
-            builder.hidden();
-        }
-        if config.resizable {
-            builder.resizable();
-        }
-        let window = builder.build().map_err(|e| GlError::Sdl(e.to_string()))?;
-        let gl_context = window.gl_create_context().map_err(|e| GlError::Version {
-            obtained: format!("no context ({e}); driver: {}", video.current_video_driver()),
-        })?;
-        window.gl_make_current(&gl_context).map_err(GlError::Sdl)?;
-        gl::load_with(|s| video.gl_get_proc_address(s) as *const _);
-        let interval = if config.vsync { SwapInterval::VSync } else { SwapInterval::Immediate };
-        // Some drivers (offscreen EGL) refuse a swap interval; that is harmless.
-        let _ = video.gl_set_swap_interval(interval);
         let info = query_info();
-        check_version(&info, &attr)?;
-        let debug = Box::new(DebugState::new(config.debug));
+        check_version(&info, true)?;
+        Ok(Context::assemble(info, options.debug_callback, options.hot_reload, None))
+    }
+
+    /// Wraps a context whose functions are loaded and version checked. `platform` (the window)
+    /// is dropped after everything else.
+    pub(crate) fn assemble(info: GlInfo, debug: bool, hot_reload: bool, platform: Option<Box<dyn Any>>) -> Context {
+        let debug = Box::new(DebugState::new(debug));
         debug.install();
-        Ok(Context {
+        Context {
             inner: Rc::new(Inner {
-                shaders: RefCell::new(ShaderLibrary::new()),
+                extensions: RefCell::new(Vec::new()),
                 live_objects: Cell::new(0),
+                state: StateTracker::default(),
                 debug,
                 info,
-                gl_context,
-                window,
-                video,
-                sdl,
+                hot_reload,
+                platform,
             }),
-        })
+        }
     }
 
     /// The driver's strings.
@@ -165,41 +133,15 @@ impl Context {
         &self.inner.info
     }
 
-    /// The SDL context, for the event pump.
-    pub fn sdl(&self) -> &sdl2::Sdl {
-        &self.inner.sdl
+    /// The window and GL context gfx-gl created, `None` for an adopted context.
+    #[cfg_attr(not(feature = "sdl"), allow(dead_code))]
+    pub(crate) fn platform(&self) -> Option<&dyn Any> {
+        self.inner.platform.as_deref()
     }
 
-    /// The SDL video subsystem (mouse grab, clipboard, displays).
-    pub fn video(&self) -> &sdl2::VideoSubsystem {
-        &self.inner.video
-    }
-
-    /// The window.
-    pub fn window(&self) -> &Window {
-        &self.inner.window
-    }
-
-    /// Sets the window title (FPS and frame times in the demo).
-    pub fn set_title(&self, title: &str) {
-        // `set_title` needs `&mut Window`; SDL itself is fine with a shared handle.
-        let c = std::ffi::CString::new(title.replace('\0', " ")).unwrap_or_default();
-        unsafe { sdl2::sys::SDL_SetWindowTitle(self.inner.window.raw(), c.as_ptr()) };
-    }
-
-    /// The size of the default framebuffer in pixels.
-    pub fn drawable_size(&self) -> (u32, u32) {
-        self.inner.window.drawable_size()
-    }
-
-    /// Presents the default framebuffer.
-    pub fn swap(&self) {
-        self.inner.window.gl_swap_window();
-    }
-
-    /// Makes this context current on the calling thread again.
-    pub fn make_current(&self) -> Result<()> {
-        self.inner.window.gl_make_current(&self.inner.gl_context).map_err(GlError::Sdl)
+    /// True when shaders may be read from disk roots and hot-reloaded.
+    pub fn hot_reload(&self) -> bool {
+        self.inner.hot_reload
     }
 
     /// The debug-message state: error count and recent messages.
@@ -221,9 +163,23 @@ impl Context {
         self.inner.debug.check_and_reset()
     }
 
-    /// The context's shader library (embedded sources, disk roots, hot reload).
-    pub fn shaders(&self) -> std::cell::RefMut<'_, ShaderLibrary> {
-        self.inner.shaders.borrow_mut()
+    /// A per-context value of type `T`, created with `T::default()` on first use. This is how
+    /// the shader library, the borrowed-texture sampler and similar context-wide pieces are
+    /// stored without the context knowing their types.
+    pub fn extension<T: Default + 'static>(&self) -> Rc<RefCell<T>> {
+        let id = TypeId::of::<T>();
+        let mut ext = self.inner.extensions.borrow_mut();
+        let any = match ext.iter().find(|(t, _)| *t == id) {
+            Some((_, v)) => v.clone(),
+            None => {
+                let v: Rc<dyn Any> = Rc::new(RefCell::new(T::default()));
+                ext.push((id, v.clone()));
+                v
+            }
+        };
+        drop(ext);
+        // The entry under `TypeId::of::<T>()` is always an `Rc<RefCell<T>>`.
+        any.downcast::<RefCell<T>>().unwrap_or_else(|_| Rc::new(RefCell::new(T::default())))
     }
 
     /// How many GL objects created through gfx-gl are alive. Used by the leak test.
@@ -233,6 +189,10 @@ impl Context {
 
     pub(crate) fn track(&self, delta: i64) {
         self.inner.live_objects.set(self.inner.live_objects.get() + delta);
+    }
+
+    pub(crate) fn state(&self) -> &StateTracker {
+        &self.inner.state
     }
 
     /// True when `self` and `other` are the same context.
@@ -251,11 +211,12 @@ fn gl_string(name: gl::types::GLenum) -> String {
     }
 }
 
-fn query_info() -> GlInfo {
-    let (mut major, mut minor) = (0, 0);
+pub(crate) fn query_info() -> GlInfo {
+    let (mut major, mut minor, mut mask) = (0, 0, 0);
     unsafe {
         gl::GetIntegerv(gl::MAJOR_VERSION, &mut major);
         gl::GetIntegerv(gl::MINOR_VERSION, &mut minor);
+        gl::GetIntegerv(gl::CONTEXT_PROFILE_MASK, &mut mask);
     }
     GlInfo {
         renderer: gl_string(gl::RENDERER),
@@ -263,20 +224,19 @@ fn query_info() -> GlInfo {
         version: gl_string(gl::VERSION),
         glsl: gl_string(gl::SHADING_LANGUAGE_VERSION),
         major_minor: (major, minor),
+        core_profile: mask as u32 & gl::CONTEXT_CORE_PROFILE_BIT != 0,
     }
 }
 
-fn check_version(info: &GlInfo, attr: &sdl2::video::gl_attr::GLAttr) -> Result<()> {
-    let mut mask = 0;
-    unsafe { gl::GetIntegerv(gl::CONTEXT_PROFILE_MASK, &mut mask) };
-    let core = mask as u32 & gl::CONTEXT_CORE_PROFILE_BIT != 0;
-    if info.major_minor < (4, 3) || !core || attr.context_profile() != GLProfile::Core {
+/// GL 4.3 or newer; `allow_compat` accepts a compatibility profile (a host's context).
+pub(crate) fn check_version(info: &GlInfo, allow_compat: bool) -> Result<()> {
+    if info.major_minor < (4, 3) || !(info.core_profile || allow_compat) {
         return Err(GlError::Version {
             obtained: format!(
                 "GL {}.{} ({}) '{}' on '{}'",
                 info.major_minor.0,
                 info.major_minor.1,
-                if core { "core" } else { "not core" },
+                if info.core_profile { "core" } else { "not core" },
                 info.version,
                 info.renderer
             ),

@@ -11,13 +11,14 @@ const KEEP_MESSAGES: usize = 64;
 /// Collects KHR_debug messages and counts errors.
 pub struct DebugState {
     enabled: bool,
+    muted: Cell<bool>,
     errors: Cell<u32>,
     messages: RefCell<Vec<String>>,
 }
 
 impl DebugState {
     pub(crate) fn new(enabled: bool) -> Self {
-        DebugState { enabled, errors: Cell::new(0), messages: RefCell::new(Vec::new()) }
+        DebugState { enabled, muted: Cell::new(false), errors: Cell::new(0), messages: RefCell::new(Vec::new()) }
     }
 
     /// True when the callback is installed (debug builds by default).
@@ -47,7 +48,20 @@ impl DebugState {
         }
     }
 
+    /// Runs `f`, a call that may fail on purpose (probing a foreign name), without counting or
+    /// printing its GL error, and clears the `glGetError` flag it set.
+    pub(crate) fn muted<R>(&self, f: impl FnOnce() -> R) -> R {
+        self.muted.set(true);
+        let r = f();
+        unsafe { gl::GetError() };
+        self.muted.set(false);
+        r
+    }
+
     fn record(&self, source: GLenum, gltype: GLenum, severity: GLenum, text: String) {
+        if self.muted.get() {
+            return;
+        }
         // Compile errors arrive through the shader log as `GlError::Compile`; they are not API
         // errors of the program using GL.
         let is_error = gltype == gl::DEBUG_TYPE_ERROR && source != gl::DEBUG_SOURCE_SHADER_COMPILER;

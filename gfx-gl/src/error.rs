@@ -5,11 +5,12 @@ use crate::preprocess::PreprocessError;
 /// Everything that can go wrong in gfx-gl. Messages name the file and carry the driver log.
 #[derive(Debug, thiserror::Error)]
 pub enum GlError {
-    /// SDL could not be initialised or the window could not be created.
+    /// SDL could not be initialised or the window could not be created. Says which video
+    /// drivers were tried.
     #[error("SDL: {0}")]
     Sdl(String),
     /// A GL 4.3 core context could not be had; says what was obtained.
-    #[error("OpenGL 4.3 core profile required, but the driver gave {obtained}")]
+    #[error("OpenGL 4.3 or newer (core profile; a host's compatibility profile is accepted) required, but the driver gave {obtained}")]
     Version {
         /// What the driver reported (version, profile, renderer).
         obtained: String,

@@ -1,27 +1,33 @@
-//! Framebuffer objects that own their attachments.
+//! Framebuffer objects: owned ones with their attachments, and borrowed ones (a host's FBO name,
+//! including a non-zero default framebuffer, with a viewport rectangle).
 
 use gl::types::{GLenum, GLuint};
 
 use crate::context::Context;
 use crate::debug;
 use crate::error::{GlError, Result};
+use crate::state::Kind;
 use crate::texture::{Texture2D, TextureDesc, TextureFormat};
 
 /// A framebuffer object with its colour and depth textures. Completeness is checked on
-/// creation; the FBO and its textures are deleted on drop.
+/// creation; the FBO is deleted on drop, and so are its textures unless they are borrowed.
+/// A borrowed framebuffer ([`Framebuffer::borrowed`], [`Framebuffer::current`]) is a host's
+/// name with a viewport rectangle; glfx draws into that rectangle and deletes nothing.
 pub struct Framebuffer {
     ctx: Context,
     id: GLuint,
     colors: Vec<Texture2D>,
     depth: Option<Texture2D>,
-    size: (u32, u32),
+    viewport: [i32; 4],
     label: String,
+    owned: bool,
 }
 
 impl Framebuffer {
     /// Creates an FBO with `colors` on `GL_COLOR_ATTACHMENT0..` and an optional depth texture.
     /// All attachments must have the same size. An incomplete framebuffer is an error.
     pub fn new(ctx: &Context, colors: Vec<Texture2D>, depth: Option<Texture2D>, label: &str) -> Result<Framebuffer> {
+        let _guard = ctx.guard();
         let size = colors.first().or(depth.as_ref()).map(|t| t.size()).ok_or_else(|| GlError::Invalid {
             what: format!("framebuffer '{label}'"),
             message: "no attachments".into(),
@@ -39,7 +45,8 @@ impl Framebuffer {
         }
         ctx.track(1);
         debug::label(gl::FRAMEBUFFER, id, label);
-        let fb = Framebuffer { ctx: ctx.clone(), id, colors, depth, size, label: label.into() };
+        let viewport = [0, 0, size.0 as i32, size.1 as i32];
+        let fb = Framebuffer { ctx: ctx.clone(), id, colors, depth, viewport, label: label.into(), owned: true };
         unsafe {
             for (i, c) in fb.colors.iter().enumerate() {
                 gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0 + i as u32, gl::TEXTURE_2D, c.id(), 0);
@@ -55,7 +62,6 @@ impl Framebuffer {
                 gl::DrawBuffers(bufs.len() as i32, bufs.as_ptr());
             }
             let status = gl::CheckFramebufferStatus(gl::FRAMEBUFFER);
-            gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
             if status != gl::FRAMEBUFFER_COMPLETE {
                 return Err(GlError::IncompleteFramebuffer { label: label.into(), status: status_name(status) });
             }
@@ -76,20 +82,61 @@ impl Framebuffer {
         Framebuffer::new(ctx, vec![tex], None, label)
     }
 
-    /// Binds for drawing and sets the viewport to the full size.
+    /// Wraps a framebuffer the host owns: name `id` (0 is the default framebuffer; a toolkit's
+    /// default one, Qt's for example, is any name) and the rectangle `[x, y, width, height]`
+    /// glfx draws into. Dropping the result deletes nothing. A name that is not a framebuffer,
+    /// an incomplete one, or an empty or negative rectangle is an error naming the cause.
+    pub fn borrowed(ctx: &Context, id: GLuint, viewport: [i32; 4]) -> Result<Framebuffer> {
+        let what = format!("borrowed framebuffer {id}");
+        let fail = |message: String| Err(GlError::Invalid { what: what.clone(), message });
+        if viewport[2] <= 0 || viewport[3] <= 0 || viewport[0] < 0 || viewport[1] < 0 {
+            return fail(format!("viewport {viewport:?} is empty or negative"));
+        }
+        if id != 0 && unsafe { gl::IsFramebuffer(id) } != gl::TRUE {
+            return fail("not a live framebuffer name (deleted, or never bound)".into());
+        }
+        let status = {
+            let _guard = ctx.guard();
+            unsafe {
+                gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, id);
+                gl::CheckFramebufferStatus(gl::DRAW_FRAMEBUFFER)
+            }
+        };
+        if status != gl::FRAMEBUFFER_COMPLETE {
+            return fail(format!("incomplete: {}", status_name(status)));
+        }
+        Ok(Framebuffer { ctx: ctx.clone(), id, colors: Vec::new(), depth: None, viewport, label: what, owned: false })
+    }
+
+    /// The framebuffer bound for drawing now, with the current viewport: what a host's paint
+    /// callback hands over (an egui callback, a Qt `paintGL`).
+    pub fn current(ctx: &Context) -> Result<Framebuffer> {
+        let (mut id, mut vp) = (0, [0; 4]);
+        unsafe {
+            gl::GetIntegerv(gl::DRAW_FRAMEBUFFER_BINDING, &mut id);
+            gl::GetIntegerv(gl::VIEWPORT, vp.as_mut_ptr());
+        }
+        Framebuffer::borrowed(ctx, id as GLuint, vp)
+    }
+
+    /// Binds for drawing and sets the viewport to the framebuffer's rectangle (the full size for
+    /// an owned one).
     pub fn bind(&self) {
+        let v = self.viewport;
         unsafe {
             gl::BindFramebuffer(gl::FRAMEBUFFER, self.id);
-            gl::Viewport(0, 0, self.size.0 as i32, self.size.1 as i32);
+            gl::Viewport(v[0], v[1], v[2], v[3]);
         }
     }
 
-    /// Binds the window's framebuffer with a `width` x `height` viewport.
-    pub fn bind_default(width: u32, height: u32) {
-        unsafe {
-            gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
-            gl::Viewport(0, 0, width as i32, height as i32);
-        }
+    /// The rectangle `[x, y, width, height]` drawn into.
+    pub fn viewport(&self) -> [i32; 4] {
+        self.viewport
+    }
+
+    /// True for an FBO glfx created (and deletes); false for a borrowed one.
+    pub fn is_owned(&self) -> bool {
+        self.owned
     }
 
     /// Binds and clears colour attachments to `color` and depth to 1.
@@ -104,7 +151,8 @@ impl Framebuffer {
         }
     }
 
-    /// Colour attachment `i`.
+    /// Colour attachment `i` of an owned framebuffer. Panics when there is none: a borrowed
+    /// framebuffer has no attachments glfx knows of.
     pub fn color(&self, i: usize) -> &Texture2D {
         &self.colors[i]
     }
@@ -119,9 +167,9 @@ impl Framebuffer {
         self.depth.as_ref()
     }
 
-    /// Width and height.
+    /// Width and height (of the viewport rectangle for a borrowed framebuffer).
     pub fn size(&self) -> (u32, u32) {
-        self.size
+        (self.viewport[2] as u32, self.viewport[3] as u32)
     }
 
     /// The label given at creation.
@@ -134,30 +182,36 @@ impl Framebuffer {
         self.id
     }
 
-    /// Reads colour attachment `i` as RGBA floats, bottom row first.
+    /// Reads colour attachment `i` (the back buffer of framebuffer 0) inside the viewport
+    /// rectangle as RGBA floats, bottom row first.
     pub fn read_rgba_f32(&self, i: usize) -> Vec<f32> {
-        let (w, h) = self.size;
+        let (w, h) = self.size();
         let mut out = vec![0f32; (w * h * 4) as usize];
         self.read(i, gl::FLOAT, out.as_mut_ptr() as *mut _);
         out
     }
 
-    /// Reads colour attachment `i` as RGBA8, bottom row first.
+    /// Like [`Framebuffer::read_rgba_f32`], as RGBA8.
     pub fn read_rgba8(&self, i: usize) -> Vec<u8> {
-        let (w, h) = self.size;
+        let (w, h) = self.size();
         let mut out = vec![0u8; (w * h * 4) as usize];
         self.read(i, gl::UNSIGNED_BYTE, out.as_mut_ptr() as *mut _);
         out
     }
 
     fn read(&self, i: usize, ty: GLenum, ptr: *mut std::ffi::c_void) {
-        let (w, h) = self.size;
+        let _guard = self.ctx.guard();
+        let v = self.viewport;
+        let buffer = if self.id == 0 { gl::BACK } else { gl::COLOR_ATTACHMENT0 + i as u32 };
         unsafe {
             gl::BindFramebuffer(gl::READ_FRAMEBUFFER, self.id);
-            gl::ReadBuffer(gl::COLOR_ATTACHMENT0 + i as u32);
+            // The read buffer is the framebuffer's own state: put the host's back.
+            let mut was = 0;
+            gl::GetIntegerv(gl::READ_BUFFER, &mut was);
+            gl::ReadBuffer(buffer);
             gl::PixelStorei(gl::PACK_ALIGNMENT, 1);
-            gl::ReadPixels(0, 0, w as i32, h as i32, gl::RGBA, ty, ptr);
-            gl::BindFramebuffer(gl::READ_FRAMEBUFFER, 0);
+            gl::ReadPixels(v[0], v[1], v[2], v[3], gl::RGBA, ty, ptr);
+            gl::ReadBuffer(was as GLenum);
         }
     }
 
@@ -169,8 +223,11 @@ impl Framebuffer {
 
 impl Drop for Framebuffer {
     fn drop(&mut self) {
-        unsafe { gl::DeleteFramebuffers(1, &self.id) };
-        self.ctx.track(-1);
+        if self.owned {
+            self.ctx.state().forget(Kind::Framebuffer, self.id);
+            unsafe { gl::DeleteFramebuffers(1, &self.id) };
+            self.ctx.track(-1);
+        }
     }
 }
 

@@ -1,8 +1,10 @@
 //! # gfx-gl
 //!
 //! The thin OpenGL 4.3 core layer of glfx:
-//! - [`Context`]: an SDL2 window (or a headless one through SDL's `offscreen` driver) with a GL 4.3
-//!   core context, KHR_debug on in debug builds;
+//! - [`Context`]: a handle to a GL 4.3 context current on this thread, either adopted from a host
+//!   ([`Context::from_loader`]) or created with its own SDL2 window or headless surface
+//!   (`Context::new`, cargo feature `sdl`, on by default); KHR_debug on in debug builds;
+//! - [`state`]: the one save/restore guard behind the effects' GL state contract;
 //! - RAII wrappers ([`Buffer`], [`VertexArray`], [`Texture2D`], [`Framebuffer`], [`Program`],
 //!   [`Query`]) that delete their GL object in `Drop` and hold an `Rc` of the context, so none can
 //!   outlive it;
@@ -24,12 +26,15 @@ pub mod program;
 pub mod query;
 pub mod sampler;
 pub mod shader_lib;
+pub mod state;
 pub mod texture;
 pub mod timing;
 pub mod vertex_array;
+#[cfg(feature = "sdl")]
+pub mod window;
 
 pub use buffer::{Buffer, BufferTarget, BufferUsage, Pod};
-pub use context::{Context, ContextConfig, GlInfo};
+pub use context::{AdoptOptions, Context, GlInfo};
 pub use debug::DebugGroup;
 pub use error::{GlError, Result};
 pub use framebuffer::Framebuffer;
@@ -38,8 +43,11 @@ pub use program::Program;
 pub use query::{Query, QueryKind};
 pub use sampler::Sampler;
 pub use shader_lib::{Shader, ShaderLibrary};
+pub use state::StateGuard;
 pub use texture::{Filter, Texture2D, TextureDesc, TextureFormat, Wrap};
 pub use timing::{PassTimer, TimingMode};
 pub use vertex_array::VertexArray;
+#[cfg(feature = "sdl")]
+pub use window::{ContextConfig, SdlWindow};
 
 pub use gl;

@@ -120,6 +120,7 @@ impl Program {
 
 impl Drop for Program {
     fn drop(&mut self) {
+        self.ctx.state().forget(crate::state::Kind::Program, self.id);
         unsafe { gl::DeleteProgram(self.id) };
         self.ctx.track(-1);
     }

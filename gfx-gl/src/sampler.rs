@@ -40,6 +40,7 @@ impl Sampler {
 
 impl Drop for Sampler {
     fn drop(&mut self) {
+        self.ctx.state().forget(crate::state::Kind::Sampler, self.id);
         unsafe { gl::DeleteSamplers(1, &self.id) };
         self.ctx.track(-1);
     }

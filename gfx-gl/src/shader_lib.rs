@@ -5,6 +5,8 @@
 //! run time, or `--shader-dir`), the same names are read from disk instead and the files are
 //! watched: [`ShaderLibrary::poll`] (once per frame) recompiles every program whose files
 //! changed. A failed reload keeps the last good program and logs the error with `file:line`.
+//! The library is stored per context ([`Context::shaders`]); the context itself knows nothing of
+//! it, so the modules depend one way: `shader_lib` → `program` → `context`.
 
 use std::cell::{Cell, Ref, RefCell};
 use std::collections::HashMap;
@@ -36,7 +38,8 @@ pub struct Shader(Rc<Slot>);
 impl Shader {
     /// Builds `name` with `defines` through the context's library (see [`ShaderLibrary::load`]).
     pub fn load(ctx: &Context, name: &str, defines: &[(String, String)]) -> Result<Shader> {
-        let mut lib = ctx.shaders();
+        let lib = ctx.shaders();
+        let mut lib = lib.borrow_mut();
         lib.load(ctx, name, defines)
     }
 
@@ -218,9 +221,19 @@ impl ShaderLibrary {
 }
 
 impl Context {
-    /// Polls the shader library for changed files (call once per frame).
+    /// The context's shader library (embedded sources, disk roots, hot reload).
+    pub fn shaders(&self) -> Rc<RefCell<ShaderLibrary>> {
+        self.extension::<ShaderLibrary>()
+    }
+
+    /// Polls the shader library for changed files (call once per frame). Does nothing when the
+    /// context was adopted without [`crate::AdoptOptions::hot_reload`].
     pub fn poll_shaders(&self) -> Vec<ReloadEvent> {
-        let mut lib = self.shaders();
+        if !self.hot_reload() {
+            return Vec::new();
+        }
+        let lib = self.shaders();
+        let mut lib = lib.borrow_mut();
         lib.poll(self)
     }
 }

@@ -7,6 +7,7 @@ use gl::types::{GLenum, GLuint};
 use crate::context::Context;
 use crate::debug;
 use crate::error::{GlError, Result};
+use crate::state::Kind;
 
 /// Internal formats glfx uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -52,6 +53,14 @@ impl TextureFormat {
             Depth24 => (gl::DEPTH_COMPONENT24, gl::DEPTH_COMPONENT, gl::FLOAT),
             Depth32f => (gl::DEPTH_COMPONENT32F, gl::DEPTH_COMPONENT, gl::FLOAT),
         }
+    }
+
+    /// The format whose internal format is `internal`, if glfx knows it.
+    pub fn from_gl(internal: GLenum) -> Option<TextureFormat> {
+        use TextureFormat::*;
+        [Rgba8, Srgb8Alpha8, R8, Rgba16f, Rgba32f, R11g11b10f, R16f, R32f, Rg16f, Depth24, Depth32f]
+            .into_iter()
+            .find(|f| f.gl().0 == internal)
     }
 
     /// True for depth formats.
@@ -119,11 +128,42 @@ pub fn mip_count(width: u32, height: u32) -> u32 {
     32 - width.max(height).max(1).leading_zeros()
 }
 
-/// A 2-D texture with immutable storage (`glTexStorage2D`). Deleted on drop.
+/// A 2-D texture. Either owned (immutable storage from `glTexStorage2D`, deleted on drop) or
+/// borrowed from a host ([`Texture2D::borrowed`]: the host's name, never deleted by glfx).
 pub struct Texture2D {
     ctx: Context,
     id: GLuint,
     desc: TextureDesc,
+    owned: bool,
+}
+
+/// A linear, clamped, non-mipmapped sampler for borrowed textures, so that whatever filter or
+/// mip state the host gave its texture, glfx samples level 0 the way it samples its own targets.
+#[derive(Default)]
+struct BorrowedSampler(GLuint);
+
+impl BorrowedSampler {
+    fn get(&mut self) -> GLuint {
+        if self.0 == 0 {
+            unsafe {
+                gl::GenSamplers(1, &mut self.0);
+                gl::SamplerParameteri(self.0, gl::TEXTURE_MIN_FILTER, gl::LINEAR as i32);
+                gl::SamplerParameteri(self.0, gl::TEXTURE_MAG_FILTER, gl::LINEAR as i32);
+                gl::SamplerParameteri(self.0, gl::TEXTURE_WRAP_S, gl::CLAMP_TO_EDGE as i32);
+                gl::SamplerParameteri(self.0, gl::TEXTURE_WRAP_T, gl::CLAMP_TO_EDGE as i32);
+                gl::SamplerParameteri(self.0, gl::TEXTURE_COMPARE_MODE, gl::NONE as i32);
+            }
+        }
+        self.0
+    }
+}
+
+impl Drop for BorrowedSampler {
+    fn drop(&mut self) {
+        if self.0 != 0 {
+            unsafe { gl::DeleteSamplers(1, &self.0) };
+        }
+    }
 }
 
 impl Texture2D {
@@ -147,9 +187,57 @@ impl Texture2D {
         debug::label(gl::TEXTURE, id, &desc.label);
         ctx.track(1);
         let desc = TextureDesc { mip_levels: levels, ..desc.clone() };
-        let t = Texture2D { ctx: ctx.clone(), id, desc };
+        let t = Texture2D { ctx: ctx.clone(), id, desc, owned: true };
         t.apply_sampling();
         Ok(t)
+    }
+
+    /// Wraps a 2-D texture the host owns: GL name `id`, level 0 of `width` x `height` in
+    /// `format`. Dropping the result deletes nothing. glfx samples it through its own linear,
+    /// clamped sampler object, so the host's filter and wrap state neither matter nor change.
+    ///
+    /// Checked here, each with an error that names the texture and the cause: a name that is
+    /// not a live texture (0, deleted, never created), one that is not a `GL_TEXTURE_2D`, no
+    /// storage, and a size or internal format other than the ones given. The host's bindings
+    /// are left as they were.
+    pub fn borrowed(ctx: &Context, id: GLuint, width: u32, height: u32, format: TextureFormat) -> Result<Texture2D> {
+        let what = format!("borrowed texture {id}");
+        let fail = |message: String| Err(GlError::Invalid { what: what.clone(), message });
+        if id == 0 || unsafe { gl::IsTexture(id) } != gl::TRUE {
+            return fail("not a live texture name (0, deleted, or never created)".into());
+        }
+        let _guard = ctx.guard();
+        let (w, h, internal) = unsafe {
+            gl::BindTexture(gl::TEXTURE_2D, 0);
+            ctx.debug().muted(|| gl::BindTexture(gl::TEXTURE_2D, id));
+            let mut bound = 0;
+            gl::GetIntegerv(gl::TEXTURE_BINDING_2D, &mut bound);
+            if bound as GLuint != id {
+                return fail("not a GL_TEXTURE_2D (a texture of another target)".into());
+            }
+            let (mut w, mut h, mut f) = (0, 0, 0);
+            gl::GetTexLevelParameteriv(gl::TEXTURE_2D, 0, gl::TEXTURE_WIDTH, &mut w);
+            gl::GetTexLevelParameteriv(gl::TEXTURE_2D, 0, gl::TEXTURE_HEIGHT, &mut h);
+            gl::GetTexLevelParameteriv(gl::TEXTURE_2D, 0, gl::TEXTURE_INTERNAL_FORMAT, &mut f);
+            (w as u32, h as u32, f as GLenum)
+        };
+        if w == 0 || h == 0 {
+            return fail("has no storage at level 0".into());
+        }
+        if (w, h) != (width, height) {
+            return fail(format!("is {w}x{h}, expected {width}x{height}"));
+        }
+        if internal != format.gl().0 {
+            let found = TextureFormat::from_gl(internal).map_or(format!("0x{internal:04x}"), |f| format!("{f:?}"));
+            return fail(format!("has internal format {found}, expected {format:?}"));
+        }
+        let desc = TextureDesc { mip_levels: 1, ..TextureDesc::target(w, h, format, &what) };
+        Ok(Texture2D { ctx: ctx.clone(), id, desc, owned: false })
+    }
+
+    /// True for a texture glfx allocated (and deletes); false for a borrowed one.
+    pub fn is_owned(&self) -> bool {
+        self.owned
     }
 
     fn apply_sampling(&self) {
@@ -328,12 +416,17 @@ impl Texture2D {
         }
     }
 
-    /// Binds to texture unit `unit`.
+    /// Binds to texture unit `unit` (below [`crate::state::SAVED_UNITS`]). A borrowed texture
+    /// also gets glfx's linear, clamped sampler on that unit; an owned one samples with its own
+    /// state.
     pub fn bind(&self, unit: u32) {
+        debug_assert!(unit < crate::state::SAVED_UNITS, "texture unit {unit} is not covered by the state guard");
         unsafe {
             gl::ActiveTexture(gl::TEXTURE0 + unit);
             gl::BindTexture(gl::TEXTURE_2D, self.id);
         }
+        let sampler = if self.owned { 0 } else { self.ctx.extension::<BorrowedSampler>().borrow_mut().get() };
+        self.ctx.state().bind_sampler(unit, sampler);
     }
 
     /// Size of mip `level`.
@@ -364,7 +457,10 @@ impl Texture2D {
 
 impl Drop for Texture2D {
     fn drop(&mut self) {
-        unsafe { gl::DeleteTextures(1, &self.id) };
-        self.ctx.track(-1);
+        if self.owned {
+            self.ctx.state().forget(Kind::Texture, self.id);
+            unsafe { gl::DeleteTextures(1, &self.id) };
+            self.ctx.track(-1);
+        }
     }
 }

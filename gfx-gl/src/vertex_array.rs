@@ -74,6 +74,7 @@ impl VertexArray {
 
 impl Drop for VertexArray {
     fn drop(&mut self) {
+        self.ctx.state().forget(crate::state::Kind::VertexArray, self.id);
         unsafe { gl::DeleteVertexArrays(1, &self.id) };
         self.ctx.track(-1);
     }

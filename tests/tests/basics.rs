@@ -157,7 +157,7 @@ fn f16_neighbours(v: f32) -> (f32, f32) {
 #[test]
 fn compile_error_names_the_original_file_and_line() {
     with_gl(|ctx| {
-        ctx.shaders().add_embedded(&[
+        ctx.shaders().borrow_mut().add_embedded(&[
             (
                 "errtest/main.glsl",
                 "// prelude\n#include \"lib.glsl\"\n#VERTEX\nvoid main(){ gl_Position = vec4(0); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = vec4(helper()); }\n",
@@ -195,7 +195,7 @@ fn hot_reload_picks_up_changes_and_keeps_the_last_good_program() {
         std::fs::create_dir_all(dir.join("hot")).unwrap();
         let file = dir.join("hot/prog.glsl");
         std::fs::write(&file, HOT_A).unwrap();
-        assert!(ctx.shaders().add_root(&dir));
+        assert!(ctx.shaders().borrow_mut().add_root(&dir));
         let shader = Shader::load(ctx, "hot/prog.glsl", &[]).unwrap();
         assert_eq!(render_first_pixel(ctx, &shader), [255, 0, 0, 255]);
         assert!(ctx.poll_shaders().is_empty(), "nothing changed yet");

@@ -51,7 +51,7 @@ void main() {
 fn glsl_brdf_matches_the_cpu_reference() {
     with_gl(|ctx| {
         effects::register_shaders(ctx);
-        ctx.shaders().add_embedded(&[("test/brdf_grid.glsl", BRDF_GRID_GLSL)]);
+        ctx.shaders().borrow_mut().add_embedded(&[("test/brdf_grid.glsl", BRDF_GRID_GLSL)]);
         let shader = Shader::load(ctx, "test/brdf_grid.glsl", &[]).unwrap();
         let tex = Texture2D::new(ctx, &TextureDesc::target(GRID, GRID, TextureFormat::Rgba32f, "brdf")).unwrap();
         let fb = Framebuffer::new(ctx, vec![tex], None, "brdf").unwrap();

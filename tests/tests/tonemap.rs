@@ -235,7 +235,6 @@ fn zero_size_is_a_no_op_until_resized() {
         let mut tm = Tonemap::new(ctx, (0, 0), TonemapSettings::AUTO).unwrap();
         out.clear([0.0; 4]);
         tm.apply(&input, &out);
-        tm.apply_to_default(&input, 0, 0);
         assert!(out.read_rgba8(0).iter().all(|&b| b == 0), "nothing drawn at 0x0");
         tm.resize((4, 0)).unwrap();
         tm.apply(&input, &out);
@@ -247,14 +246,15 @@ fn zero_size_is_a_no_op_until_resized() {
 }
 
 #[test]
-fn apply_to_default_draws_into_the_window() {
+fn apply_draws_into_a_borrowed_default_framebuffer() {
     with_gl_sized(32, 16, |ctx| {
         let px: Vec<[f32; 3]> = (0..32 * 16).map(|i| [i as f32 / 64.0, 0.5, 2.0]).collect();
         let input = float_texture(ctx, 32, 16, TextureFormat::Rgba32f, &px);
         let s = TonemapSettings::THESIS;
         let mut tm = Tonemap::new(ctx, (32, 16), s.clone()).unwrap();
         unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
-        tm.apply_to_default(&input, 32, 16);
+        let window = Framebuffer::borrowed(ctx, 0, [0, 0, 32, 16]).unwrap();
+        tm.apply(&input, &window);
         let srgb_still_on = unsafe { gl::IsEnabled(gl::FRAMEBUFFER_SRGB) } == gl::TRUE;
         unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
         assert!(srgb_still_on, "GL_FRAMEBUFFER_SRGB is restored");

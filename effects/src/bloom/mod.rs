@@ -69,6 +69,7 @@ impl Bloom {
     /// [`crate::EffectError::Setting`]; a zero dimension gives an effect that does nothing until
     /// resized.
     pub fn new(ctx: &Context, size: (u32, u32), settings: BloomSettings) -> Result<Bloom> {
+        let _state = ctx.guard();
         settings.validate()?;
         let (pipeline, composite) = build(ctx, &settings)?;
         let mut bloom =
@@ -79,6 +80,7 @@ impl Bloom {
 
     /// Re-creates the targets for a new input size (zero → no targets, `apply` does nothing).
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        let _state = self.ctx.guard();
         self.size = size;
         match &mut self.pipeline {
             Pipeline::Gaussian(g) => g.resize(&self.ctx, size),
@@ -90,6 +92,7 @@ impl Bloom {
     /// `input` should have the size given to `new`/`resize`; `output` must not own `input`.
     /// Does nothing while the size has a zero dimension.
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
+        let _state = self.ctx.guard();
         let _g = DebugGroup::new("bloom");
         let bloom = match &self.pipeline {
             Pipeline::Gaussian(g) => g.run(input, &self.tri),
@@ -106,6 +109,14 @@ impl Bloom {
         self.tri.draw_to(output);
     }
 
+    /// Changes only the strength (a uniform: nothing is rebuilt). Validated like every setting.
+    pub fn set_strength(&mut self, strength: f32) -> Result<()> {
+        let s = BloomSettings { strength, ..self.settings.clone() };
+        s.validate()?;
+        self.settings = s;
+        Ok(())
+    }
+
     /// The settings in use.
     pub fn settings(&self) -> &BloomSettings {
         &self.settings
@@ -114,6 +125,7 @@ impl Bloom {
     /// Validates and applies new settings, rebuilding programs and targets. On error the old
     /// settings stay.
     pub fn set_settings(&mut self, settings: BloomSettings) -> Result<()> {
+        let _state = self.ctx.guard();
         settings.validate()?;
         let (pipeline, composite) = build(&self.ctx, &settings)?;
         self.pipeline = pipeline;

@@ -59,6 +59,7 @@ pub struct VertexView {
 impl VertexView {
     /// Builds one program per attribute.
     pub fn new(ctx: &Context) -> Result<VertexView> {
+        let _state = ctx.guard();
         let shaders = VertexAttribute::ALL
             .iter()
             .map(|a| crate::shader(ctx, "debug/vertex_view.glsl", &[(a.define(), String::new())]))
@@ -66,8 +67,9 @@ impl VertexView {
         Ok(VertexView { shaders })
     }
 
-    /// Draws `scene` showing `attr`, into the bound framebuffer.
+    /// Draws `scene` showing `attr`, into the bound framebuffer and viewport.
     pub fn draw(&self, scene: &GpuScene, view_proj: &Mat4, attr: VertexAttribute) {
+        let _state = scene.context().guard();
         let _g = gfx_gl::DebugGroup::new("debug-vertex-view");
         let i = VertexAttribute::ALL.iter().position(|a| *a == attr).unwrap_or(0);
         let p = self.shaders[i].bind();
@@ -85,11 +87,13 @@ pub struct TbnLines {
 impl TbnLines {
     /// Builds the geometry-shader program.
     pub fn new(ctx: &Context) -> Result<TbnLines> {
+        let _state = ctx.guard();
         Ok(TbnLines { shader: crate::shader(ctx, "debug/tbn_lines.glsl", &[])? })
     }
 
     /// Draws lines of `length` world units over the bound framebuffer (depth-tested).
     pub fn draw(&self, scene: &GpuScene, view_proj: &Mat4, length: f32) {
+        let _state = scene.context().guard();
         let _g = gfx_gl::DebugGroup::new("debug-tbn-lines");
         let p = self.shader.bind();
         p.set_mat4("u_view_proj", view_proj);
@@ -126,6 +130,7 @@ pub struct BufferOverlay {
 impl BufferOverlay {
     /// Builds both variants.
     pub fn new(ctx: &Context) -> Result<BufferOverlay> {
+        let _state = ctx.guard();
         Ok(BufferOverlay {
             color: crate::shader(ctx, "debug/overlay.glsl", &[])?,
             depth: crate::shader(ctx, "debug/overlay.glsl", &[("OVERLAY_DEPTH", String::new())])?,
@@ -137,6 +142,7 @@ impl BufferOverlay {
     /// Draws `tex` into the pixel rectangle `[x, y, w, h]` (origin bottom-left) of the bound
     /// framebuffer. Depth textures are read raw (their compare mode is overridden).
     pub fn draw(&self, tex: &Texture2D, rect: [u32; 4], mode: OverlayMode) {
+        let _state = tex.context().guard();
         let _g = gfx_gl::DebugGroup::new("debug-overlay");
         let shader = match mode {
             OverlayMode::Color { .. } => &self.color,
@@ -152,6 +158,5 @@ impl BufferOverlay {
         p.set_i32("u_tex", 0);
         unsafe { gl::Viewport(rect[0] as i32, rect[1] as i32, rect[2] as i32, rect[3] as i32) };
         self.triangle.draw();
-        Sampler::unbind(0);
     }
 }

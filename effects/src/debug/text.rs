@@ -57,6 +57,7 @@ pub fn layout(lines: &[String], x: f32, y: f32) -> Vec<[f32; 4]> {
 impl TextOverlay {
     /// Uploads the font.
     pub fn new(ctx: &Context) -> Result<TextOverlay> {
+        let _state = ctx.guard();
         let desc = TextureDesc {
             filter: gfx_gl::Filter::Nearest,
             ..TextureDesc::target(GLYPH_W * GLYPHS, GLYPH_H, TextureFormat::R8, "debug-font")
@@ -75,6 +76,7 @@ impl TextOverlay {
         if quads.is_empty() || screen.0 == 0 || screen.1 == 0 {
             return;
         }
+        let _state = self.font.context().guard();
         let _g = gfx_gl::DebugGroup::new("debug-text");
         self.vertices.set_data(&quads, BufferUsage::Dynamic);
         self.vao.attrib_f32(&self.vertices, 0, 2, 16, 0);

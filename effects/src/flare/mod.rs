@@ -71,6 +71,7 @@ pub struct Flare {
 impl Flare {
     /// Builds the programs, the sprite atlas and the query ring.
     pub fn new(ctx: &Context, size: (u32, u32), settings: FlareSettings) -> Result<Flare> {
+        let _state = ctx.guard();
         settings.validate()?;
         let n = textures::ATLAS_SIZE;
         let desc = TextureDesc {
@@ -151,6 +152,7 @@ impl Flare {
     /// behind the camera or off the screen issues nothing and sets the visibility to 0. Leaves
     /// colour and depth writes on, the depth test off and `glDepthFunc(GL_LESS)`.
     pub fn query_visibility(&mut self, scene_fb: &Framebuffer, sun: &SunScreen) {
+        let _state = self.atlas.context().guard();
         self.ring.poll();
         let (w, h) = scene_fb.size();
         if !self.settings.enabled || !sun.in_front || sun.fade <= 0.0 || w == 0 || h == 0 || scene_fb.depth().is_none()
@@ -195,6 +197,7 @@ impl Flare {
     /// For tests: `glFinish`, then reads every result in flight, so [`Flare::visibility`]
     /// reflects the latest query at once. The real path never calls this (it would stall).
     pub fn finish_queries(&mut self) {
+        let _state = self.atlas.context().guard();
         unsafe { gl::Finish() };
         self.ring.poll();
     }
@@ -219,6 +222,7 @@ impl Flare {
     /// Writes `input + flare` into `output` (same size as `input`). With nothing to show (see
     /// [`Flare::is_visible`]) this is a sanitised copy.
     pub fn apply(&mut self, input: &Texture2D, sun: &SunScreen, sun_color: Vec3, output: &Framebuffer) {
+        let _state = self.atlas.context().guard();
         let _group = DebugGroup::new("flare");
         let visible = self.is_visible(sun);
         let sprites = if visible { self.sprites(sun, sun_color) } else { Vec::new() };

@@ -77,6 +77,7 @@ pub struct HdrTarget {
 impl HdrTarget {
     /// Allocates a `size` target; a zero dimension gives the 1x1 placeholder.
     pub fn new(ctx: &Context, size: (u32, u32), format: HdrFormat) -> Result<HdrTarget> {
+        let _state = ctx.guard();
         let fb = Self::allocate(ctx, size, format)?;
         Ok(HdrTarget { ctx: ctx.clone(), format, size, fb })
     }
@@ -91,6 +92,7 @@ impl HdrTarget {
     /// Reallocates for a new size (nothing happens when it is unchanged). A zero dimension
     /// gives the 1x1 placeholder. The contents are undefined afterwards: clear before drawing.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        let _state = self.ctx.guard();
         if size == self.size {
             return Ok(());
         }
@@ -101,11 +103,13 @@ impl HdrTarget {
 
     /// Binds the framebuffer and clears colour to 0 and depth to 1.
     pub fn clear(&self) {
+        let _state = self.ctx.guard();
         self.clear_to([0.0, 0.0, 0.0, 1.0]);
     }
 
     /// Binds the framebuffer and clears colour to `rgba` (linear) and depth to 1.
     pub fn clear_to(&self, rgba: [f32; 4]) {
+        let _state = self.ctx.guard();
         let _group = DebugGroup::new("hdr-clear");
         self.fb.clear(rgba);
     }

@@ -60,6 +60,7 @@ struct MeshRange {
 
 /// The scene's geometry, textures and per-object data on the GPU.
 pub struct GpuScene {
+    ctx: Context,
     vao: VertexArray,
     _vertices: Buffer,
     _indices: Buffer,
@@ -79,6 +80,7 @@ impl GpuScene {
     /// Uploads every mesh, texture and item of `scene`. A texture file that cannot be read falls
     /// back to a 1-pixel default with a warning naming the file.
     pub fn new(ctx: &Context, scene: &Scene) -> Result<GpuScene> {
+        let _state = ctx.guard();
         scene.validate().map_err(|e| gfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
         let (vertices, indices, ranges) = pool_meshes(scene);
         let textures = upload_textures(ctx, scene)?;
@@ -115,6 +117,7 @@ impl GpuScene {
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Static, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
         Ok(GpuScene {
+            ctx: ctx.clone(),
             vao,
             _vertices: vb,
             _indices: ib,
@@ -132,6 +135,7 @@ impl GpuScene {
 
     /// Re-uploads every object's matrices (one buffer write) after transforms changed.
     pub fn update_transforms(&mut self, scene: &Scene) {
+        let _state = self.ctx.guard();
         self.objects.update(0, &object_data(scene, &self.order));
         self.bounds = scene.bounds();
     }
@@ -159,6 +163,11 @@ impl GpuScene {
     /// Number of objects (items).
     pub fn object_count(&self) -> usize {
         self.commands.len()
+    }
+
+    /// The context.
+    pub fn context(&self) -> &Context {
+        &self.ctx
     }
 
     /// Binds the VAO, the object SSBO (binding 0) and the indirect buffer.

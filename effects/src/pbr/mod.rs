@@ -91,6 +91,7 @@ pub struct Pbr {
 impl Pbr {
     /// Creates the pass; programs are compiled lazily for the variants a scene uses.
     pub fn new(ctx: &Context, settings: PbrSettings) -> Result<Pbr> {
+        let _state = ctx.guard();
         crate::register_shaders(ctx);
         Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new() })
     }
@@ -156,6 +157,7 @@ impl Pbr {
 
     /// Draws every group of `gpu` into `target` (which must have a depth attachment).
     pub fn render(&mut self, gpu: &GpuScene, frame: &Frame, target: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
         let _g = gfx_gl::DebugGroup::new("pbr");
         target.bind();
         unsafe {

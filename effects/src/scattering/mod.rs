@@ -77,6 +77,7 @@ pub fn sanitize_color(v: Vec3) -> Vec3 {
 impl Scattering {
     /// Builds the programs and, for a non-zero `size`, the buffers.
     pub fn new(ctx: &Context, size: (u32, u32), settings: ScatteringSettings) -> Result<Scattering> {
+        let _state = ctx.guard();
         settings.validate()?;
         let mut s = Scattering {
             ctx: ctx.clone(),
@@ -96,6 +97,7 @@ impl Scattering {
     /// Reallocates the buffers for a new full size. A zero dimension frees them; the effect then
     /// only copies until resized to a real size.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        let _state = self.ctx.guard();
         self.size = size;
         self.targets = None;
         if size.0 == 0 || size.1 == 0 {
@@ -118,6 +120,7 @@ impl Scattering {
     /// Replaces the settings (validated first; a new `downsample` rebuilds the occlusion program
     /// and the buffers).
     pub fn set_settings(&mut self, settings: ScatteringSettings) -> Result<()> {
+        let _state = self.ctx.guard();
         settings.validate()?;
         let rebuild = settings.downsample != self.settings.downsample;
         if rebuild {
@@ -165,6 +168,7 @@ impl Scattering {
         sun_color: Vec3,
         output: &Framebuffer,
     ) {
+        let _state = self.ctx.guard();
         let _group = DebugGroup::new("scattering");
         if !self.is_visible(sun) {
             self.copy_pass(input, output);

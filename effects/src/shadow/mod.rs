@@ -103,6 +103,7 @@ impl ShadowMap {
     /// Creates the atlas (`settings.map_size` wide, see [`AtlasLayout`]) and the depth program.
     /// Out-of-range settings are an [`EffectError::Setting`](crate::EffectError::Setting).
     pub fn new(ctx: &Context, settings: ShadowSettings) -> Result<ShadowMap> {
+        let _state = ctx.guard();
         settings.validate()?;
         let depth = crate::shader(ctx, "shadow/shadow_depth.glsl", &[])?;
         let layout = AtlasLayout::new(settings.map_size, settings.cascades);
@@ -129,6 +130,7 @@ impl ShadowMap {
     /// The map is inactive until the next [`render`](Self::render); the lit program must be
     /// rebuilt when [`defines`](Self::defines) changes.
     pub fn set_settings(&mut self, settings: ShadowSettings) -> Result<()> {
+        let _state = self.ctx.guard();
         settings.validate()?;
         let layout = AtlasLayout::new(settings.map_size, settings.cascades);
         if layout != self.layout {
@@ -145,6 +147,7 @@ impl ShadowMap {
     /// below the horizon (`direction.y >= 0`) issues no pass and returns false. `camera` places
     /// the cascades (unused with one cascade).
     pub fn render(&mut self, caster: &dyn ShadowCaster, sun: &Sun, camera: &Camera) -> bool {
+        let _state = self.ctx.guard();
         let dir = sun.direction;
         // NaN compares false: a NaN direction is no sun either.
         self.active = dir.is_finite() && dir.y < 0.0;

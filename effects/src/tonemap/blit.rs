@@ -16,11 +16,13 @@ pub struct Blit {
 impl Blit {
     /// Compiles the copy program.
     pub fn new(ctx: &Context) -> Result<Blit> {
+        let _state = ctx.guard();
         Ok(Blit { shader: crate::shader(ctx, "tonemap/copy.glsl", &[])?, tri: FullscreenTriangle::new(ctx) })
     }
 
     /// Copies `input` over the whole of `output` (stretched when the sizes differ).
     pub fn copy(&self, input: &Texture2D, output: &Framebuffer) {
+        let _state = input.context().guard();
         let _group = DebugGroup::new("copy");
         let p = self.shader.bind();
         p.set_i32("u_input", 0);

@@ -31,7 +31,7 @@ use std::collections::HashMap;
 pub use blit::Blit;
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 
-use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use gfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
 use crate::error::Result;
@@ -99,6 +99,7 @@ impl Tonemap {
     /// when enabled). `size` is the output size; a zero dimension makes [`Tonemap::apply`] a
     /// no-op until [`Tonemap::resize`].
     pub fn new(ctx: &Context, size: (u32, u32), settings: TonemapSettings) -> Result<Tonemap> {
+        let _state = ctx.guard();
         crate::register_shaders(ctx);
         let mut t = Tonemap {
             ctx: ctx.clone(),
@@ -122,6 +123,7 @@ impl Tonemap {
     /// exposure allocates its targets (the first frame then starts at the measured luminance);
     /// disabling it frees them. On error nothing changes.
     pub fn set_settings(&mut self, settings: TonemapSettings) -> Result<()> {
+        let _state = self.ctx.guard();
         settings.validate()?;
         let variant = Variant::of(&settings);
         if !self.programs.contains_key(&variant) {
@@ -171,6 +173,7 @@ impl Tonemap {
     /// Reads back the adapted luminance (a GPU sync: for tests and debug overlays). `None`
     /// when auto exposure is off.
     pub fn adapted_luminance(&self) -> Option<f32> {
+        let _state = self.ctx.guard();
         self.auto.as_ref().map(|a| a.adapted().read_rgba_f32(0)[0].exp2())
     }
 
@@ -183,26 +186,17 @@ impl Tonemap {
         }
     }
 
-    /// Tone-maps `input` (linear HDR) into `output` (an LDR target; its full size). With auto
-    /// exposure this first measures `input` and adapts by one frame.
+    /// Tone-maps `input` (linear HDR) into `output`: an LDR target (its full size), or a borrowed
+    /// framebuffer such as the window's or a host's (its viewport rectangle). With auto exposure
+    /// this first measures `input` and adapts by one frame.
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
+        let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 {
             return;
         }
         let _group = DebugGroup::new("tonemap");
         self.update_exposure(input);
         output.bind();
-        self.draw(input);
-    }
-
-    /// Like [`Tonemap::apply`] but into the window's default framebuffer, `width` x `height`.
-    pub fn apply_to_default(&mut self, input: &Texture2D, width: u32, height: u32) {
-        if self.size.0 == 0 || self.size.1 == 0 || width == 0 || height == 0 {
-            return;
-        }
-        let _group = DebugGroup::new("tonemap");
-        self.update_exposure(input);
-        Framebuffer::bind_default(width, height);
         self.draw(input);
     }
 
@@ -228,11 +222,7 @@ impl Tonemap {
             p.set_f32("u_key", a.key);
             pass.adapted().bind(1);
         }
-        let srgb_was_on = unsafe { gl::IsEnabled(gl::FRAMEBUFFER_SRGB) } == gl::TRUE;
-        unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
+        // The state guard's baseline has `GL_FRAMEBUFFER_SRGB` off: the shader encodes.
         self.tri.draw();
-        if srgb_was_on {
-            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
-        }
     }
 }

@@ -138,7 +138,7 @@ pub(crate) fn test_shader(
     defines: Vec<(&'static str, String)>,
 ) -> Shader {
     effects::register_shaders(ctx);
-    ctx.shaders().add_embedded(&[(name, src)]);
+    ctx.shaders().borrow_mut().add_embedded(&[(name, src)]);
     let defines: Vec<(String, String)> = defines.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     Shader::load(ctx, name, &defines).unwrap_or_else(|e| panic!("{e}"))
 }

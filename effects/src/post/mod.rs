@@ -1,0 +1,289 @@
+//! # The post-processing chain
+//!
+//! bloom → light scattering → lens flare → tone mapping and the display encode, assembled the
+//! way a host wants it: hand [`PostChain::apply`] the scene's linear HDR colour (and depth, for
+//! the effects that need it) and an output framebuffer, your own or borrowed.
+//!
+//! Each effect reads the previous result and writes the next of two HDR ping-pong targets; the
+//! tone mapper writes `output`. Nothing is made before it is needed: the ping-pong targets and
+//! each effect are created on the first frame that enables them, and an enabled effect with
+//! nothing to show (scattering or flare with the sun off screen or behind a wall) runs no pass.
+//! Scattering and flare also need the scene depth; without it they are skipped.
+//!
+//! The whole chain runs under one [`gfx_gl::StateGuard`]: the host's GL state is recorded once
+//! and restored once per [`PostChain::apply`], however many passes run.
+
+mod settings;
+
+pub use settings::{PostFeatures, PostSettings};
+
+use gfx_core::Sun;
+use gfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
+use glam::{Mat4, Vec3};
+
+use crate::bloom::Bloom;
+use crate::common::sun::{sun_screen, SunScreen};
+use crate::flare::Flare;
+use crate::scattering::Scattering;
+use crate::tonemap::{Operator, Tonemap, View};
+use crate::Result;
+
+/// One frame's input to the chain.
+#[derive(Clone, Copy)]
+pub struct PostInput<'a> {
+    /// The scene's linear HDR colour, of the chain's size. Owned or borrowed; never written.
+    pub color: &'a Texture2D,
+    /// The scene depth (`Depth24`/`Depth32f`, compare mode off) of the same size, for light
+    /// scattering and the flare's occlusion query. `None` skips both.
+    pub depth: Option<&'a Texture2D>,
+    /// The camera's world → clip matrix.
+    pub view_projection: Mat4,
+    /// The camera position in world space.
+    pub eye: Vec3,
+    /// The sun. `None`, or a sun on or below the horizon, shows no rays and no flare.
+    pub sun: Option<Sun>,
+}
+
+/// The assembled chain. See the module documentation.
+pub struct PostChain {
+    ctx: Context,
+    size: (u32, u32),
+    settings: PostSettings,
+    ping: Vec<Framebuffer>,
+    bloom: Option<Bloom>,
+    scattering: Option<Scattering>,
+    flare: Option<Flare>,
+    /// A depth-only FBO over the input depth texture (for the flare's query), by texture name.
+    depth_fbo: Option<(u32, Framebuffer)>,
+    tonemap: Tonemap,
+}
+
+/// Runs `f`, timed under `name` when a timer is given.
+fn timed<R>(timer: &mut Option<&mut PassTimer>, name: &str, f: impl FnOnce() -> R) -> R {
+    match timer {
+        Some(t) => t.time(name, f),
+        None => f(),
+    }
+}
+
+impl PostChain {
+    /// Validates the settings and builds the tone mapper; the other effects and the ping-pong
+    /// targets are created on first use. A zero dimension makes `apply` do nothing until resized.
+    pub fn new(ctx: &Context, size: (u32, u32), settings: PostSettings) -> Result<PostChain> {
+        let _state = ctx.guard();
+        settings.validate()?;
+        let tonemap = Tonemap::new(ctx, size, settings.tonemap.clone())?;
+        Ok(PostChain {
+            ctx: ctx.clone(),
+            size,
+            settings,
+            ping: Vec::new(),
+            bloom: None,
+            scattering: None,
+            flare: None,
+            depth_fbo: None,
+            tonemap,
+        })
+    }
+
+    /// Resizes every live effect and drops the targets (they come back at the new size).
+    pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        let _state = self.ctx.guard();
+        self.size = size;
+        self.ping.clear();
+        self.depth_fbo = None;
+        self.tonemap.resize(size)?;
+        if let Some(b) = &mut self.bloom {
+            b.resize(size)?;
+        }
+        if let Some(s) = &mut self.scattering {
+            s.resize(size)?;
+        }
+        if let Some(f) = &mut self.flare {
+            f.resize(size)?;
+        }
+        Ok(())
+    }
+
+    /// The size given to `new` / `resize`.
+    pub fn size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &PostSettings {
+        &self.settings
+    }
+
+    /// Turns effects on or off. Off costs nothing: no pass runs, and an effect never enabled was
+    /// never created.
+    pub fn set_features(&mut self, features: PostFeatures) {
+        self.settings.features = features;
+    }
+
+    /// Bloom strength (mip chain: the mix factor; Gaussian: the additive weight), `[0, 1]` for
+    /// the mix. Applies to the live bloom, if any, and to one created later.
+    pub fn set_bloom_strength(&mut self, strength: f32) -> Result<()> {
+        let mut s = self.settings.bloom.clone();
+        s.strength = strength;
+        s.validate()?;
+        if let Some(b) = &mut self.bloom {
+            b.set_strength(strength)?;
+        }
+        self.settings.bloom = s;
+        Ok(())
+    }
+
+    /// Replaces the tone-mapping settings (validated; on error nothing changes).
+    pub fn set_tonemap(&mut self, settings: crate::tonemap::TonemapSettings) -> Result<()> {
+        let _state = self.ctx.guard();
+        self.tonemap.set_settings(settings.clone())?;
+        self.settings.tonemap = settings;
+        Ok(())
+    }
+
+    /// Switches to the next tone-mapping operator; returns it.
+    pub fn next_operator(&mut self) -> Result<Operator> {
+        let all = Operator::ALL;
+        let mut t = self.settings.tonemap.clone();
+        let i = all.iter().position(|o| *o == t.operator).unwrap_or(0);
+        t.operator = all[(i + 1) % all.len()];
+        self.set_tonemap(t)?;
+        Ok(self.settings.tonemap.operator)
+    }
+
+    /// Toggles the NaN/Inf debug view of the tone mapper's input; returns whether it is on.
+    pub fn toggle_nan_view(&mut self) -> Result<bool> {
+        let mut t = self.settings.tonemap.clone();
+        t.view = if t.view == View::NanInf { View::Tonemapped } else { View::NanInf };
+        self.set_tonemap(t)?;
+        Ok(self.settings.tonemap.view == View::NanInf)
+    }
+
+    /// The bloom effect, once the chain has created it.
+    pub fn bloom(&self) -> Option<&Bloom> {
+        self.bloom.as_ref()
+    }
+
+    /// The light-scattering effect, once created.
+    pub fn scattering(&self) -> Option<&Scattering> {
+        self.scattering.as_ref()
+    }
+
+    /// The lens flare, once created.
+    pub fn flare(&self) -> Option<&Flare> {
+        self.flare.as_ref()
+    }
+
+    /// The tone mapper.
+    pub fn tonemap(&mut self) -> &mut Tonemap {
+        &mut self.tonemap
+    }
+
+    /// Runs the enabled effects on `input` and tone-maps the result into `output`.
+    pub fn apply(&mut self, input: &PostInput, output: &Framebuffer) -> Result<()> {
+        self.run(input, output, None)
+    }
+
+    /// [`PostChain::apply`], timing each pass with `timer` ("bloom", "scattering",
+    /// "flare-query", "flare", "tonemap").
+    pub fn apply_timed(&mut self, input: &PostInput, output: &Framebuffer, timer: &mut PassTimer) -> Result<()> {
+        self.run(input, output, Some(timer))
+    }
+
+    fn ensure(&mut self, depth: Option<&Texture2D>) -> Result<()> {
+        let (ctx, size, f) = (&self.ctx, self.size, self.settings.features);
+        if (f.bloom || f.scattering || f.flare) && self.ping.is_empty() {
+            let format = self.settings.hdr_format.texture_format();
+            for i in 0..2 {
+                self.ping.push(Framebuffer::color_target(ctx, size.0, size.1, format, &format!("post-ping-{i}"))?);
+            }
+        }
+        if f.bloom && self.bloom.is_none() {
+            self.bloom = Some(Bloom::new(ctx, size, self.settings.bloom.clone())?);
+        }
+        if f.scattering && self.scattering.is_none() {
+            self.scattering = Some(Scattering::new(ctx, size, self.settings.scattering.clone())?);
+        }
+        if f.flare && self.flare.is_none() {
+            self.flare = Some(Flare::new(ctx, size, self.settings.flare.clone())?);
+        }
+        if let (true, Some(d)) = (f.flare, depth) {
+            if self.depth_fbo.as_ref().is_none_or(|(id, _)| *id != d.id()) {
+                let (w, h) = d.size();
+                let view = Texture2D::borrowed(ctx, d.id(), w, h, d.desc().format)?;
+                self.depth_fbo = Some((d.id(), Framebuffer::new(ctx, vec![], Some(view), "post-scene-depth")?));
+            }
+        }
+        Ok(())
+    }
+
+    fn run(&mut self, input: &PostInput, output: &Framebuffer, mut timer: Option<&mut PassTimer>) -> Result<()> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
+            return Ok(());
+        }
+        check_input(input, self.size)?;
+        self.ensure(input.depth)?;
+        let f = self.settings.features;
+        let sun = input.sun.filter(|s| s.is_above_horizon());
+        let screen =
+            sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN);
+        let sun_color = sun.map(|s| s.color * s.intensity).unwrap_or_default();
+        // `src` None = the input; Some(i) = ping target i.
+        let mut src: Option<usize> = None;
+        let next = |src: Option<usize>| src.map_or(0, |i| 1 - i);
+        let ping = &self.ping;
+        let pick = |src: Option<usize>| src.map_or(input.color, |i| ping[i].color(0));
+        if let (true, Some(b)) = (f.bloom, self.bloom.as_mut()) {
+            let (i, o) = (pick(src), next(src));
+            timed(&mut timer, "bloom", || b.apply(i, &ping[o]));
+            src = Some(o);
+        }
+        if let (true, Some(s), Some(depth)) = (f.scattering, self.scattering.as_mut(), input.depth) {
+            if s.is_visible(&screen) {
+                let (i, o) = (pick(src), next(src));
+                timed(&mut timer, "scattering", || s.apply(i, depth, &screen, sun_color, &ping[o]));
+                src = Some(o);
+            }
+        }
+        if let (true, Some(fl), Some((_, depth_fb))) = (f.flare, self.flare.as_mut(), self.depth_fbo.as_ref()) {
+            timed(&mut timer, "flare-query", || fl.query_visibility(depth_fb, &screen));
+            if fl.is_visible(&screen) {
+                let (i, o) = (pick(src), next(src));
+                timed(&mut timer, "flare", || fl.apply(i, &screen, sun_color, &ping[o]));
+                src = Some(o);
+            }
+        }
+        let (i, tonemap) = (pick(src), &mut self.tonemap);
+        timed(&mut timer, "tonemap", || tonemap.apply(i, output));
+        Ok(())
+    }
+}
+
+/// The input must match the chain's size, and the depth the colour's.
+fn check_input(input: &PostInput, size: (u32, u32)) -> Result<()> {
+    let bad = |what: &str, got: (u32, u32)| {
+        Err(gfx_gl::GlError::Invalid {
+            what: format!("post chain input {what}"),
+            message: format!("is {}x{}, the chain is {}x{} (call resize)", got.0, got.1, size.0, size.1),
+        }
+        .into())
+    };
+    if input.color.size() != size {
+        return bad("colour", input.color.size());
+    }
+    if let Some(d) = input.depth {
+        if d.size() != size {
+            return bad("depth", d.size());
+        }
+        if !matches!(d.desc().format, TextureFormat::Depth24 | TextureFormat::Depth32f) {
+            return Err(gfx_gl::GlError::Invalid {
+                what: "post chain input depth".into(),
+                message: format!("format {:?} is not a depth format", d.desc().format),
+            }
+            .into());
+        }
+    }
+    Ok(())
+}

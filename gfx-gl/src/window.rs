@@ -1,0 +1,161 @@
+//! The SDL2 window and the GL context gfx-gl creates itself (cargo feature `sdl`, on by default).
+//!
+//! [`Context::new`] opens a window (or, headless, a hidden one on SDL's `offscreen` driver, which
+//! gives an EGL context with no display server), creates a GL 4.3 core context, loads the GL
+//! functions and installs the KHR_debug callback when asked. A host that has its own context
+//! uses [`Context::from_loader`] instead and needs none of this module.
+
+use sdl2::video::{GLContext, GLProfile, SwapInterval, Window};
+
+use crate::context::{check_version, query_info, Context};
+use crate::error::{GlError, Result};
+
+/// How to create a [`Context`] with its own window.
+#[derive(Clone, Debug)]
+pub struct ContextConfig {
+    /// Window title.
+    pub title: String,
+    /// Drawable width in pixels (at least 1).
+    pub width: u32,
+    /// Drawable height in pixels (at least 1).
+    pub height: u32,
+    /// No visible window: SDL's `offscreen` driver (EGL, no display server) where it exists,
+    /// else a hidden window on the platform's normal driver.
+    pub headless: bool,
+    /// Request a debug context and install the KHR_debug callback. Default: on in debug builds.
+    pub debug: bool,
+    /// Synchronise swaps with the display.
+    pub vsync: bool,
+    /// Allow the window to be resized.
+    pub resizable: bool,
+    /// Read shaders from disk roots and reload them when they change. Default: on.
+    pub hot_reload: bool,
+}
+
+impl ContextConfig {
+    /// A headless context of the given size, as used by the render tests.
+    pub fn headless(width: u32, height: u32) -> Self {
+        ContextConfig {
+            title: "glfx (headless)".into(),
+            width,
+            height,
+            headless: true,
+            debug: cfg!(debug_assertions),
+            vsync: false,
+            resizable: false,
+            hot_reload: true,
+        }
+    }
+
+    /// A visible, resizable window.
+    pub fn windowed(title: &str, width: u32, height: u32) -> Self {
+        ContextConfig { title: title.into(), headless: false, resizable: true, ..Self::headless(width, height) }
+    }
+}
+
+/// The SDL window and GL context behind a [`Context`] made by [`Context::new`].
+// Field order is drop order: the GL context goes before the window, the window before SDL.
+pub struct SdlWindow {
+    gl_context: GLContext,
+    window: Window,
+    video: sdl2::VideoSubsystem,
+    sdl: sdl2::Sdl,
+}
+
+impl SdlWindow {
+    /// The SDL context, for the event pump.
+    pub fn sdl(&self) -> &sdl2::Sdl {
+        &self.sdl
+    }
+
+    /// The SDL video subsystem (mouse grab, clipboard, displays).
+    pub fn video(&self) -> &sdl2::VideoSubsystem {
+        &self.video
+    }
+
+    /// The window.
+    pub fn window(&self) -> &Window {
+        &self.window
+    }
+
+    /// Sets the window title (FPS and frame times in the demo).
+    pub fn set_title(&self, title: &str) {
+        // `set_title` needs `&mut Window`; SDL itself is fine with a shared handle.
+        let c = std::ffi::CString::new(title.replace('\0', " ")).unwrap_or_default();
+        unsafe { sdl2::sys::SDL_SetWindowTitle(self.window.raw(), c.as_ptr()) };
+    }
+
+    /// The size of the default framebuffer in pixels.
+    pub fn drawable_size(&self) -> (u32, u32) {
+        self.window.drawable_size()
+    }
+
+    /// Presents the default framebuffer.
+    pub fn swap(&self) {
+        self.window.gl_swap_window();
+    }
+
+    /// Makes this context current on the calling thread again.
+    pub fn make_current(&self) -> Result<()> {
+        self.window.gl_make_current(&self.gl_context).map_err(GlError::Sdl)
+    }
+}
+
+impl Context {
+    /// Creates the window and a GL 4.3 core context, loads the GL functions and installs the
+    /// debug callback when `config.debug` is set.
+    pub fn new(config: &ContextConfig) -> Result<Context> {
+        if config.width == 0 || config.height == 0 {
+            return Err(GlError::Invalid {
+                what: "Context::new".into(),
+                message: format!("window size {}x{} must be at least 1x1", config.width, config.height),
+            });
+        }
+        let platform = open(config)?;
+        let info = query_info();
+        check_version(&info, false)?;
+        Ok(Context::assemble(info, config.debug, config.hot_reload, Some(Box::new(platform))))
+    }
+
+    /// The SDL window, for a context made by [`Context::new`]; `None` for an adopted one.
+    pub fn window(&self) -> Option<&SdlWindow> {
+        self.platform().and_then(|p| p.downcast_ref::<SdlWindow>())
+    }
+}
+
+fn open(config: &ContextConfig) -> Result<SdlWindow> {
+    if config.headless {
+        sdl2::hint::set("SDL_VIDEODRIVER", "offscreen");
+    }
+    let sdl = sdl2::init().map_err(GlError::Sdl)?;
+    let video = sdl.video().map_err(GlError::Sdl)?;
+    let attr = video.gl_attr();
+    attr.set_context_profile(GLProfile::Core);
+    attr.set_context_version(4, 3);
+    attr.set_depth_size(24);
+    attr.set_framebuffer_srgb_compatible(true);
+    if config.debug {
+        attr.set_context_flags().debug().set();
+    }
+    let mut builder = video.window(&config.title, config.width, config.height);
+    builder.opengl();
+    if config.headless {
+        builder.hidden();
+    }
+    if config.resizable {
+        builder.resizable();
+    }
+    let window = builder.build().map_err(|e| GlError::Sdl(e.to_string()))?;
+    let gl_context = window.gl_create_context().map_err(|e| GlError::Version {
+        obtained: format!("no context ({e}); driver: {}", video.current_video_driver()),
+    })?;
+    window.gl_make_current(&gl_context).map_err(GlError::Sdl)?;
+    gl::load_with(|s| video.gl_get_proc_address(s) as *const _);
+    let interval = if config.vsync { SwapInterval::VSync } else { SwapInterval::Immediate };
+    // Some drivers (offscreen EGL) refuse a swap interval; that is harmless.
+    let _ = video.gl_set_swap_interval(interval);
+    if attr.context_profile() != GLProfile::Core {
+        return Err(GlError::Version { obtained: format!("{:?} profile", attr.context_profile()) });
+    }
+    Ok(SdlWindow { gl_context, window, video, sdl })
+}
