@@ -1,26 +1,23 @@
 //! The whole post chain (bloom → scattering → flare → tone mapping) on extreme inputs: HDR values
 //! of 1e5, beyond the fp16 maximum, Inf and NaN; exposure 1e-4 and 1e4; targets of 1x1 and
-//! 4096x2160; resizing to 0x0 and back. No NaN or Inf may come out, and no GL error.
+//! 4096x2160; resizing to 0x0 and back. No NaN or Inf may come out of any stage, and no GL error.
+//! This runs the library's own chain ([`effects::post::PostChain`]), as the demo does.
 
-use gfx_core::Camera;
+use gfx_core::{Camera, Sun};
 use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::Vec3;
 use glfx_tests::with_gl;
 
-use effects::bloom::{Bloom, BloomSettings};
-use effects::common::sun::sun_screen;
-use effects::flare::{Flare, FlareSettings};
 use effects::hdr::{HdrFormat, HdrTarget};
-use effects::scattering::{Scattering, ScatteringSettings};
-use effects::tonemap::{Tonemap, TonemapSettings};
+use effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use effects::scattering::ScatteringSettings;
+use effects::tonemap::{TonemapSettings, View};
 
+/// The library's chain with its scene depth (cleared to the far plane, so the sun is visible),
+/// every effect on, and an RGBA32F output.
 struct Chain {
     hdr: HdrTarget,
-    ping: [Framebuffer; 2],
-    bloom: Bloom,
-    scattering: Scattering,
-    flare: Flare,
-    tonemap: Tonemap,
+    post: PostChain,
     out: Framebuffer,
 }
 
@@ -28,36 +25,45 @@ fn float_target(ctx: &Context, size: (u32, u32), format: TextureFormat, label: &
     Framebuffer::color_target(ctx, size.0.max(1), size.1.max(1), format, label).unwrap()
 }
 
+fn settings(tonemap: TonemapSettings) -> PostSettings {
+    PostSettings { scattering: ScatteringSettings::MEDIUM, tonemap, ..PostSettings::HIGH }
+}
+
 impl Chain {
-    fn new(ctx: &Context, size: (u32, u32), exposure: f32) -> Chain {
+    fn new(ctx: &Context, size: (u32, u32), tonemap: TonemapSettings) -> Chain {
         Chain {
             hdr: HdrTarget::new(ctx, size, HdrFormat::Rgba16f).unwrap(),
-            ping: [
-                float_target(ctx, size, TextureFormat::Rgba16f, "ping0"),
-                float_target(ctx, size, TextureFormat::Rgba16f, "ping1"),
-            ],
-            bloom: Bloom::new(ctx, size, BloomSettings::HIGH).unwrap(),
-            scattering: Scattering::new(ctx, size, ScatteringSettings::MEDIUM).unwrap(),
-            flare: Flare::new(ctx, size, FlareSettings::HIGH).unwrap(),
-            tonemap: Tonemap::new(ctx, size, TonemapSettings { exposure, ..TonemapSettings::FILMIC }).unwrap(),
+            post: PostChain::new(ctx, size, settings(tonemap)).unwrap(),
             out: float_target(ctx, size, TextureFormat::Rgba32f, "out"),
         }
     }
 
-    /// Fills the HDR target's colour with `pattern` (RGBA32F values written through an upload
-    /// to a float texture, then copied by the first effect) and runs every effect.
+    /// Runs the chain on `input` with the sun in view (radiance 1e5) and reads the output.
     fn run(&mut self, ctx: &Context, input: &Texture2D) -> Vec<f32> {
         let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
-        let sun = sun_screen(camera.view_projection(), camera.position, Vec3::new(0.0, -0.2, 1.0).normalize());
+        let sun = Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 1e5);
         self.hdr.clear();
-        self.bloom.apply(input, &self.ping[0]);
-        self.scattering.apply(self.ping[0].color(0), self.hdr.depth(), &sun, Vec3::splat(1e5), &self.ping[1]);
-        self.flare.query_visibility(self.hdr.framebuffer(), &sun);
-        self.flare.finish_queries();
-        self.flare.apply(self.ping[1].color(0), &sun, Vec3::splat(1e5), &self.ping[0]);
-        self.tonemap.apply(self.ping[0].color(0), &self.out);
+        let frame = PostInput {
+            color: input,
+            depth: Some(self.hdr.depth()),
+            view_projection: camera.view_projection(),
+            eye: camera.position,
+            sun: Some(sun),
+        };
+        self.post.apply(&frame, &self.out).unwrap();
+        // The flare reads its occlusion query frames later: run again once it has landed.
+        unsafe { gfx_gl::gl::Finish() };
+        self.post.apply(&frame, &self.out).unwrap();
         ctx.assert_no_gl_errors();
         self.out.read_rgba_f32(0)
+    }
+
+    fn resize(&mut self, ctx: &Context, size: (u32, u32)) {
+        self.hdr.resize(size).unwrap();
+        self.post.resize(size).unwrap();
+        if size.0 > 0 && size.1 > 0 {
+            self.out = float_target(ctx, size, TextureFormat::Rgba32f, "out");
+        }
     }
 }
 
@@ -86,7 +92,7 @@ fn hostile_inputs_and_exposure_extremes_stay_finite() {
         let size = (96, 64);
         let input = hostile_input(ctx, size);
         for exposure in [1e-4, 1.0, 1e4] {
-            let mut chain = Chain::new(ctx, size, exposure);
+            let mut chain = Chain::new(ctx, size, TonemapSettings { exposure, ..TonemapSettings::FILMIC });
             let out = chain.run(ctx, &input);
             assert_finite_unit(&out, &format!("exposure {exposure}"));
             if exposure == 1e4 {
@@ -101,7 +107,7 @@ fn one_by_one_and_4096x2160_targets_work() {
     with_gl(|ctx| {
         for size in [(1, 1), (4096, 2160)] {
             let input = hostile_input(ctx, size);
-            let mut chain = Chain::new(ctx, size, 1.0);
+            let mut chain = Chain::new(ctx, size, TonemapSettings::FILMIC);
             let out = chain.run(ctx, &input);
             assert_eq!(out.len(), (size.0 * size.1 * 4) as usize);
             assert_finite_unit(&out, &format!("{size:?}"));
@@ -112,32 +118,49 @@ fn one_by_one_and_4096x2160_targets_work() {
 #[test]
 fn resizing_to_zero_and_back_keeps_working() {
     with_gl(|ctx| {
-        let mut chain = Chain::new(ctx, (64, 48), 1.0);
+        let mut chain = Chain::new(ctx, (64, 48), TonemapSettings::FILMIC);
         for size in [(0, 0), (0, 48), (64, 0)] {
-            chain.hdr.resize(size).unwrap();
-            chain.bloom.resize(size).unwrap();
-            chain.scattering.resize(size).unwrap();
-            chain.flare.resize(size).unwrap();
-            chain.tonemap.resize(size).unwrap();
+            chain.resize(ctx, size);
             let input = hostile_input(ctx, (1, 1));
-            // Zero-sized effects do nothing; nothing may crash or raise a GL error.
-            chain.bloom.apply(&input, &chain.ping[0]);
-            chain.tonemap.apply(&input, &chain.out);
+            let frame = PostInput {
+                color: &input,
+                depth: None,
+                view_projection: glam::Mat4::IDENTITY,
+                eye: Vec3::ZERO,
+                sun: None,
+            };
+            // A zero-sized chain does nothing; nothing may crash or raise a GL error.
+            chain.post.apply(&frame, &chain.out).unwrap();
             ctx.assert_no_gl_errors();
         }
         let size = (80, 40);
-        chain.hdr.resize(size).unwrap();
-        chain.bloom.resize(size).unwrap();
-        chain.scattering.resize(size).unwrap();
-        chain.flare.resize(size).unwrap();
-        chain.tonemap.resize(size).unwrap();
-        chain.ping = [
-            float_target(ctx, size, TextureFormat::Rgba16f, "ping0"),
-            float_target(ctx, size, TextureFormat::Rgba16f, "ping1"),
-        ];
-        chain.out = float_target(ctx, size, TextureFormat::Rgba32f, "out");
+        chain.resize(ctx, size);
         let out = chain.run(ctx, &hostile_input(ctx, size));
         assert_eq!(out.len(), 80 * 40 * 4);
         assert_finite_unit(&out, "after resizing back");
+    });
+}
+
+/// Every stage's output, not only the tone mapper's (which sanitises its input): with the
+/// NaN/Inf view on, a NaN, Inf or > 65504 value reaching the tone mapper shows as a coloured
+/// marker; finite input shows as grey. Each non-empty set of effects is run alone, so the last
+/// stage of each is checked on its own.
+#[test]
+fn every_stage_writes_only_finite_values() {
+    with_gl(|ctx| {
+        let size = (96, 64);
+        let input = hostile_input(ctx, size);
+        let view = TonemapSettings { view: View::NanInf, ..TonemapSettings::FILMIC };
+        let mut chain = Chain::new(ctx, size, view);
+        let markers = |px: &[f32]| px.chunks(4).filter(|p| p[0] != p[1] || p[1] != p[2]).count();
+        chain.post.set_features(PostFeatures::NONE);
+        let raw = markers(&chain.run(ctx, &input));
+        assert!(raw > 100, "the hostile input itself must show markers ({raw})");
+        for bits in 1..8u32 {
+            let f = PostFeatures { bloom: bits & 1 != 0, scattering: bits & 2 != 0, flare: bits & 4 != 0 };
+            chain.post.set_features(f);
+            let n = markers(&chain.run(ctx, &input));
+            assert_eq!(n, 0, "{f:?}: {n} pixels reach the tone mapper non-finite or above the fp16 maximum");
+        }
     });
 }
