@@ -4,8 +4,9 @@
 //! baseline every glfx pass assumes: no scissor, stencil, blending, depth test, culling, depth
 //! clamp, polygon offset, logic op, clip distances, rasterizer discard, primitive restart,
 //! alpha-to-coverage or sample mask; fill polygons; all colour channels and depth writable;
-//! `GL_FRAMEBUFFER_SRGB` off; no VAO, program, pixel buffer or sampler bound; tight pixel
-//! store state; texture unit 0 active. Dropping the guard writes every recorded value back.
+//! `GL_FRAMEBUFFER_SRGB` off; GL's default depth, blend, cull, front-face and polygon-offset
+//! functions; no VAO, program, pixel buffer or sampler bound; default pixel-store state;
+//! texture unit 0 active. Dropping the guard writes every recorded value back.
 //!
 //! What is recorded is listed in [`Saved`]: framebuffer bindings, viewport, scissor box, the
 //! enables above, depth/blend/cull/polygon funcs and modes, colour and depth masks, clear
@@ -398,6 +399,12 @@ fn baseline() {
         gl::ColorMask(gl::TRUE, gl::TRUE, gl::TRUE, gl::TRUE);
         gl::DepthMask(gl::TRUE);
         gl::PolygonMode(gl::FRONT_AND_BACK, gl::FILL);
+        gl::FrontFace(gl::CCW);
+        gl::CullFace(gl::BACK);
+        gl::DepthFunc(gl::LESS);
+        gl::BlendEquation(gl::FUNC_ADD);
+        gl::BlendFunc(gl::ONE, gl::ZERO);
+        gl::PolygonOffset(0.0, 0.0);
         gl::BindVertexArray(0);
         gl::UseProgram(0);
         gl::BindBuffer(gl::PIXEL_PACK_BUFFER, 0);

@@ -1,0 +1,274 @@
+//! The GL state contract (`effects` crate docs): every public pass leaves the host's GL state
+//! exactly as it found it, and does not depend on host state it did not set.
+//!
+//! For each pass: run it on a clean context and read its output; then let a "host" set about 45
+//! pieces of state to non-default values (a bound FBO pair, viewport, scissor on, colour mask
+//! off for G and A, blending, rasterizer discard, polygon mode LINE, culling, sRGB writes, its
+//! own program, VAO, buffers, textures and samplers on every unit, pixel-store state...), run
+//! the pass again, read every piece back with `glGet*` and compare. The output must be
+//! bit-identical to the clean run.
+
+mod host;
+
+use effects::bloom::{Bloom, BloomSettings};
+use effects::common::sun::sun_screen;
+use effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
+use effects::flare::{Flare, FlareSettings};
+use effects::hdr::{HdrFormat, HdrTarget};
+use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use effects::post::{PostChain, PostInput, PostSettings};
+use effects::scattering::{Scattering, ScatteringSettings};
+use effects::shadow::{ShadowMap, ShadowSettings};
+use effects::tonemap::{Blit, Tonemap, TonemapSettings};
+use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glam::{Mat4, Vec3};
+use glfx_tests::quad::target;
+use glfx_tests::with_gl;
+
+use host::{assert_unchanged, snapshot, Host};
+
+const W: u32 = 64;
+const H: u32 = 48;
+
+/// Fills `fb` with a value no pass writes, so a pass that skips pixels (a host scissor box or
+/// colour mask leaking in) cannot pass by leaving the previous run's output in place.
+fn poison(fb: &Framebuffer) {
+    let _state = fb.context().guard();
+    fb.clear([0.37, 0.37, 0.37, 0.37]);
+}
+
+/// Runs `pass` clean, then under the host's state; asserts the state is unchanged and the
+/// output identical. `out` is poisoned before each run.
+fn check(name: &str, out: &Framebuffer, mut pass: impl FnMut() -> Vec<f32>) {
+    Host::reset();
+    poison(out);
+    let clean = pass();
+    poison(out);
+    let host = Host::new();
+    host.set();
+    let before = snapshot();
+    let hosted = pass();
+    let after = snapshot();
+    assert_unchanged(&before, &after, name);
+    let differ = clean.iter().zip(&hosted).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
+    assert_eq!(differ, 0, "{name}: {differ} output values differ when the host's state is set");
+    assert!(clean.iter().any(|v| *v != 0.0), "{name}: the pass drew something");
+}
+
+/// Asserts only the state part, for passes whose output goes where the host points it.
+fn check_state(name: &str, pass: impl FnOnce()) {
+    let host = Host::new();
+    host.set();
+    let before = snapshot();
+    pass();
+    assert_unchanged(&before, &snapshot(), name);
+}
+
+fn scene_input(ctx: &Context) -> (Texture2D, HdrTarget) {
+    let px: Vec<f32> = (0..W * H)
+        .flat_map(|i| {
+            let (x, y) = ((i % W) as f32 / W as f32, (i / W) as f32 / H as f32);
+            [4.0 * x, 2.0 * y, 0.5 + 8.0 * x * y, 1.0]
+        })
+        .collect();
+    let tex = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Rgba32f, "input")).unwrap();
+    tex.upload_f32(0, &px);
+    let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+    hdr.clear();
+    (tex, hdr)
+}
+
+fn camera() -> Camera {
+    Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, W as f32 / H as f32, 0.1, 100.0)
+}
+
+fn sun() -> Sun {
+    Sun::new(Vec3::new(0.1, -0.2, 1.0), Vec3::ONE, 20.0)
+}
+
+#[test]
+fn bloom_both_modes() {
+    with_gl(|ctx| {
+        let (input, _) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba32f);
+        for s in [BloomSettings::HIGH, BloomSettings::LOW] {
+            let mut bloom = Bloom::new(ctx, (W, H), s.clone()).unwrap();
+            check(&format!("Bloom::apply ({:?})", s.mode), &out, || {
+                bloom.apply(&input, &out);
+                out.read_rgba_f32(0)
+            });
+        }
+    });
+}
+
+#[test]
+fn scattering() {
+    with_gl(|ctx| {
+        let (input, hdr) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba32f);
+        let mut s = Scattering::new(ctx, (W, H), ScatteringSettings::MEDIUM).unwrap();
+        let cam = camera();
+        let screen = sun_screen(cam.view_projection(), cam.position, sun().direction);
+        assert!(s.is_visible(&screen));
+        check("Scattering::apply", &out, || {
+            s.apply(&input, hdr.depth(), &screen, Vec3::splat(20.0), &out);
+            out.read_rgba_f32(0)
+        });
+    });
+}
+
+#[test]
+fn flare_query_and_apply() {
+    with_gl(|ctx| {
+        let (input, hdr) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba32f);
+        let mut f = Flare::new(ctx, (W, H), FlareSettings::HIGH).unwrap();
+        let cam = camera();
+        let screen = sun_screen(cam.view_projection(), cam.position, sun().direction);
+        check("Flare::query_visibility + apply", &out, || {
+            f.query_visibility(hdr.framebuffer(), &screen);
+            f.finish_queries();
+            f.apply(&input, &screen, Vec3::splat(20.0), &out);
+            out.read_rgba_f32(0)
+        });
+        assert!(f.visibility() > 0.99, "the sun was visible to the query: {}", f.visibility());
+    });
+}
+
+#[test]
+fn tonemap_plain_and_auto_exposure() {
+    with_gl(|ctx| {
+        let (input, _) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba8);
+        for s in [TonemapSettings::FILMIC, TonemapSettings::AUTO] {
+            let mut tm = Tonemap::new(ctx, (W, H), s.clone()).unwrap();
+            check(&format!("Tonemap::apply ({:?}, auto {})", s.operator, s.auto_exposure.is_some()), &out, || {
+                tm.reset_adaptation();
+                tm.apply(&input, &out);
+                out.read_rgba_f32(0)
+            });
+        }
+    });
+}
+
+#[test]
+fn post_chain() {
+    with_gl(|ctx| {
+        let (input, hdr) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba8);
+        let settings = PostSettings { scattering: ScatteringSettings::MEDIUM, ..PostSettings::HIGH };
+        let mut chain = PostChain::new(ctx, (W, H), settings).unwrap();
+        let cam = camera();
+        let frame = PostInput {
+            color: &input,
+            depth: Some(hdr.depth()),
+            view_projection: cam.view_projection(),
+            eye: cam.position,
+            sun: Some(sun()),
+        };
+        chain.apply(&frame, &out).unwrap();
+        unsafe { gfx_gl::gl::Finish() };
+        check("PostChain::apply", &out, || {
+            chain.apply(&frame, &out).unwrap();
+            out.read_rgba_f32(0)
+        });
+        assert!(chain.flare().is_some_and(|f| f.visibility() > 0.99), "the flare ran");
+    });
+}
+
+fn lit_scene() -> Scene {
+    let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 3.0, 4.0), Vec3::ZERO, 1.0, 1.0, 0.1, 30.0));
+    let cube = s.add_mesh(primitives::cube(1.0));
+    let plane = s.add_mesh(primitives::plane(6.0, 6.0, 1, 1.0));
+    let m = s.add_material(Material { albedo: Vec3::new(0.8, 0.4, 0.2), roughness: 0.4, ..Material::default() });
+    s.add_draw(cube, m, Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)));
+    s.add_draw(plane, m, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(0.4, -1.0, 0.3), Vec3::ONE, 3.0));
+    s
+}
+
+#[test]
+fn shadow_and_lit_passes() {
+    with_gl(|ctx| {
+        let scene = lit_scene();
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let mut shadow = ShadowMap::new(ctx, ShadowSettings::MEDIUM).unwrap();
+        let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+        let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        let sun = scene.sun.unwrap();
+        check("ShadowMap::render + HdrTarget::clear + Pbr::render", hdr.framebuffer(), || {
+            assert!(shadow.render(&gpu, &sun, &scene.camera));
+            hdr.clear();
+            let frame = Frame { scene: &scene, camera: &scene.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+            pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+            hdr.framebuffer().read_rgba_f32(0)
+        });
+    });
+}
+
+#[test]
+fn copy_and_debug_overlays() {
+    with_gl(|ctx| {
+        let (input, _) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba32f);
+        let blit = Blit::new(ctx).unwrap();
+        check("Blit::copy", &out, || {
+            blit.copy(&input, &out);
+            out.read_rgba_f32(0)
+        });
+        let overlay = BufferOverlay::new(ctx).unwrap();
+        let mut text = TextOverlay::new(ctx).unwrap();
+        check_state("BufferOverlay::draw", || overlay.draw(&input, [0, 0, 16, 16], OverlayMode::Color { scale: 1.0 }));
+        check_state("TextOverlay::draw", || text.draw(&["glfx".into()], 2.0, 2.0, (W, H)));
+    });
+}
+
+#[test]
+fn constructors_and_resizes() {
+    with_gl(|ctx| {
+        check_state("the effects' new", || {
+            let _ = Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap();
+            let _ = Bloom::new(ctx, (W, H), BloomSettings::LOW).unwrap();
+            let _ = Scattering::new(ctx, (W, H), ScatteringSettings::HIGH).unwrap();
+            let _ = Flare::new(ctx, (W, H), FlareSettings::HIGH).unwrap();
+            let _ = Tonemap::new(ctx, (W, H), TonemapSettings::AUTO).unwrap();
+            let _ = ShadowMap::new(ctx, ShadowSettings::HIGH).unwrap();
+            let _ = GpuScene::new(ctx, &lit_scene()).unwrap();
+            let _ = PostChain::new(ctx, (W, H), PostSettings::HIGH).unwrap();
+            let _ = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        });
+        let mut bloom = Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap();
+        let mut chain = PostChain::new(ctx, (W, H), PostSettings::HIGH).unwrap();
+        check_state("resize", || {
+            bloom.resize((W / 2, H / 2)).unwrap();
+            chain.resize((W / 2, H / 2)).unwrap();
+            bloom.set_settings(BloomSettings::LOW).unwrap();
+        });
+    });
+}
+
+/// A pass drawing into the host's framebuffer through a borrowed handle draws inside the
+/// host's viewport rectangle and nowhere else, and leaves the host's binding alone.
+#[test]
+fn a_borrowed_target_gets_exactly_its_viewport() {
+    with_gl(|ctx| {
+        let (input, _) = scene_input(ctx);
+        let host_fb: Framebuffer = target(ctx, W, H, TextureFormat::Rgba8);
+        host_fb.clear([0.0; 4]);
+        let borrowed = Framebuffer::borrowed(ctx, host_fb.id(), [8, 4, 20, 10]).unwrap();
+        assert_eq!(borrowed.size(), (20, 10));
+        let mut tm = Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap();
+        check_state("Tonemap::apply into a borrowed framebuffer", || tm.apply(&input, &borrowed));
+        let px = host_fb.read_rgba8(0);
+        for y in 0..H as usize {
+            for x in 0..W as usize {
+                let inside = (8..28).contains(&x) && (4..14).contains(&y);
+                let drawn = px[(y * W as usize + x) * 4 + 3] == 255;
+                assert_eq!(drawn, inside, "pixel ({x}, {y}) drawn: {drawn}, inside the viewport: {inside}");
+            }
+        }
+        drop(borrowed);
+        assert!(unsafe { gfx_gl::gl::IsFramebuffer(host_fb.id()) } == gfx_gl::gl::TRUE, "dropping the borrow kept it");
+    });
+}
