@@ -244,3 +244,23 @@ pub(crate) fn check_version(info: &GlInfo, allow_compat: bool) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn info(major_minor: (i32, i32), core_profile: bool) -> GlInfo {
+        GlInfo { major_minor, core_profile, version: "x".into(), renderer: "r".into(), ..GlInfo::default() }
+    }
+
+    #[test]
+    fn version_check_names_what_the_driver_gave() {
+        // Mesa hands out its newest core context whatever is asked, so old versions are only
+        // reachable here.
+        let e = check_version(&info((3, 3), true), true).unwrap_err().to_string();
+        assert!(e.contains("GL 3.3 (core)") && e.contains("'x' on 'r'"), "{e}");
+        assert!(check_version(&info((4, 5), false), false).is_err(), "gfx-gl's own context must be core");
+        assert!(check_version(&info((4, 5), false), true).is_ok(), "a host's compatibility context is fine");
+        assert!(check_version(&info((4, 3), true), false).is_ok());
+    }
+}
