@@ -113,15 +113,23 @@ fn render_in_egl_host() -> Vec<u8> {
         gl::GenFramebuffers(1, &mut fbo);
         gl::BindFramebuffer(gl::FRAMEBUFFER, fbo);
         gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, color, 0);
+        // Host state a pass must neither depend on nor change.
+        gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
+        gl::Viewport(5, 6, 7, 8);
+        gl::Enable(gl::SCISSOR_TEST);
+        gl::Scissor(0, 0, 1, 1);
     }
     let tex = Texture2D::borrowed(&ctx, input, W, H, TextureFormat::Rgba16f).unwrap();
     let out = Framebuffer::borrowed(&ctx, fbo, [0, 0, W as i32, H as i32]).unwrap();
     bloom_and_tonemap(&ctx, &tex, &out);
     let mut bytes = vec![0u8; (W * H * 4) as usize];
     unsafe {
-        let mut bound = 0;
+        let (mut bound, mut viewport) = (0, [0; 4]);
         gl::GetIntegerv(gl::DRAW_FRAMEBUFFER_BINDING, &mut bound);
-        assert_eq!(bound as GLuint, fbo, "the host's binding is left as it was");
+        gl::GetIntegerv(gl::VIEWPORT, viewport.as_mut_ptr());
+        assert_eq!((bound as GLuint, viewport), (0, [5, 6, 7, 8]), "the host's binding and viewport are kept");
+        assert_eq!(gl::IsEnabled(gl::SCISSOR_TEST), gl::TRUE);
+        gl::Disable(gl::SCISSOR_TEST);
         gl::BindFramebuffer(gl::READ_FRAMEBUFFER, fbo);
         gl::PixelStorei(gl::PACK_ALIGNMENT, 1);
         gl::ReadPixels(0, 0, W as i32, H as i32, gl::RGBA, gl::UNSIGNED_BYTE, bytes.as_mut_ptr() as *mut _);
