@@ -9,11 +9,14 @@
 //!    silhouettes are antialiased. (The HDR input's own sky brightness is not used: the light
 //!    source is the analytic disk only, which keeps the buffer independent of tone and bloom.)
 //! 2. **Radial blur** toward the sun (`radial_blur.glsl`), at the same reduced resolution: for
-//!    a pixel at `uv`, sample `i = 0..N` lies at `uv - (i + 1)·Δ`, `Δ = (uv - sun)·density/N`,
-//!    and weighs `decay'^i`; the sum is multiplied by `exposure · weight · 100/N · fade`.
-//!    Mitchell's sum grows linearly with `N`; here it is **normalised by the sample count**
-//!    (to the demo's N = 100) and `decay' = decay^(100/N)`, so every preset shows the same
-//!    brightness and only the sampling noise changes. Samples off the screen count as black.
+//!    a pixel at `uv`, sample `i = 0..N-1` lies at `uv - (i + 1/2)·Δ`, `Δ = (uv - sun)·density/N`,
+//!    and weighs `decay'^(i + 1/2)`: the midpoint rule over the march, where Mitchell places
+//!    sample `i` at `(i + 1)·Δ` and weighs it `decay^i`. The sum is multiplied by
+//!    `exposure · weight · 100/N · fade`. Mitchell's sum grows linearly with `N`; here it is
+//!    **normalised by the sample count** (to the demo's N = 100) and `decay' = decay^(100/N)`
+//!    (`ScatteringSettings::step_decay`, `sum_scale`, `sample_weights`), so every preset shows
+//!    the same brightness and only the sampling noise changes. Samples off the screen count as
+//!    black.
 //! 3. **Composite** (`composite.glsl`): `output = input + rays` (bilinear upsample), NaN → 0,
 //!    clamped to `[0, 65504]`.
 //!
