@@ -18,8 +18,9 @@ pub const AGX_MIN_EV: f32 = -12.47393;
 /// Upper end of AgX's log2 window: log2(0.18) + 6.5 EV.
 pub const AGX_MAX_EV: f32 = 4.026069;
 
-/// AgX inset matrix (rows: output channel), from Sobotka's AgX as used by Blender. The
-/// published digits are kept (beyond f32 precision) so they can be checked against the source.
+/// AgX inset matrix (rows: output channel): Sobotka's AgX as given in Wrensch's "Minimal AgX
+/// Implementation" (2023), not Blender's AgX, whose matrices differ. The published digits are
+/// kept (beyond f32 precision) so they can be checked against the source.
 #[allow(clippy::excessive_precision)]
 const AGX_INSET: [[f32; 3]; 3] = [
     [0.842479062253094, 0.0784335999999992, 0.0792237451477643],
@@ -265,7 +266,7 @@ mod tests {
         // Neutral leaves values below the compression start untouched apart from the toe offset.
         let n = pbr_neutral([0.5, 0.3, 0.2]);
         assert!((n[0] - 0.46).abs() < 1e-6 && (n[2] - 0.16).abs() < 1e-6, "{n:?}");
-        // AgX maps middle grey to about 0.18-0.20 linear (display ~0.46-0.48).
+        // AgX maps middle grey 0.18 to 0.2145 linear (0.500 after the sRGB encode).
         let g = agx([0.18; 3]);
         assert!(g[0] > 0.15 && g[0] < 0.25 && (g[0] - g[1]).abs() < 1e-4, "{g:?}");
         // The polynomial ends near 0 and 1.
