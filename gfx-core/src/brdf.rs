@@ -50,7 +50,8 @@ fn clamp_alpha(a: f32) -> f32 {
 ///
 /// `a` is clamped to `[MIN_ALPHA, 1]` and `n·h` to `[0, 1]`, so it is always finite. Evaluated
 /// in f64: near the peak at low roughness `(n·h)²(a² − 1) + 1` cancels catastrophically in f32
-/// (1.5% error at `a = MIN_ALPHA`), and this is the reference the shaders are checked against.
+/// (at the peak: 0.59% error at `a = MIN_ALPHA`, up to 1.5% for roughness just above the floor,
+/// e.g. 0.0453), and this is the reference the shaders are checked against.
 pub fn d_ggx(n_dot_h: f32, a: f32) -> f32 {
     let a2 = f64::from(clamp_alpha(a)) * f64::from(clamp_alpha(a));
     let nh = f64::from(saturate(n_dot_h));

@@ -9,7 +9,8 @@ const float MIN_N_DOT_V = 1e-4;
 float d_ggx(float n_dot_h, float a) {
     float a2 = a * a;
     // (n·h)²(a² − 1) + 1 rewritten as (1 − n·h)(1 + n·h) + (n·h)² a²: the naive form cancels
-    // near the peak at low roughness (1.5% error at r = 0.045 in fp32); this one is exact at n·h = 1.
+    // near the peak at low roughness (in fp32: 0.59% error at r = 0.045, up to 1.5% just above
+    // that floor, e.g. r = 0.0453); this one is exact at n·h = 1.
     float f = (1.0 - n_dot_h) * (1.0 + n_dot_h) + n_dot_h * n_dot_h * a2;
     return a2 / (PI * f * f);
 }
