@@ -6,6 +6,14 @@
 //! Point lights use Karis' inverse-square falloff with a smooth range window; ambient is a
 //! constant environment, `ambient · mix(albedo, F0, metallic)`.
 //!
+//! The diffuse term at fractional metallic, `(1-F)(1-metallic)·albedo/π`, is the glTF Sample
+//! Viewer's choice, not the glTF specification's: the spec (Appendix B) mixes whole BRDFs,
+//! `mix(dielectric, metal, metallic)`, whose diffuse part is `(1-F_d)(1-metallic)·albedo/π` with
+//! the dielectric Fresnel `F_d = Schlick(0.04, v·h)`. The specular parts agree (Schlick is linear
+//! in `F0`); the diffuse differs by the factor `(1-F0)/0.96`, so at `metallic = 0.5` it is
+//! `(albedo/2 - 0.02)/0.96` darker: 45% at albedo 0.9, 50% at albedo 1. At metallic 0 and 1 the
+//! two agree. The shading (and its CPU reference) deliberately keeps the Sample Viewer's form.
+//!
 //! References: B. Karis, "Real Shading in Unreal Engine 4", SIGGRAPH 2013; E. Heitz,
 //! "Understanding the Masking-Shadowing Function in Microfacet-Based BRDFs", JCGT 2014;
 //! R. Guy and M. Agopian, "Physically Based Rendering in Filament".
