@@ -60,8 +60,9 @@ fn test_boxes() -> Vec<Aabb> {
     ]
 }
 
-/// Checks containment and returns the worst x/y slack in NDC.
-fn check_fit(lm: &LightMatrices, points: &[Vec3]) -> f32 {
+/// Checks containment and returns the worst x/y slack in NDC: the largest gap on one side, and
+/// the largest sum of the two gaps along one axis.
+fn check_fit(lm: &LightMatrices, points: &[Vec3]) -> (f32, f32) {
     for m in [lm.view, lm.projection, lm.view_projection] {
         assert!(m.is_finite(), "{m:?}");
     }
@@ -73,7 +74,8 @@ fn check_fit(lm: &LightMatrices, points: &[Vec3]) -> f32 {
     let lo = ndc.iter().fold(Vec3::INFINITY, |a, p| a.min(*p));
     let hi = ndc.iter().fold(Vec3::NEG_INFINITY, |a, p| a.max(*p));
     let slack = [lo.x + 1.0, lo.y + 1.0, 1.0 - hi.x, 1.0 - hi.y];
-    slack.iter().fold(0f32, |a, s| a.max(*s))
+    let side = slack.iter().fold(0f32, |a, s| a.max(*s));
+    (side, (slack[0] + slack[2]).max(slack[1] + slack[3]))
 }
 
 #[test]
@@ -90,29 +92,44 @@ fn light_basis_is_orthonormal_for_any_direction() {
     }
 }
 
+/// Largest x/y slack of the tight fit, in texels. The fit has no slack by construction: what
+/// remains is f32 rounding of the corners (measured 0.0020 texel at 2048²).
+const MAX_SLACK_TEXELS: f32 = 0.02;
+/// Snapping grows the box by less than one texel at the low side and the rest of one texel at
+/// the high side, so each side, and both sides of an axis together, get at most one texel
+/// (measured 1.0000) plus the same rounding.
+const MAX_SNAP_SLACK_TEXELS: f32 = 1.0 + MAX_SLACK_TEXELS;
+
 #[test]
 fn fit_contains_corners_and_is_tight() {
-    let mut worst = [0f32; 2];
+    // Worst slack in texels: [no snap, snap] x [one side, both sides of an axis].
+    let mut worst = [[0f32; 2]; 2];
     for map in [512u32, 2048] {
         let texel_ndc = 2.0 / map as f32;
         for d in test_directions() {
             for b in test_boxes() {
                 for (k, snap) in [false, true].into_iter().enumerate() {
                     let lm = fit_directional(d, &b, map, snap);
-                    let slack = check_fit(&lm, &b.corners());
-                    let allowed = if snap { 2.0 * texel_ndc } else { texel_ndc };
+                    let (side, axis) = check_fit(&lm, &b.corners());
+                    let (side, axis) = (side / texel_ndc, axis / texel_ndc);
+                    let allowed = if snap { MAX_SNAP_SLACK_TEXELS } else { MAX_SLACK_TEXELS };
                     // Degenerate (zero-width) light-space extents get a minimum size; skip those.
                     let basis_t = light_basis(d).transpose();
                     let ls = Aabb::from_points(b.corners().map(|c| basis_t * c));
                     if ls.extent().x > 1e-3 && ls.extent().y > 1e-3 {
-                        assert!(slack <= allowed, "dir {d} box {b:?} snap {snap}: slack {slack}");
-                        worst[k] = worst[k].max(slack / texel_ndc);
+                        let what = format!("dir {d} box {b:?} map {map} snap {snap}");
+                        assert!(side <= allowed, "{what}: slack {side} texels on one side (bound {allowed})");
+                        assert!(axis <= allowed, "{what}: slack {axis} texels along one axis (bound {allowed})");
+                        worst[k] = [worst[k][0].max(side), worst[k][1].max(axis)];
                     }
                 }
             }
         }
     }
-    println!("worst x/y slack in texels: no snap {:.4}, snap {:.4}", worst[0], worst[1]);
+    println!(
+        "worst x/y slack in texels (one side / one axis): no snap {:.4} / {:.4}, snap {:.4} / {:.4}",
+        worst[0][0], worst[0][1], worst[1][0], worst[1][1]
+    );
 }
 
 #[test]
@@ -121,7 +138,9 @@ fn frustum_points_fit_and_depth_is_tight() {
     let pts = cam.frustum_corners_world(0.1, 12.0);
     for d in test_directions() {
         let lm = fit_directional_points(d, &pts, 1024, true);
-        check_fit(&lm, &pts);
+        let (side, axis) = check_fit(&lm, &pts);
+        let texel_ndc = 2.0 / 1024.0;
+        assert!(side.max(axis) <= MAX_SNAP_SLACK_TEXELS * texel_ndc, "{d}: slack {side} / {axis} NDC");
         let z: Vec<f32> = pts.iter().map(|p| lm.view_projection.project_point3(*p).z).collect();
         let (lo, hi) = z.iter().fold((f32::MAX, f32::MIN), |(a, b), z| (a.min(*z), b.max(*z)));
         assert!(lo < -1.0 + 1e-3 && hi > 1.0 - 1e-3, "depth not tight: {lo} {hi}");
