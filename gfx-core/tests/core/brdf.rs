@@ -135,6 +135,11 @@ fn spec_albedo_cosine(nv: f32, r: f32, samples: u32, rng: &mut Rng) -> f32 {
     (sum / samples as f64) as f32
 }
 
+/// Upper bound of the Monte Carlo specular albedo with F = 1. The true value is at most 1 (a
+/// single-scattering microfacet lobe loses energy); measured max 1.0002 (r = 0.05, n·v = 0.2, the
+/// estimator's noise at 100,000 samples), so the bound allows 5x that noise above 1.
+const MAX_SPEC_ALBEDO: f32 = 1.001;
+
 #[test]
 fn specular_directional_albedo_is_at_most_one() {
     let mut rng = Rng::new(42);
@@ -143,7 +148,7 @@ fn specular_directional_albedo_is_at_most_one() {
         table += &format!("r={r:<5}");
         for nv in [0.05f32, 0.2, 0.5, 0.8, 1.0] {
             let e = spec_albedo_importance(nv, r, 100_000, &mut rng);
-            assert!(e <= 1.02, "r {r} n·v {nv}: albedo {e}");
+            assert!(e <= MAX_SPEC_ALBEDO, "r {r} n·v {nv}: albedo {e} (bound {MAX_SPEC_ALBEDO})");
             assert!(e > 0.3, "r {r} n·v {nv}: albedo {e} suspiciously low");
             table += &format!(" nv={nv}:{e:.4}");
             if r >= 0.5 {
