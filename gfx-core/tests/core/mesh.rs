@@ -2,6 +2,12 @@ use gfx_core::glam::{Mat4, Vec2, Vec3, Vec4};
 use gfx_core::primitives::{cube, cylinder, plane, uv_sphere};
 use gfx_core::{MeshData, Vertex};
 
+/// Bound on [`tbn_error`] for every mesh the tests build: a few f32 ulps (1.19e-7) of
+/// normalisation and Gram-Schmidt rounding. Measured max 2.4e-7 (the UV sphere's recomputed
+/// tangents), see `generated_meshes_have_orthonormal_tbn_and_agree_with_compute_tangents` and
+/// `obj::the_committed_models_have_orthonormal_tbn`.
+pub const MAX_TBN_ERROR: f32 = 1e-6;
+
 /// Largest TBN error of a mesh: | |N|-1 |, | |T|-1 |, |N·T|, | |B|-1 |, and w must be exactly ±1.
 pub fn tbn_error(m: &MeshData) -> f32 {
     assert_eq!(m.normals.len(), m.positions.len());
@@ -60,12 +66,12 @@ fn generated_meshes_have_orthonormal_tbn_and_agree_with_compute_tangents() {
         m.validate().unwrap();
         assert_ccw(&m);
         let err = tbn_error(&m);
-        assert!(err < 1e-5, "{name}: TBN error {err}");
+        assert!(err < MAX_TBN_ERROR, "{name}: TBN error {err}");
         let agree = tangent_agreement(&m);
         let mut r = m.clone();
         r.compute_tangents();
         let err2 = tbn_error(&r);
-        assert!(err2 < 1e-5, "{name}: recomputed TBN error {err2}");
+        assert!(err2 < MAX_TBN_ERROR, "{name}: recomputed TBN error {err2}");
         println!(
             "{name}: {} verts, {} tris, TBN err {err:.2e} (recomputed {err2:.2e}), min tangent dot {agree:.6}",
             m.vertex_count(),
@@ -126,7 +132,8 @@ fn mirrored_uvs_give_negative_handedness() {
 
 fn assert_finite_unit_frames(m: &MeshData, what: &str) {
     let err = tbn_error(m);
-    assert!(err < 1e-5, "{what}: TBN error {err}");
+    println!("{what}: TBN error {err:.2e}");
+    assert!(err < MAX_TBN_ERROR, "{what}: TBN error {err}");
 }
 
 #[test]
@@ -154,7 +161,7 @@ fn degenerate_inputs_give_finite_unit_frames() {
     let mut zero_n = quad([Vec2::ZERO, Vec2::X, Vec2::ONE, Vec2::Y]);
     zero_n.normals = vec![Vec3::ZERO, Vec3::NAN, Vec3::Z, Vec3::ZERO];
     zero_n.compute_tangents();
-    assert!(zero_n.tangents.iter().all(|t| t.is_finite() && (t.truncate().length() - 1.0).abs() < 1e-5));
+    assert!(zero_n.tangents.iter().all(|t| t.is_finite() && (t.truncate().length() - 1.0).abs() < MAX_TBN_ERROR));
 
     let mut dup = quad([Vec2::ZERO, Vec2::ZERO, Vec2::ONE, Vec2::Y]);
     dup.compute_tangents();

@@ -1,4 +1,4 @@
-use crate::mesh::tbn_error;
+use crate::mesh::{tbn_error, MAX_TBN_ERROR};
 use crate::util::temp_dir;
 use gfx_core::glam::{Vec2, Vec3};
 use gfx_core::{load_obj, CoreError, Scene, TextureSource};
@@ -38,7 +38,7 @@ fn loads_positions_normals_uvs_and_tangents() {
         assert_eq!(*uv, Vec2::new(p.x, p.y));
     }
     assert!(d.tangents.iter().all(|t| (t.truncate() - Vec3::X).length() < 1e-6 && t.w == 1.0));
-    assert!(tbn_error(d) < 1e-5);
+    assert!(tbn_error(d) < MAX_TBN_ERROR);
 }
 
 #[test]
@@ -51,7 +51,7 @@ fn missing_normals_are_computed() {
     assert_eq!(d.triangle_count(), 3);
     assert!(d.uvs.is_empty());
     let err = tbn_error(d);
-    assert!(err < 1e-5, "TBN error {err}");
+    assert!(err < MAX_TBN_ERROR, "TBN error {err}");
     // (1,0,0) touches the +Y triangle (area 1/2) and a -Z one (area 1/2): y > 0.
     let i = d.positions.iter().position(|p| *p == Vec3::new(1.0, 0.0, 0.0)).unwrap();
     assert!(d.normals[i].y > 0.0);
