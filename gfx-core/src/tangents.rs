@@ -36,13 +36,19 @@ pub fn any_orthogonal(n: Vec3) -> Vec3 {
 /// Gram-Schmidt `t` against normal `n` and pack it with handedness `w`
 /// (reduced to exactly ±1; non-finite or zero means +1). Falls back to
 /// [`any_orthogonal`] when `t` is (nearly) parallel to `n` or degenerate.
+///
+/// The projection is applied twice: when `t` is nearly parallel to `n`, one
+/// pass leaves `n·t` at about `ε·|t|/|t - n(n·t)|` after normalising (2.5e-6
+/// on a vertex of the bunny with top-down UVs); the second brings it back to
+/// a few ulps ("twice is enough", Parlett/Kahan).
 pub fn orthonormal_tangent(t: Vec3, n: Vec3, w: f32) -> Vec4 {
     let n = unit_or(n, Vec3::Y);
     let t = if t.is_finite() { t } else { Vec3::ZERO };
     let scale = t.length();
     let ortho = t - n * n.dot(t);
     let tangent = if ortho.length() > 1e-6 * scale.max(1e-30) && scale > 1e-30 {
-        unit_or(ortho, any_orthogonal(n))
+        let once = unit_or(ortho, any_orthogonal(n));
+        unit_or(once - n * n.dot(once), once)
     } else {
         any_orthogonal(n)
     };

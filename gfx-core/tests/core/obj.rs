@@ -158,3 +158,58 @@ fn missing_file_names_the_file() {
     let msg = load_obj(&path).unwrap_err().to_string();
     assert!(msg.contains("does_not_exist.obj"), "{msg}");
 }
+
+/// The scanned models under `assets/models` (positions only): the loader's smooth normals and
+/// tangents form orthonormal frames, and so do tangents from UV derivatives once the models get
+/// UVs: a top-down projection (degenerate on vertical faces), the same mirrored in u (w = -1),
+/// and a spherical mapping (a seam, poles, and both handednesses).
+#[test]
+fn the_committed_models_have_orthonormal_tbn() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/models");
+    for name in ["bunny.obj", "dragon_11k.obj", "dragon_48k.obj"] {
+        let model = load_obj(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!model.meshes.is_empty(), "{name}");
+        for mesh in &model.meshes {
+            let d = &mesh.data;
+            d.validate().unwrap();
+            assert!(d.uvs.is_empty(), "{name}: the committed models have no UVs");
+            let loaded = tbn_error(d);
+            assert!(loaded < MAX_TBN_ERROR, "{name}: TBN error {loaded} as loaded");
+            assert!(d.tangents.iter().all(|t| t.w == 1.0), "{name}: no UVs, no mirroring");
+            let centre = d.aabb().center();
+            let mappings: [(&str, fn(Vec3) -> Vec2); 3] = [
+                ("top-down", |p| Vec2::new(p.x + 0.5, 0.5 - p.z)),
+                ("top-down mirrored", |p| Vec2::new(0.5 - p.x, 0.5 - p.z)),
+                ("spherical", |p| {
+                    let q = p.normalize_or(Vec3::Y);
+                    Vec2::new(
+                        0.5 + q.z.atan2(q.x) / std::f32::consts::TAU,
+                        q.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI,
+                    )
+                }),
+            ];
+            let mut top_down_w = Vec::new();
+            for (what, uv) in mappings {
+                let mut m = d.clone();
+                m.uvs = m.positions.iter().map(|p| uv(*p - centre)).collect();
+                m.compute_tangents();
+                let err = tbn_error(&m);
+                let w: Vec<f32> = m.tangents.iter().map(|t| t.w).collect();
+                let negative = w.iter().filter(|w| **w < 0.0).count();
+                let flipped = w.iter().zip(&top_down_w).filter(|(a, b)| a != b).count();
+                println!(
+                    "{name} {what}: {} verts, TBN error {err:.2e} (as loaded {loaded:.2e}), {negative} with w = -1, {flipped} flipped",
+                    m.vertex_count()
+                );
+                assert!(err < MAX_TBN_ERROR, "{name} {what}: TBN error {err}");
+                match what {
+                    "top-down" => top_down_w = w,
+                    "top-down mirrored" => {
+                        assert_eq!(flipped, m.vertex_count(), "{name}: mirroring u flips every vertex's handedness")
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+}
