@@ -71,7 +71,9 @@ fn extreme_pitch_is_finite_and_orthonormal() {
 
 #[test]
 fn near_and_far_map_to_minus_one_and_one() {
-    // At the origin: a camera far from it loses the 1e-3 offset to f32 rounding.
+    // At the origin: a camera far from it loses the 1e-3 offset to f32 rounding. With this near
+    // plane the far plane barely matters (1e3 instead of 1e5 moves NDC z by 2e-6): it is checked
+    // in `the_far_plane_at_1e5_is_where_it_is_set`.
     for (yaw, pitch) in [(0.0, 0.0), (0.4, -0.3), (2.5, 1.2)] {
         let c = Camera::new(Vec3::ZERO, yaw, pitch, 1.0, 1.5, 1e-3, 1e5);
         let vp = c.view_projection();
@@ -82,6 +84,39 @@ fn near_and_far_map_to_minus_one_and_one() {
             let tol = if want == 0.0 { 1e-3 } else { 1e-4 };
             assert_close(clip.z / clip.w, want, tol, "ndc z");
         }
+    }
+}
+
+/// NDC z of view distance `d` for a GL projection with planes `n`, `f`, in f64.
+fn ndc_z(n: f64, f: f64, d: f64) -> f64 {
+    (f + n) / (f - n) - 2.0 * f * n / ((f - n) * d)
+}
+
+#[test]
+fn the_far_plane_at_1e5_is_where_it_is_set() {
+    // With near = 1e-3 (above) a far plane at 1e3 and one at 1e5 differ by 2e-6 in NDC: nothing
+    // an f32 comparison can see. With near = 1 they differ by 2e-3 at d = 1e5.
+    let (n, f) = (1.0f32, 1e5f32);
+    for (yaw, pitch) in [(0.0, 0.0), (0.4, -0.3), (2.5, 1.2)] {
+        let c = Camera::new(Vec3::ZERO, yaw, pitch, 1.0, 1.5, n, f);
+        assert_eq!(c.sanitized_params().3, f, "far is kept");
+        let p = c.projection();
+        let m22 = -(f64::from(f) + f64::from(n)) / (f64::from(f) - f64::from(n));
+        let m23 = -2.0 * f64::from(f) * f64::from(n) / (f64::from(f) - f64::from(n));
+        assert_close(p.z_axis.z, m22 as f32, 1e-6, "m22");
+        assert_close(p.w_axis.z, m23 as f32, 1e-6, "m23");
+        let vp = c.view_projection();
+        for d in [1e5f32, 5e4, 1e4, 1e3] {
+            let clip = vp * (c.position + c.forward() * d).extend(1.0);
+            let want = ndc_z(f64::from(n), f64::from(f), f64::from(d)) as f32;
+            assert_close(clip.z / clip.w, want, 2e-6, &format!("ndc z at {d}"));
+        }
+        // Just past the far plane is clipped, just inside is not.
+        let z = |d: f32| {
+            let clip = vp * (c.position + c.forward() * d).extend(1.0);
+            clip.z / clip.w
+        };
+        assert!(z(0.9e5) < 1.0 && z(1.1e5) > 1.0, "far plane between 0.9e5 and 1.1e5: {} {}", z(0.9e5), z(1.1e5));
     }
 }
 
