@@ -12,6 +12,12 @@ use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 
 const GRID: u32 = 256;
 
+/// Largest relative error of the GLSL BRDF against the CPU one (values under 5e-3 compared in
+/// absolute terms). Both sides compute bit-identical inputs from the pixel position (the grid
+/// includes n·h = 1 exactly), so what remains is f32 rounding inside the formulas: measured
+/// 3.3e-7 on llvmpipe. Writing PI as 3.1415 (2.9e-5) fails it; the old bound, 1e-3, did not.
+const MAX_RELATIVE_ERROR: f32 = 3e-6;
+
 /// The BRDF parameters of pixel (x, y), taken from the bits of the position: x = roughness (3
 /// bits) | n·v (3) | n·h (2); y = metallic (1) | albedo (1) | n·l (3) | v·h (3). Every value is
 /// a small fraction, computed identically by `BRDF_GRID_GLSL`; the grid includes roughness 0 and
@@ -68,7 +74,7 @@ fn glsl_brdf_matches_the_cpu_reference() {
                     assert!(g.is_finite(), "pixel ({x},{y}) is {g}");
                     // Relative error, with values under 5e-3 compared in absolute terms.
                     let err = (g - e).abs() / (e.abs().max(5e-3));
-                    over += (err > 1e-3) as usize;
+                    over += (err > MAX_RELATIVE_ERROR) as usize;
                     if err > worst {
                         worst = err;
                         worst_at = (x, y);
@@ -77,11 +83,17 @@ fn glsl_brdf_matches_the_cpu_reference() {
             }
         }
         let frac = over as f64 / (GRID * GRID * 3) as f64;
-        println!("GLSL vs CPU BRDF: max relative error {worst:.2e} at {worst_at:?}; {:.3}% over 1e-3", frac * 100.0);
-        // Tolerance: every value within 1e-3 relative (absolute below 5e-3), for the same
-        // inputs on both sides; f32 rounding alone stays well under it.
-        assert!(worst < 1e-3, "GLSL BRDF differs from the CPU by {worst:.2e} (relative) at {worst_at:?}");
-        assert_eq!(over, 0, "{:.3}% of values differ by more than 1e-3 relative", frac * 100.0);
+        println!(
+            "GLSL vs CPU BRDF: max relative error {worst:.2e} at {worst_at:?}; {:.3}% over {MAX_RELATIVE_ERROR:.0e}",
+            frac * 100.0
+        );
+        // Tolerance: every value within MAX_RELATIVE_ERROR (absolute below 5e-3), for the same
+        // inputs on both sides.
+        assert!(
+            worst < MAX_RELATIVE_ERROR,
+            "GLSL BRDF differs from the CPU by {worst:.2e} (relative) at {worst_at:?}, bound {MAX_RELATIVE_ERROR:.0e}"
+        );
+        assert_eq!(over, 0, "{:.3}% of values differ by more than {MAX_RELATIVE_ERROR:.0e} relative", frac * 100.0);
     });
 }
 
