@@ -144,10 +144,16 @@ fn a_half_covered_sun_gives_half_the_flare() {
     });
 }
 
+/// Largest perpendicular distance, in pixels, of a sprite's centroid from the L–O line. Measured
+/// 0.121 px (ghost 2, the faintest); the other sprites are ≤ 0.042 px and all of them together
+/// 0.000 px. Moving every sprite 0.4 px up (0.35 px across the line) fails it; the old bound,
+/// 0.75 px, let that pass.
+const MAX_PERPENDICULAR_PX: f32 = 0.25;
+
 /// Each sprite, isolated as the difference of renders with and without it, is a blob whose
-/// energy-weighted centroid lies on the L–O line (perpendicular distance ≤ 0.75 px) at its `t`
-/// (± 0.02, about 1.5 px here) and within 1 px of its predicted centre; all sprites together
-/// have their centroid within 0.75 px of the line.
+/// energy-weighted centroid lies on the L–O line (perpendicular distance ≤
+/// [`MAX_PERPENDICULAR_PX`]) at its `t` (± 0.02, about 1.5 px here) and within 1 px of its
+/// predicted centre; all sprites together have their centroid as close to the line.
 #[test]
 fn ghosts_lie_on_the_light_centre_line() {
     with_gl(|ctx| {
@@ -165,7 +171,7 @@ fn ghosts_lie_on_the_light_centre_line() {
             let along = (c - l).dot(o - l) / (o - l).length_squared();
             let expected = l + t * (o - l);
             println!("{name}: energy {energy:.1}, centroid {c:?} (expected {expected:?}), perpendicular {perp:.3} px, t {along:.4} (expected {t})");
-            assert!(perp <= 0.75, "{name}: {perp} px off the line");
+            assert!(perp <= MAX_PERPENDICULAR_PX, "{name}: {perp} px off the line (bound {MAX_PERPENDICULAR_PX})");
             assert!((along - t).abs() <= 0.02, "{name}: at t = {along}, expected {t}");
             assert!((c - expected).length() <= 1.0, "{name}: centroid {c:?}, expected {expected:?}");
         };
@@ -189,7 +195,9 @@ fn ghosts_lie_on_the_light_centre_line() {
         let all = render(ctx, &mut flare, &scene, &input, &sun);
         check("starburst", &added(&all, &with_halo), STARBURST.t);
         let (_, c) = centroid(&added(&all, &input_px));
-        assert!((c - l).perp_dot(dir).abs() <= 0.75, "all sprites' centroid {c:?}");
+        let perp = (c - l).perp_dot(dir).abs();
+        println!("all sprites: centroid {c:?}, perpendicular {perp:.3} px");
+        assert!(perp <= MAX_PERPENDICULAR_PX, "all sprites' centroid {c:?} is {perp} px off the line");
         assert!(all.iter().all(|v| v.is_finite()));
     });
 }
