@@ -126,8 +126,16 @@ fn planes_facing_the_sun_have_no_acne() {
 }
 
 /// Largest distance, in texels of the cascade, between an occluder's base and where its shadow
-/// on the ground starts (peter-panning).
-const MAX_START_GAP_TEXELS: f32 = 1.0;
+/// on the ground starts (peter-panning), probed in steps of 1/100 texel. Measured 0.00 for every
+/// preset and both occluders: the first probe, 0.005 texel from the base, is already in shadow.
+/// No bound is within 10x of 0, so the docs quote this one (0.1 texel, 10 probe steps) and call
+/// 0.00 the measurement. Pulling every receiver 0.003 depth units toward the light (a depth bias
+/// just above the thin wall's thickness) opens a 0.52-texel gap and fails it; the old bound, 1
+/// texel, let that pass.
+const MAX_START_GAP_TEXELS: f32 = 0.1;
+/// Probe samples per texel for the start of the shadow, and how many texels they cover.
+const START_PROBES_PER_TEXEL: u32 = 100;
+const START_PROBE_TEXELS: u32 = 2;
 
 #[test]
 fn shadows_start_at_the_occluder_base() {
@@ -160,15 +168,31 @@ fn shadows_start_at_the_occluder_base() {
                 let (x_start, x_end) = (base + first as f32 * step, base + (last + 1) as f32 * step);
                 let t_start = shadow.texel_world_size(cascade_at(&shadow, &camera, Vec3::X * base));
                 let t_end = shadow.texel_world_size(cascade_at(&shadow, &camera, Vec3::X * end));
-                let gap = (x_start - base) / t_start;
+                // The coarse probe's step is up to 0.19 texel; the start gets a finer one.
+                let fine = t_start / START_PROBES_PER_TEXEL as f32;
+                let count = START_PROBES_PER_TEXEL * START_PROBE_TEXELS;
+                let near_base = probe(
+                    ctx,
+                    &shadow,
+                    &camera,
+                    Vec3::new(base + 0.5 * fine, 0.0, 0.0),
+                    Vec3::X * fine,
+                    Vec3::Y,
+                    count,
+                );
+                let first_fine = near_base.iter().position(|v| *v < 0.5).unwrap_or(count as usize);
+                let gap = first_fine as f32 * fine / t_start;
                 let end_error = (x_end - end).abs() / t_end;
                 // The normal offset lifts the point by (offset + kernel radius) texels, which
                 // moves its lookup 1/tan(elevation) as far along the ground: the shadow's far
                 // end comes that much early (plus up to 2 texels of PCF blur and rounding).
                 let offset = settings.normal_offset_texels + settings.pcf.radius_texels();
                 let max_end_error = offset / e.tan() + 2.0;
-                println!("peter-panning {what} {name}: shadow {x_start:.4}..{x_end:.4} (true {base}..{end:.4}); start gap {gap:.2} texels, end error {end_error:.2} texels (bound {max_end_error:.2})");
-                assert!(gap <= MAX_START_GAP_TEXELS, "{what} {name}: the shadow starts {gap:.2} texels from the base");
+                println!("peter-panning {what} {name}: shadow {x_start:.4}..{x_end:.4} (true {base}..{end:.4}); start gap {gap:.3} texels (coarse {:.2}), end error {end_error:.2} texels (bound {max_end_error:.2})", (x_start - base) / t_start);
+                assert!(
+                    gap <= MAX_START_GAP_TEXELS,
+                    "{what} {name}: the shadow starts {gap:.3} texels from the base (bound {MAX_START_GAP_TEXELS})"
+                );
                 assert!(end_error <= max_end_error, "{what} {name}: the shadow ends {end_error:.2} texels off");
                 assert_eq!(dark.len(), last - first + 1, "{what} {name}: the shadow has holes");
             }
