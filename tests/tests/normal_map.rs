@@ -14,6 +14,13 @@ const SIZE: u32 = 128;
 const SUN: Vec3 = Vec3::new(-0.3, -1.0, -0.2);
 
 fn scene(mirror_u: bool) -> (Scene, gfx_core::texgen::AnalyticBump) {
+    scene_with_handedness(mirror_u, false)
+}
+
+/// The plane with its tangents' handedness `w` negated when `flip_handedness` (the bitangent
+/// then points the wrong way: the bug a wrong sign in the tangent generator, the mesh transform
+/// or the shader's `B = w · cross(N, T)` would cause).
+fn scene_with_handedness(mirror_u: bool, flip_handedness: bool) -> (Scene, gfx_core::texgen::AnalyticBump) {
     let cam = Camera::looking_at(Vec3::new(0.0, 2.2, 0.8), Vec3::ZERO, 1.0, 1.0, 0.1, 10.0);
     let mut s = Scene::new(cam);
     let mut plane = primitives::plane(2.0, 2.0, 8, 1.0);
@@ -21,6 +28,9 @@ fn scene(mirror_u: bool) -> (Scene, gfx_core::texgen::AnalyticBump) {
         plane.uvs.iter_mut().for_each(|uv| uv.x = 1.0 - uv.x);
         plane.compute_tangents();
         assert!(plane.tangents.iter().all(|t| t.w == -1.0), "mirrored u gives handedness -1");
+    }
+    if flip_handedness {
+        plane.tangents.iter_mut().for_each(|t| t.w = -t.w);
     }
     let mesh = s.add_mesh(plane);
     let (img, bump) = bump_normal_map(256, 0.03, 2);
@@ -98,6 +108,32 @@ fn bump_map_shading_matches_the_analytic_normal() {
             // texels), at most 0.5% of samples over it, none over 5%.
             assert!(worst < 0.05, "max relative error {worst}");
             assert!((over as f64) < 0.005 * n as f64, "{over}/{n} samples over 2%");
+        }
+    });
+}
+
+/// The smallest maximum error a wrong handedness must produce for the comparison above to count
+/// as catching it: measured 20.6% (20.5% with mirrored UVs), with 79% of the samples over 2%. A
+/// shader that ignores `w` fails this test (and the mirrored case of the accuracy test).
+const MIN_WRONG_HANDEDNESS_ERROR: f32 = 0.1;
+
+#[test]
+fn a_wrong_handedness_is_caught() {
+    with_gl(|ctx| {
+        for mirror_u in [false, true] {
+            let (s, bump) = scene_with_handedness(mirror_u, true);
+            let px = render(ctx, &s, true);
+            // Compared with the shading of the correct frame, as in the accuracy test.
+            let (worst, over, n) = compare(&s, &bump, &px, mirror_u);
+            println!(
+                "mirror_u={mirror_u}, handedness flipped: {n} samples, max relative error {worst:.4}, {over} over 2%"
+            );
+            assert!(n > 800, "enough samples ({n})");
+            assert!(
+                worst > MIN_WRONG_HANDEDNESS_ERROR,
+                "mirror_u={mirror_u}: a flipped handedness gives only {worst:.4} max error"
+            );
+            assert!(over as f64 > 0.5 * n as f64, "mirror_u={mirror_u}: only {over}/{n} samples over 2%");
         }
     });
 }
