@@ -269,7 +269,9 @@ fn brightness_does_not_change_with_the_sample_count() {
 /// resolution; the sun disk 0.12 rad so the posts cut shafts into it), relative to the
 /// reference: mean absolute error over the mean ray value, and the 99th percentile and maximum
 /// of the per-channel error over the brightest ray value. The figures are the ones in
-/// docs/effects/scattering.md; the bounds here are ceilings a little above them.
+/// docs/effects/scattering.md; the bounds here are ceilings a little above them (about 1.2-1.7x):
+/// measured mean 7.18% / 0.420% / 0.103% / 0.029%, p99 6.70% / 0.205% / 0.046% / 0.013%, max
+/// 16.3% / 0.41% / 0.11% / 0.05% (LOW / MEDIUM / HIGH / ULTRA).
 #[test]
 fn presets_error_against_the_512_sample_reference() {
     with_gl(|ctx| {
@@ -284,11 +286,12 @@ fn presets_error_against_the_512_sample_reference() {
         let mean_ray = rays.iter().sum::<f32>() / rays.len() as f32;
         assert!(peak > 1.0 && mean_ray > 0.01, "peak {peak} mean {mean_ray}");
         let mut previous = f32::INFINITY;
-        for (name, preset, bound) in [
-            ("LOW", ScatteringSettings::LOW, 0.09),
-            ("MEDIUM", ScatteringSettings::MEDIUM, 0.006),
-            ("HIGH", ScatteringSettings::HIGH, 0.0015),
-            ("ULTRA", ScatteringSettings::ULTRA, 0.0005),
+        // (name, preset, bounds on mean, p99 and max)
+        for (name, preset, bound, p99_bound, max_bound) in [
+            ("LOW", ScatteringSettings::LOW, 0.09, 0.08, 0.20),
+            ("MEDIUM", ScatteringSettings::MEDIUM, 0.006, 0.003, 0.006),
+            ("HIGH", ScatteringSettings::HIGH, 0.0015, 0.0007, 0.0015),
+            ("ULTRA", ScatteringSettings::ULTRA, 0.0005, 0.0002, 0.0008),
         ] {
             let (out, _) = render(ctx, w, h, scene(preset), &sun);
             let mut errs: Vec<f32> = out
@@ -301,12 +304,14 @@ fn presets_error_against_the_512_sample_reference() {
             let p99 = errs[errs.len() * 99 / 100] / peak;
             let max = *errs.last().unwrap() / peak;
             println!(
-                "{name}: mean |err| / mean ray {:.3}%, p99 {:.3}% and max {:.2}% of peak {peak:.3} (mean ray {mean_ray:.4})",
+                "{name}: mean |err| / mean ray {:.3}%, p99 {:.3}% and max {:.3}% of peak {peak:.3} (mean ray {mean_ray:.4})",
                 100.0 * mean,
                 100.0 * p99,
                 100.0 * max
             );
             assert!(mean < bound, "{name}: mean relative error {mean} above {bound}");
+            assert!(p99 < p99_bound, "{name}: p99 error {p99} of the peak above {p99_bound}");
+            assert!(max < max_bound, "{name}: max error {max} of the peak above {max_bound}");
             assert!(mean <= previous * 1.05, "{name} is worse than the cheaper preset");
             previous = mean;
         }
