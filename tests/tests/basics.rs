@@ -97,9 +97,20 @@ fn srgb_round_trip() {
                 [l, l, l, 1.0]
             })
             .collect();
+        // The sampler really decoded: code 128 reads about 0.2158, not the 0.502 of a unorm read
+        // (a texture created or sampled as plain RGBA8 fails here).
+        let mid = decoded[128 * 4];
+        assert!((mid - srgb_to_linear(128.0 / 255.0)).abs() < 0.01, "code 128 decodes to {mid}, not sRGB");
+        // Black and white are exact, and the decode is strictly increasing: 256 distinct values,
+        // which the encode below needs to give every code back.
+        assert_eq!((decoded[0], decoded[255 * 4]), (0.0, 1.0), "sRGB 0 and 255 decode exactly");
+        for v in 1..256 {
+            let (a, b) = (decoded[(v - 1) * 4], decoded[v * 4]);
+            assert!(b > a, "decode not increasing at code {v}: {a} then {b}");
+        }
         // llvmpipe decodes with an approximation: measured max error 1.19e-3 (at code 218).
         let r = assert_close("srgb-decode", &decoded, &expected, 256, 1, Tolerance::all_within(2e-3));
-        assert!(r.max_diff > 0.0 || decoded == expected);
+        println!("sRGB decode: max error {:.3e} against the exact curve", r.max_diff);
         // Encode: write the decoded linear values into an sRGB target with GL_FRAMEBUFFER_SRGB.
         prog.bind();
         tex.bind(0);
