@@ -109,24 +109,87 @@ pub fn save_png(path: &std::path::Path, rgba: &[u8], w: u32, h: u32) {
     }
 }
 
+/// What the `GLFX_UPDATE_GOLDEN` value asks for: `Ok(true)` (bless: rewrite the golden) only
+/// for `1`; unset, empty or `0` compare with the committed golden (`Ok(false)`); any other
+/// value is an error, so that `GLFX_UPDATE_GOLDEN=0` or a typo never rewrites a golden.
+pub fn update_golden_requested(value: Option<&std::ffi::OsStr>) -> Result<bool, String> {
+    match value.map(|v| v.to_str()) {
+        None => Ok(false),
+        Some(Some("" | "0")) => Ok(false),
+        Some(Some("1")) => Ok(true),
+        Some(other) => Err(format!(
+            "GLFX_UPDATE_GOLDEN={}: use 1 to rewrite the golden images, or 0 / unset to compare with them",
+            other.unwrap_or("<not UTF-8>")
+        )),
+    }
+}
+
+/// Reads `path` as RGBA8 and flips it to GL's row order (bottom row first), as 0..1 floats.
+fn read_golden(path: &std::path::Path, name: &str, w: u32, h: u32) -> Result<Vec<f32>, String> {
+    let golden = image::open(path)
+        .map_err(|e| {
+            format!("{name}: cannot read golden {}: {e}\n  create it with GLFX_UPDATE_GOLDEN=1", path.display())
+        })?
+        .to_rgba8();
+    if (golden.width(), golden.height()) != (w, h) {
+        return Err(format!(
+            "{name}: golden {} is {}x{}, the image {w}x{h}",
+            path.display(),
+            golden.width(),
+            golden.height()
+        ));
+    }
+    // The golden is stored top row first.
+    let row = (w * 4) as usize;
+    Ok(golden.as_raw().chunks_exact(row).rev().flatten().map(|&b| b as f32 / 255.0).collect())
+}
+
 /// Compares RGBA8 pixels (bottom row first, as GL reads them) with the golden image
 /// `tests/golden/NAME.png` under `tol` (`max_abs` in 0..1 units, e.g. 5/255). With
-/// `GLFX_UPDATE_GOLDEN=1` the golden is (re)written instead. A missing golden is a failure that
-/// says how to create it.
+/// `GLFX_UPDATE_GOLDEN=1` the golden is rewritten instead, and the returned report (and the
+/// printed line) compares the new image with the previous golden, not with itself; any value
+/// other than `1`, `0` or empty panics (see [`update_golden_requested`]). A missing golden is
+/// a failure that says how to create it.
 pub fn assert_golden(name: &str, rgba8: &[u8], w: u32, h: u32, tol: Tolerance) -> Report {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden").join(format!("{name}.png"));
-    if std::env::var_os("GLFX_UPDATE_GOLDEN").is_some() {
+    let bless =
+        update_golden_requested(std::env::var_os("GLFX_UPDATE_GOLDEN").as_deref()).unwrap_or_else(|e| panic!("{e}"));
+    let actual: Vec<f32> = rgba8.iter().map(|&b| b as f32 / 255.0).collect();
+    if bless {
+        let previous = read_golden(&path, name, w, h);
         save_png(&path, rgba8, w, h);
         eprintln!("updated golden {}", path.display());
+        let Ok(expected) = previous else {
+            eprintln!("{name}: there was no previous golden of this size to compare with");
+            return Report { max_diff: 0.0, failing: 0, pixels: (w * h) as usize, written: vec![path] };
+        };
+        // Reported, never failed: blessing is the decision to accept the change.
+        let all = Tolerance { max_fail_fraction: 1.0, ..tol };
+        let mut report = compare(name, &actual, &expected, w, h, all).expect("a fail fraction of 1 always passes");
+        eprintln!(
+            "{name}: the new golden differs from the previous one by up to {} ({} pixels over {})",
+            report.max_diff, report.failing, tol.max_abs
+        );
+        report.written = vec![path];
+        return report;
     }
-    let golden = match image::open(&path) {
-        Ok(img) => img.to_rgba8(),
-        Err(e) => panic!("{name}: cannot read golden {}: {e}\n  create it with GLFX_UPDATE_GOLDEN=1", path.display()),
-    };
-    assert_eq!((golden.width(), golden.height()), (w, h), "{name}: golden {} has another size", path.display());
-    // The golden is stored top row first; flip it to GL's order and compare as floats.
-    let row = (w * 4) as usize;
-    let expected: Vec<f32> = golden.as_raw().chunks_exact(row).rev().flatten().map(|&b| b as f32 / 255.0).collect();
-    let actual: Vec<f32> = rgba8.iter().map(|&b| b as f32 / 255.0).collect();
+    let expected = read_golden(&path, name, w, h).unwrap_or_else(|e| panic!("{e}"));
     assert_close(name, &actual, &expected, w, h, tol)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::update_golden_requested;
+    use std::ffi::OsStr;
+
+    #[test]
+    fn only_1_blesses_the_golden() {
+        assert_eq!(update_golden_requested(None), Ok(false));
+        assert_eq!(update_golden_requested(Some(OsStr::new(""))), Ok(false));
+        assert_eq!(update_golden_requested(Some(OsStr::new("0"))), Ok(false));
+        assert_eq!(update_golden_requested(Some(OsStr::new("1"))), Ok(true));
+        for bad in ["true", "yes", "2", " 1", "false"] {
+            assert!(update_golden_requested(Some(OsStr::new(bad))).is_err(), "{bad}");
+        }
+    }
 }

@@ -1,7 +1,9 @@
 //! Golden images (as in the wgpu examples): a lit, shadowed, tone-mapped frame compared with
 //! `tests/golden/*.png` under Filament's tolerance (5/255 per channel, 0.1% of pixels).
 //! Regenerate with `GLFX_UPDATE_GOLDEN=1 cargo test -p glfx-tests --test golden` after an
-//! intended change, and look at the new image before committing it.
+//! intended change, and look at the new image before committing it. Only `1` rewrites (and then
+//! prints the difference from the previous golden); unset or `0` compares, any other value is an
+//! error.
 
 use gfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
 use gfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
