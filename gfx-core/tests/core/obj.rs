@@ -159,6 +159,9 @@ fn missing_file_names_the_file() {
     assert!(msg.contains("does_not_exist.obj"), "{msg}");
 }
 
+/// A UV mapping of a position relative to the model's centre.
+type UvMapping = fn(Vec3) -> Vec2;
+
 /// The scanned models under `assets/models` (positions only): the loader's smooth normals and
 /// tangents form orthonormal frames, and so do tangents from UV derivatives once the models get
 /// UVs: a top-down projection (degenerate on vertical faces), the same mirrored in u (w = -1),
@@ -177,7 +180,7 @@ fn the_committed_models_have_orthonormal_tbn() {
             assert!(loaded < MAX_TBN_ERROR, "{name}: TBN error {loaded} as loaded");
             assert!(d.tangents.iter().all(|t| t.w == 1.0), "{name}: no UVs, no mirroring");
             let centre = d.aabb().center();
-            let mappings: [(&str, fn(Vec3) -> Vec2); 3] = [
+            let mappings: [(&str, UvMapping); 3] = [
                 ("top-down", |p| Vec2::new(p.x + 0.5, 0.5 - p.z)),
                 ("top-down mirrored", |p| Vec2::new(0.5 - p.x, 0.5 - p.z)),
                 ("spherical", |p| {
