@@ -1,4 +1,4 @@
-use crate::mesh::tbn_error;
+use crate::mesh::{tbn_error, MAX_TBN_ERROR};
 use crate::util::temp_dir;
 use gfx_core::glam::{Vec2, Vec3};
 use gfx_core::{load_obj, CoreError, Scene, TextureSource};
@@ -38,7 +38,7 @@ fn loads_positions_normals_uvs_and_tangents() {
         assert_eq!(*uv, Vec2::new(p.x, p.y));
     }
     assert!(d.tangents.iter().all(|t| (t.truncate() - Vec3::X).length() < 1e-6 && t.w == 1.0));
-    assert!(tbn_error(d) < 1e-5);
+    assert!(tbn_error(d) < MAX_TBN_ERROR);
 }
 
 #[test]
@@ -51,7 +51,7 @@ fn missing_normals_are_computed() {
     assert_eq!(d.triangle_count(), 3);
     assert!(d.uvs.is_empty());
     let err = tbn_error(d);
-    assert!(err < 1e-5, "TBN error {err}");
+    assert!(err < MAX_TBN_ERROR, "TBN error {err}");
     // (1,0,0) touches the +Y triangle (area 1/2) and a -Z one (area 1/2): y > 0.
     let i = d.positions.iter().position(|p| *p == Vec3::new(1.0, 0.0, 0.0)).unwrap();
     assert!(d.normals[i].y > 0.0);
@@ -157,4 +157,62 @@ fn missing_file_names_the_file() {
     let path = temp_dir("missing").join("does_not_exist.obj");
     let msg = load_obj(&path).unwrap_err().to_string();
     assert!(msg.contains("does_not_exist.obj"), "{msg}");
+}
+
+/// A UV mapping of a position relative to the model's centre.
+type UvMapping = fn(Vec3) -> Vec2;
+
+/// The scanned models under `assets/models` (positions only): the loader's smooth normals and
+/// tangents form orthonormal frames, and so do tangents from UV derivatives once the models get
+/// UVs: a top-down projection (degenerate on vertical faces), the same mirrored in u (w = -1),
+/// and a spherical mapping (a seam, poles, and both handednesses).
+#[test]
+fn the_committed_models_have_orthonormal_tbn() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/models");
+    for name in ["bunny.obj", "dragon_11k.obj", "dragon_48k.obj"] {
+        let model = load_obj(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!model.meshes.is_empty(), "{name}");
+        for mesh in &model.meshes {
+            let d = &mesh.data;
+            d.validate().unwrap();
+            assert!(d.uvs.is_empty(), "{name}: the committed models have no UVs");
+            let loaded = tbn_error(d);
+            assert!(loaded < MAX_TBN_ERROR, "{name}: TBN error {loaded} as loaded");
+            assert!(d.tangents.iter().all(|t| t.w == 1.0), "{name}: no UVs, no mirroring");
+            let centre = d.aabb().center();
+            let mappings: [(&str, UvMapping); 3] = [
+                ("top-down", |p| Vec2::new(p.x + 0.5, 0.5 - p.z)),
+                ("top-down mirrored", |p| Vec2::new(0.5 - p.x, 0.5 - p.z)),
+                ("spherical", |p| {
+                    let q = p.normalize_or(Vec3::Y);
+                    Vec2::new(
+                        0.5 + q.z.atan2(q.x) / std::f32::consts::TAU,
+                        q.y.clamp(-1.0, 1.0).acos() / std::f32::consts::PI,
+                    )
+                }),
+            ];
+            let mut top_down_w = Vec::new();
+            for (what, uv) in mappings {
+                let mut m = d.clone();
+                m.uvs = m.positions.iter().map(|p| uv(*p - centre)).collect();
+                m.compute_tangents();
+                let err = tbn_error(&m);
+                let w: Vec<f32> = m.tangents.iter().map(|t| t.w).collect();
+                let negative = w.iter().filter(|w| **w < 0.0).count();
+                let flipped = w.iter().zip(&top_down_w).filter(|(a, b)| a != b).count();
+                println!(
+                    "{name} {what}: {} verts, TBN error {err:.2e} (as loaded {loaded:.2e}), {negative} with w = -1, {flipped} flipped",
+                    m.vertex_count()
+                );
+                assert!(err < MAX_TBN_ERROR, "{name} {what}: TBN error {err}");
+                match what {
+                    "top-down" => top_down_w = w,
+                    "top-down mirrored" => {
+                        assert_eq!(flipped, m.vertex_count(), "{name}: mirroring u flips every vertex's handedness")
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
 }
