@@ -167,7 +167,9 @@ fn post_chain() {
             eye: cam.position,
             sun: Some(sun()),
         };
+        let records = ctx.state_records();
         chain.apply(&frame, &out).unwrap();
+        assert_eq!(ctx.state_records() - records, 1, "the chain records the host state once, not per effect");
         unsafe { gfx_gl::gl::Finish() };
         check("PostChain::apply", &out, || {
             chain.apply(&frame, &out).unwrap();
@@ -270,5 +272,26 @@ fn a_borrowed_target_gets_exactly_its_viewport() {
         }
         drop(borrowed);
         assert!(unsafe { gfx_gl::gl::IsFramebuffer(host_fb.id()) } == gfx_gl::gl::TRUE, "dropping the borrow kept it");
+    });
+}
+
+/// The cost of one outermost guard (record + baseline + restore), measured once on llvmpipe;
+/// `docs/HOST.md` quotes it. Run with
+/// `cargo test --release -p glfx-tests --test state_contract -- --ignored --nocapture`.
+#[test]
+#[ignore = "cost measurement: prints the guard's time, asserts nothing about speed"]
+fn guard_cost() {
+    with_gl(|ctx| {
+        let host = Host::new();
+        host.set();
+        let n = 20_000;
+        unsafe { gfx_gl::gl::Finish() };
+        let t = std::time::Instant::now();
+        for _ in 0..n {
+            let _g = ctx.guard();
+        }
+        unsafe { gfx_gl::gl::Finish() };
+        let per = t.elapsed().as_secs_f64() / n as f64;
+        println!("one outermost StateGuard (record, baseline, restore): {:.2} us", per * 1e6);
     });
 }
