@@ -155,7 +155,7 @@ impl Renderer {
         if self.size.0 == 0 || self.size.1 == 0 {
             return Ok(());
         }
-        self.pbr.set_settings(self.pbr_settings());
+        self.pbr.set_settings(self.pbr_settings())?;
         let shadows = self.shadow_pass(scene, camera)?;
         let hdr = &self.hdr;
         self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));

@@ -1,7 +1,12 @@
 //! # effects
 //!
-//! Reusable OpenGL 4.3 special-effects passes. Each effect lives in its own module with its GLSL
-//! and pass setup, and has one shape:
+//! Reusable OpenGL 4.3 special-effects passes for any GL 4.3 app: a context the host created
+//! (adopted with [`gfx_gl::Context::from_loader`]), textures and framebuffers the host owns
+//! (wrapped with [`gfx_gl::Texture2D::borrowed`], [`gfx_gl::Framebuffer::borrowed`] and
+//! [`gfx_gl::Framebuffer::current`]), and GL state left as found. `docs/HOST.md` shows it for an
+//! SDL host and for egui; [`post::PostChain`] is the assembled chain a host usually wants.
+//!
+//! ## One shape
 //!
 //! ```text
 //! Effect::new(ctx, size, settings) -> Result<Effect>
@@ -10,10 +15,48 @@
 //! ```
 //!
 //! The struct owns its framebuffers and programs; `Drop` frees them. Settings are plain structs
-//! whose `Default` is a named preset const. Shader variants come from `#define`s, so a disabled
-//! feature costs no shader branch. All GLSL is embedded with `include_str!` and registered in the
-//! context's [`gfx_gl::ShaderLibrary`]; when this crate's `src/` folder exists at run time the
-//! same files are read from disk and hot-reloaded.
+//! whose `Default` is a named preset const and whose `validate` checks every documented range.
+//! Shader variants come from `#define`s, so a disabled feature costs no shader branch. All GLSL
+//! is embedded with `include_str!` and registered in the context's [`gfx_gl::ShaderLibrary`];
+//! when the context allows hot reload and this crate's `src/` folder exists at run time, the same
+//! files are read from disk and hot-reloaded.
+//!
+//! Where an effect departs from the shape, it is because its input is not one image:
+//! - [`shadow::ShadowMap::new`] takes no size: the map's resolution is a setting
+//!   ([`shadow::ShadowSettings::map_size`]), independent of the screen, and it renders the scene
+//!   ([`shadow::ShadowMap::render`]) rather than filtering an image.
+//! - [`pbr::Pbr`] is `new(ctx, settings)` and `render(scene, frame, target)`: it draws geometry
+//!   into the target's own size, so it has nothing to resize.
+//! - [`flare::Flare::resize`] only records the size (for the sprites' aspect ratio): the flare
+//!   owns no size-dependent buffer. It also needs a per-frame
+//!   [`flare::Flare::query_visibility`] against the scene depth before `apply`.
+//! - [`scattering::Scattering::apply`] takes the scene depth and the sun (screen position and
+//!   colour) besides input and output; [`post::PostChain::apply`] bundles all of them in one
+//!   [`post::PostInput`].
+//!
+//! ## The GL state contract
+//!
+//! Every public pass and constructor (`new`, `resize`, `set_settings`, `apply`, `render`,
+//! `query_visibility`, the chain's `apply`) leaves the GL state exactly as it found it: bindings
+//! (framebuffers, program, VAO, buffers including indexed uniform/storage bindings 0-1, the 2-D
+//! texture and sampler of units 0-7, the active unit), enables (scissor, stencil, blend, depth,
+//! cull, depth clamp, polygon offset, logic op, rasterizer discard, primitive restart, alpha to
+//! coverage, sample mask, clip distances, `GL_FRAMEBUFFER_SRGB`), funcs and modes (depth, blend,
+//! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box and
+//! pixel-store state. It does not depend on host state either: it starts from a fixed baseline
+//! (scissor off, colour mask on, blending off, fill polygons, ...). Both halves come from one
+//! guard, [`gfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
+//! runs every pass, reads each piece back with `glGet*` and compares the output bit for bit.
+//!
+//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of
+//! ~100 `glGet*` calls at the start of the outermost public call and writes it back with ~130
+//! calls at the end; nested guards (each effect inside [`post::PostChain::apply`]) cost nothing.
+//! On a driver with a command thread the first `glGet` waits for that thread to drain; doing all
+//! of them before any glfx command is queued makes that one wait per call, never one between
+//! passes. A shadow cache of the state would avoid the wait, but would be wrong as soon as the
+//! host changed state behind it. Measured once on llvmpipe: 1.9 µs per outermost guard
+//! (`cargo test --release -p glfx-tests --test state_contract -- --ignored --nocapture`), about
+//! 0.003% of a 70 ms llvmpipe frame.
 #![warn(missing_docs)]
 
 pub mod bloom;

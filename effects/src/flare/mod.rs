@@ -19,7 +19,7 @@
 //! - **Composite** ([`Flare::apply`]): copies the input into the output (NaN → 0, clamped to
 //!   `65504 − FLARE_MAX`), then draws the sprites in one instanced call with `ONE, ONE` blending.
 //!   Sprite colours are `sun_color · intensity · visibility · fade · tint`, their brightest
-//!   channels summing to at most [`FLARE_MAX`](layout::FLARE_MAX), so the sum stays finite.
+//!   channels summing to at most [`layout::FLARE_MAX`], so the sum stays finite.
 //!
 //! A sun behind the camera or off the screen (`fade == 0`) issues no query and draws nothing;
 //! its visibility is 0 (queries still in flight are dropped when they land).

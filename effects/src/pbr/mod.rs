@@ -99,6 +99,7 @@ pub struct Pbr {
 impl Pbr {
     /// Creates the pass; programs are compiled lazily for the variants a scene uses.
     pub fn new(ctx: &Context, settings: PbrSettings) -> Result<Pbr> {
+        settings.validate()?;
         let _state = ctx.guard();
         crate::register_shaders(ctx);
         Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new() })
@@ -109,9 +110,12 @@ impl Pbr {
         &self.settings
     }
 
-    /// Changes the settings (variants are rebuilt as needed).
-    pub fn set_settings(&mut self, settings: PbrSettings) {
+    /// Validates and changes the settings (variants are built as needed). On error nothing
+    /// changes.
+    pub fn set_settings(&mut self, settings: PbrSettings) -> Result<()> {
+        settings.validate()?;
         self.settings = settings;
+        Ok(())
     }
 
     /// Number of programs built so far.

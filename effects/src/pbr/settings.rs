@@ -24,8 +24,32 @@ impl PbrSettings {
         PbrSettings { lighting: false, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: false };
 }
 
+impl PbrSettings {
+    /// Checks every field against its documented range (only `max_point_lights` has one).
+    pub fn validate(&self) -> crate::Result<()> {
+        let n = self.max_point_lights;
+        crate::error::check_setting("pbr", "max_point_lights", n, n <= MAX_POINT_LIGHTS, "0..=64")
+    }
+}
+
+/// The most point lights a program variant can shade.
+pub const MAX_POINT_LIGHTS: usize = 64;
+
 impl Default for PbrSettings {
     fn default() -> Self {
         PbrSettings::HIGH
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn validate_rejects_more_point_lights_than_a_variant_holds() {
+        assert!(PbrSettings::HIGH.validate().is_ok());
+        assert!(PbrSettings { max_point_lights: 64, ..PbrSettings::HIGH }.validate().is_ok());
+        let e = PbrSettings { max_point_lights: 65, ..PbrSettings::HIGH }.validate().unwrap_err();
+        assert!(e.to_string().contains("max_point_lights` = 65 is outside 0..=64"), "{e}");
     }
 }
