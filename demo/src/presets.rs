@@ -18,6 +18,9 @@ pub struct Preset {
     pub shadow: ShadowSettings,
     /// Post effects and tone mapping.
     pub post: PostSettings,
+    /// The scene's HDR target (RGBA16F; R11G11B10F at low: half the bandwidth, 1.5-3% colour
+    /// error).
+    pub hdr_format: HdrFormat,
 }
 
 impl Preset {
@@ -56,15 +59,9 @@ impl Preset {
         };
         // The showcase's sun disc is small; a wider, brighter source makes the shafts readable.
         let scattering = ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..scattering };
-        let post = PostSettings {
-            features: PostFeatures::ALL,
-            bloom,
-            scattering,
-            flare,
-            tonemap: TonemapSettings::FILMIC,
-            hdr_format,
-        };
-        Preset { shadow, post }
+        let post =
+            PostSettings { features: PostFeatures::ALL, bloom, scattering, flare, tonemap: TonemapSettings::FILMIC };
+        Preset { shadow, post, hdr_format }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.

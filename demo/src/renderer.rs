@@ -79,7 +79,7 @@ impl Renderer {
     ) -> Result<Renderer> {
         let gpu = GpuScene::new(ctx, scene)?;
         let pbr = Pbr::new(ctx, PbrSettings::HIGH)?;
-        let hdr = HdrTarget::new(ctx, size, preset.post.hdr_format)?;
+        let hdr = HdrTarget::new(ctx, size, preset.hdr_format)?;
         let post = PostChain::new(ctx, size, preset.post.clone())?;
         let sky = Sky::new(ctx)?;
         let ldr = ldr_target(ctx, size)?;

@@ -164,3 +164,62 @@ fn every_stage_writes_only_finite_values() {
         }
     });
 }
+
+/// The chain folds bloom's, scattering's and the flare's composites into its tone-mapping pass.
+/// The unfolded chain (each effect's own `apply` into RGBA16F ping-pong targets, then the tone
+/// mapper) must give the same 8-bit image up to the fp16 rounding of its intermediates.
+#[test]
+fn folded_chain_matches_the_unfolded_composites() {
+    use effects::bloom::Bloom;
+    use effects::common::sun::sun_screen;
+    use effects::flare::Flare;
+    use effects::scattering::Scattering;
+    use effects::tonemap::Tonemap;
+    with_gl(|ctx| {
+        let size = (160, 96);
+        let px: Vec<f32> = (0..size.0 * size.1)
+            .flat_map(|i| {
+                let (x, y) = ((i % size.0) as f32 / size.0 as f32, (i / size.0) as f32 / size.1 as f32);
+                let hot = if ((x * 10.0) as u32).is_multiple_of(4) { 6.0 } else { 0.2 };
+                [hot * x, 0.3 + y, 0.5 * hot * y, 1.0]
+            })
+            .collect();
+        let input = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "in")).unwrap();
+        input.upload_f32(0, &px);
+        let s = settings(TonemapSettings::FILMIC);
+        let mut folded = Chain::new(ctx, size, s.tonemap.clone());
+        let got = folded.run(ctx, &input);
+
+        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let sun = Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 1e5);
+        let screen = sun_screen(camera.view_projection(), camera.position, sun.direction);
+        let color = sun.color * sun.intensity;
+        let ping = [0, 1].map(|i| float_target(ctx, size, TextureFormat::Rgba16f, &format!("ping{i}")));
+        let hdr = HdrTarget::new(ctx, size, HdrFormat::Rgba16f).unwrap();
+        hdr.clear();
+        Bloom::new(ctx, size, s.bloom.clone()).unwrap().apply(&input, &ping[0]);
+        Scattering::new(ctx, size, s.scattering.clone()).unwrap().apply(
+            ping[0].color(0),
+            hdr.depth(),
+            &screen,
+            color,
+            &ping[1],
+        );
+        let mut flare = Flare::new(ctx, size, s.flare.clone()).unwrap();
+        flare.query_visibility(hdr.framebuffer(), &screen);
+        flare.finish_queries();
+        assert!(flare.is_visible(&screen), "the flare has something to draw");
+        flare.apply(ping[1].color(0), &screen, color, &ping[0]);
+        let out = float_target(ctx, size, TextureFormat::Rgba32f, "unfolded");
+        Tonemap::new(ctx, size, s.tonemap.clone()).unwrap().apply(ping[0].color(0), &out);
+        let want = out.read_rgba_f32(0);
+
+        let codes = |v: f32| (v * 255.0).round() as i32;
+        let diffs: Vec<i32> = got.iter().zip(&want).map(|(a, b)| (codes(*a) - codes(*b)).abs()).collect();
+        let max = diffs.iter().copied().max().unwrap_or(0);
+        let differ = diffs.iter().filter(|d| **d > 0).count() as f64 / diffs.len() as f64;
+        println!("folded vs unfolded: max {max} code(s), {:.3}% of values differ", differ * 100.0);
+        assert!(max <= 1, "folded and unfolded chains differ by {max} codes");
+        assert!(differ < 0.01, "{:.3}% of values differ by a code", differ * 100.0);
+    });
+}

@@ -94,11 +94,7 @@ impl Bloom {
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
         let _state = self.ctx.guard();
         let _g = DebugGroup::new("bloom");
-        let bloom = match &self.pipeline {
-            Pipeline::Gaussian(g) => g.run(input, &self.tri),
-            Pipeline::MipChain(c) => c.run(input, &self.tri),
-        };
-        let Some(bloom) = bloom else { return };
+        let Some(bloom) = self.bloom_pass(input) else { return };
         let _c = DebugGroup::new("bloom/composite");
         let p = self.composite.bind();
         p.set_i32("u_input", 0);
@@ -107,6 +103,31 @@ impl Bloom {
         input.bind(0);
         bloom.bind(1);
         self.tri.draw_to(output);
+    }
+
+    /// Computes the bloom of `input` without compositing it: the reduced-resolution texture
+    /// [`Bloom::bloom_texture`] returns, to be blended by [`Bloom::blend`] (the post chain does
+    /// that inside its tone-mapping pass). `None` at a zero size.
+    pub fn render(&mut self, input: &Texture2D) -> Option<&Texture2D> {
+        let _state = self.ctx.guard();
+        let _g = DebugGroup::new("bloom");
+        self.bloom_pass(input)
+    }
+
+    fn bloom_pass(&self, input: &Texture2D) -> Option<&Texture2D> {
+        match &self.pipeline {
+            Pipeline::Gaussian(g) => g.run(input, &self.tri),
+            Pipeline::MipChain(c) => c.run(input, &self.tri),
+        }
+    }
+
+    /// How [`Bloom::render`]'s texture combines with the input: added with the strength
+    /// (Gaussian) or mixed by it (mip chain).
+    pub fn blend(&self) -> crate::tonemap::BloomBlend {
+        match self.settings.mode {
+            BloomMode::Gaussian => crate::tonemap::BloomBlend::Add(self.settings.strength),
+            BloomMode::MipChain => crate::tonemap::BloomBlend::Mix(self.settings.strength),
+        }
     }
 
     /// Changes only the strength (a uniform: nothing is rebuilt). Validated like every setting.

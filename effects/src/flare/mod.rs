@@ -219,6 +219,16 @@ impl Flare {
         )
     }
 
+    /// The sprites [`Flare::apply`] would draw now, or none when [`Flare::is_visible`] is false:
+    /// what the post chain composites inside its tone-mapping pass.
+    pub fn visible_sprites(&self, sun: &SunScreen, sun_color: Vec3) -> Vec<Sprite> {
+        if self.is_visible(sun) {
+            self.sprites(sun, sun_color)
+        } else {
+            Vec::new()
+        }
+    }
+
     /// Writes `input + flare` into `output` (same size as `input`). With nothing to show (see
     /// [`Flare::is_visible`]) this is a sanitised copy.
     pub fn apply(&mut self, input: &Texture2D, sun: &SunScreen, sun_color: Vec3, output: &Framebuffer) {

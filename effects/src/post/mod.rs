@@ -4,11 +4,17 @@
 //! way a host wants it: hand [`PostChain::apply`] the scene's linear HDR colour (and depth, for
 //! the effects that need it) and an output framebuffer, your own or borrowed.
 //!
-//! Each effect reads the previous result and writes the next of two HDR ping-pong targets; the
-//! tone mapper writes `output`. Nothing is made before it is needed: the ping-pong targets and
-//! each effect are created on the first frame that enables them, and an enabled effect with
-//! nothing to show (scattering or flare with the sun off screen or behind a wall) runs no pass.
-//! Scattering and flare also need the scene depth; without it they are skipped.
+//! **Folded composites.** Bloom renders its reduced-resolution bloom texture, scattering its
+//! reduced-resolution rays, the flare computes its sprites on the CPU from the occlusion query;
+//! then one full-resolution pass adds all three to the input and tone maps the sum
+//! ([`crate::tonemap::Tonemap::apply_layers`]). The unfolded chain ran a full-resolution
+//! composite per effect and rounded each intermediate to fp16; this one has no intermediate HDR
+//! image at all. The math is the effects' own composites, in the same order.
+//!
+//! Nothing is made before it is needed: each effect is created on the first frame that enables
+//! it, and an enabled effect with nothing to show (scattering or flare with the sun off screen
+//! or behind a wall) runs no pass and adds no shader code (each layer is a `#define`).
+//! Scattering and flare need the scene depth; without it they are skipped.
 //!
 //! The whole chain runs under one [`gfx_gl::StateGuard`]: the host's GL state is recorded once
 //! and restored once per [`PostChain::apply`], however many passes run.
@@ -19,6 +25,8 @@ pub use settings::{PostFeatures, PostSettings};
 
 use gfx_core::Sun;
 use gfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
+
+use crate::tonemap::Layers;
 use glam::{Mat4, Vec3};
 
 use crate::bloom::Bloom;
@@ -49,7 +57,6 @@ pub struct PostChain {
     ctx: Context,
     size: (u32, u32),
     settings: PostSettings,
-    ping: Vec<Framebuffer>,
     bloom: Option<Bloom>,
     scattering: Option<Scattering>,
     flare: Option<Flare>,
@@ -77,7 +84,6 @@ impl PostChain {
             ctx: ctx.clone(),
             size,
             settings,
-            ping: Vec::new(),
             bloom: None,
             scattering: None,
             flare: None,
@@ -86,11 +92,10 @@ impl PostChain {
         })
     }
 
-    /// Resizes every live effect and drops the targets (they come back at the new size).
+    /// Resizes every live effect.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
         let _state = self.ctx.guard();
         self.size = size;
-        self.ping.clear();
         self.depth_fbo = None;
         self.tonemap.resize(size)?;
         if let Some(b) = &mut self.bloom {
@@ -193,12 +198,6 @@ impl PostChain {
 
     fn ensure(&mut self, depth: Option<&Texture2D>) -> Result<()> {
         let (ctx, size, f) = (&self.ctx, self.size, self.settings.features);
-        if (f.bloom || f.scattering || f.flare) && self.ping.is_empty() {
-            let format = self.settings.hdr_format.texture_format();
-            for i in 0..2 {
-                self.ping.push(Framebuffer::color_target(ctx, size.0, size.1, format, &format!("post-ping-{i}"))?);
-            }
-        }
         if f.bloom && self.bloom.is_none() {
             self.bloom = Some(Bloom::new(ctx, size, self.settings.bloom.clone())?);
         }
@@ -230,34 +229,28 @@ impl PostChain {
         let screen =
             sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN);
         let sun_color = sun.map(|s| s.color * s.intensity).unwrap_or_default();
-        // `src` None = the input; Some(i) = ping target i.
-        let mut src: Option<usize> = None;
-        let next = |src: Option<usize>| src.map_or(0, |i| 1 - i);
-        let ping = &self.ping;
-        let pick = |src: Option<usize>| src.map_or(input.color, |i| ping[i].color(0));
-        if let (true, Some(b)) = (f.bloom, self.bloom.as_mut()) {
-            let (i, o) = (pick(src), next(src));
-            timed(&mut timer, "bloom", || b.apply(i, &ping[o]));
-            src = Some(o);
-        }
-        if let (true, Some(s), Some(depth)) = (f.scattering, self.scattering.as_mut(), input.depth) {
-            if s.is_visible(&screen) {
-                let (i, o) = (pick(src), next(src));
-                timed(&mut timer, "scattering", || s.apply(i, depth, &screen, sun_color, &ping[o]));
-                src = Some(o);
+        let bloom = match (f.bloom, self.bloom.as_mut()) {
+            (true, Some(b)) => {
+                let blend = b.blend();
+                timed(&mut timer, "bloom", || b.render(input.color)).map(|t| (t, blend))
             }
-        }
+            _ => None,
+        };
+        let rays = match (f.scattering, self.scattering.as_mut(), input.depth) {
+            (true, Some(s), Some(depth)) if s.is_visible(&screen) => {
+                timed(&mut timer, "scattering", || s.render_rays(depth, &screen, sun_color))
+            }
+            _ => None,
+        };
+        let mut sprites = Vec::new();
         if let (true, Some(fl), Some((_, depth_fb))) = (f.flare, self.flare.as_mut(), self.depth_fbo.as_ref()) {
             timed(&mut timer, "flare-query", || fl.query_visibility(depth_fb, &screen));
-            if fl.is_visible(&screen) {
-                let (i, o) = (pick(src), next(src));
-                timed(&mut timer, "flare", || fl.apply(i, &screen, sun_color, &ping[o]));
-                src = Some(o);
-            }
+            sprites = fl.visible_sprites(&screen, sun_color);
         }
-        let (i, tonemap) = (pick(src), &mut self.tonemap);
-        timed(&mut timer, "tonemap", || tonemap.apply(i, output));
-        Ok(())
+        let atlas = self.flare.as_ref().map(|fl| fl.atlas());
+        let layers = Layers { bloom, rays, sprites: &sprites, atlas };
+        let tonemap = &mut self.tonemap;
+        timed(&mut timer, "tonemap", || tonemap.apply_layers(input.color, &layers, output))
     }
 }
 

@@ -2,7 +2,6 @@
 
 use crate::bloom::BloomSettings;
 use crate::flare::FlareSettings;
-use crate::hdr::HdrFormat;
 use crate::scattering::ScatteringSettings;
 use crate::tonemap::TonemapSettings;
 use crate::Result;
@@ -45,27 +44,22 @@ pub struct PostSettings {
     /// Tone mapping and the display encode. Default: [`TonemapSettings::FILMIC`] (ACES, exact
     /// sRGB).
     pub tonemap: TonemapSettings,
-    /// Format of the chain's two ping-pong targets. Default: [`HdrFormat::Rgba16f`];
-    /// [`HdrFormat::R11g11b10f`] halves their memory and bandwidth (1.5-3% colour error).
-    pub hdr_format: HdrFormat,
 }
 
 impl PostSettings {
-    /// Every effect at its low preset, R11G11B10F targets.
+    /// Every effect at its low preset.
     pub const LOW: PostSettings = PostSettings {
         features: PostFeatures::ALL,
         bloom: BloomSettings::LOW,
         scattering: ScatteringSettings::LOW,
         flare: FlareSettings::LOW,
         tonemap: TonemapSettings::FILMIC,
-        hdr_format: HdrFormat::R11g11b10f,
     };
     /// Every effect at its medium preset.
     pub const MEDIUM: PostSettings = PostSettings {
         bloom: BloomSettings::MEDIUM,
         scattering: ScatteringSettings::MEDIUM,
         flare: FlareSettings::MEDIUM,
-        hdr_format: HdrFormat::Rgba16f,
         ..PostSettings::LOW
     };
     /// Every effect at its high preset (the default).

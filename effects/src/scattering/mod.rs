@@ -173,13 +173,10 @@ impl Scattering {
     ) {
         let _state = self.ctx.guard();
         let _group = DebugGroup::new("scattering");
-        if !self.is_visible(sun) {
+        let Some(targets) = self.rays_pass(depth, sun, sun_color) else {
             self.copy_pass(input, output);
             return;
-        }
-        let Some(targets) = &self.targets else { return };
-        self.occlusion_pass(targets, depth, sun, sun_color);
-        self.blur_pass(targets, sun);
+        };
         let _pass = DebugGroup::new("scattering-composite");
         let p = self.composite.bind();
         input.bind(0);
@@ -187,6 +184,25 @@ impl Scattering {
         p.set_i32("u_input", 0);
         p.set_i32("u_rays", 1);
         self.triangle.draw_to(output);
+    }
+
+    /// Computes the rays without compositing them: the reduced-resolution texture to add to the
+    /// input (the post chain adds it inside its tone-mapping pass). `None` when there is nothing
+    /// to show ([`Scattering::is_visible`]): then no pass runs.
+    pub fn render_rays(&mut self, depth: &Texture2D, sun: &SunScreen, sun_color: Vec3) -> Option<&Texture2D> {
+        let _state = self.ctx.guard();
+        let _group = DebugGroup::new("scattering");
+        self.rays_pass(depth, sun, sun_color).map(|t| t.rays.color(0))
+    }
+
+    fn rays_pass(&self, depth: &Texture2D, sun: &SunScreen, sun_color: Vec3) -> Option<&Targets> {
+        if !self.is_visible(sun) {
+            return None;
+        }
+        let targets = self.targets.as_ref()?;
+        self.occlusion_pass(targets, depth, sun, sun_color);
+        self.blur_pass(targets, sun);
+        Some(targets)
     }
 
     fn copy_pass(&self, input: &Texture2D, output: &Framebuffer) {

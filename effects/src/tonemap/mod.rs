@@ -24,11 +24,13 @@
 pub mod auto_exposure;
 mod blit;
 pub mod curves;
+pub mod layers;
 pub mod settings;
 
 use std::collections::HashMap;
 
 pub use blit::Blit;
+pub use layers::{BloomBlend, Layers};
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 
 use gfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
@@ -56,6 +58,7 @@ struct Variant {
     gamma: bool,
     view: View,
     auto: bool,
+    layers: layers::LayerKey,
 }
 
 impl Variant {
@@ -65,6 +68,7 @@ impl Variant {
             gamma: matches!(s.encode, Encode::Gamma(_)),
             view: s.view,
             auto: s.auto_exposure.is_some(),
+            layers: layers::LayerKey::default(),
         }
     }
 
@@ -79,6 +83,7 @@ impl Variant {
         if self.auto {
             d.push(("AUTO_EXPOSURE", "1".into()));
         }
+        d.extend(self.layers.defines());
         d
     }
 }
@@ -197,7 +202,28 @@ impl Tonemap {
         let _group = DebugGroup::new("tonemap");
         self.update_exposure(input);
         output.bind();
-        self.draw(input);
+        self.draw(input, Variant::of(&self.settings), &Layers::NONE);
+    }
+
+    /// [`Tonemap::apply`] with `layers` (bloom, rays, flare sprites) composited onto `input` in
+    /// the same pass: the post chain's folded composites (see [`layers`]). Auto exposure meters
+    /// `input` before the layers. A layer combination's program is compiled on first use; a
+    /// compile failure is the error.
+    pub fn apply_layers(&mut self, input: &Texture2D, layers: &Layers, output: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 {
+            return Ok(());
+        }
+        let variant = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) };
+        if !self.programs.contains_key(&variant) {
+            let shader = crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines())?;
+            self.programs.insert(variant, shader);
+        }
+        let _group = DebugGroup::new("tonemap");
+        self.update_exposure(input);
+        output.bind();
+        self.draw(input, variant, layers);
+        Ok(())
     }
 
     fn update_exposure(&mut self, input: &Texture2D) {
@@ -207,10 +233,11 @@ impl Tonemap {
     }
 
     /// Draws into the bound framebuffer and viewport.
-    fn draw(&self, input: &Texture2D) {
+    fn draw(&self, input: &Texture2D, variant: Variant, layers: &Layers) {
         let s = &self.settings;
-        let Some(shader) = self.programs.get(&Variant::of(s)) else { return };
+        let Some(shader) = self.programs.get(&variant) else { return };
         let p = shader.bind();
+        layers::bind(&p, layers);
         p.set_i32("u_input", 0);
         p.set_f32("u_exposure", s.exposure);
         if let Encode::Gamma(g) = s.encode {

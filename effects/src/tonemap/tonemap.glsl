@@ -1,6 +1,11 @@
 // The final pass: linear HDR input -> exposure -> operator -> display encode, into an LDR
 // (UNORM) target. Defines: one OP_* (see operators.glsl); ENCODE_GAMMA (pow(x, 1/g)) or the exact
 // sRGB curve; AUTO_EXPOSURE (exposure from the adapted luminance); VIEW_NAN_INF (debug view).
+// Folded composites of the post chain (each absent costs nothing): BLOOM_ADD or BLOOM_MIX (the
+// bloom texture, bilinear, `+ s*b` or `mix(c, b, s)`), RAYS (+ light-scattering rays, bilinear),
+// SPRITES (+ the lens flare's sprites, evaluated per pixel from the same quads and atlas the
+// flare's own pass rasterises; MAX_SPRITES is the array size). Any layer first sanitises the
+// input, as the first composite of the unfolded chain did.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -13,6 +18,22 @@ uniform float u_inv_gamma;  // 1/g for ENCODE_GAMMA
 #ifdef AUTO_EXPOSURE
 uniform sampler2D u_adapted; // 1x1 R32F: log2 of the adapted luminance
 uniform float u_key;
+#endif
+#if defined(BLOOM_ADD) || defined(BLOOM_MIX)
+uniform sampler2D u_bloom;
+uniform float u_bloom_strength;
+#endif
+#ifdef RAYS
+uniform sampler2D u_rays;
+#endif
+#ifdef SPRITES
+uniform sampler2D u_atlas;
+uniform int u_sprite_count;
+uniform vec4 u_quad[MAX_SPRITES];   // xy centre, zw half size (NDC)
+uniform vec4 u_color[MAX_SPRITES];  // rgb colour, w atlas channel
+#endif
+#if defined(BLOOM_ADD) || defined(BLOOM_MIX) || defined(RAYS) || defined(SPRITES)
+#define LAYERS 1
 #endif
 
 // Nearest texel (exact at equal sizes; no filtering that could spread a NaN to neighbours).
@@ -53,8 +74,45 @@ vec3 nan_inf_view(vec3 hdr, float e) {
 }
 #endif
 
+#ifdef LAYERS
+// The chain's composites on top of the (sanitised) input, in fp32 with no intermediate target.
+vec3 composite(vec3 c) {
+    c = sanitize_hdr(c);
+#if defined(BLOOM_ADD)
+    c += u_bloom_strength * texture(u_bloom, v_uv).rgb;
+#elif defined(BLOOM_MIX)
+    c = mix(c, texture(u_bloom, v_uv).rgb, u_bloom_strength);
+#endif
+#ifdef RAYS
+    c += texture(u_rays, v_uv).rgb;
+#endif
+#ifdef SPRITES
+    vec2 ndc = v_uv * 2.0 - 1.0;
+    vec2 px = 1.0 / vec2(textureSize(u_input, 0));
+    for (int k = 0; k < u_sprite_count; ++k) {
+        vec4 q = u_quad[k];
+        vec2 local = (ndc - q.xy) / q.zw * 0.5 + 0.5;
+        if (all(greaterThanEqual(local, vec2(0.0))) && all(lessThan(local, vec2(1.0)))) {
+            // The rasterised quad's derivatives, given explicitly (this is non-uniform flow).
+            vec2 d = px / q.zw;
+            float mask = textureGrad(u_atlas, local, vec2(d.x, 0.0), vec2(0.0, d.y))[int(u_color[k].w)];
+            c += u_color[k].rgb * mask;
+        }
+    }
+#endif
+    // Clamp finite values to the fp16 maximum as each unfolded composite did; a NaN or Inf that a
+    // layer produced stays, for VIEW_NAN_INF to show (tone mapping sanitises it anyway).
+    vec3 m = min(c, vec3(FP16_MAX));
+    bvec3 bad = bvec3(isnan(c.x) || isinf(c.x), isnan(c.y) || isinf(c.y), isnan(c.z) || isinf(c.z));
+    return mix(m, c, bad);
+}
+#endif
+
 void main() {
     vec3 hdr = fetch_input();
+#ifdef LAYERS
+    hdr = composite(hdr);
+#endif
 #ifdef VIEW_NAN_INF
     o_color = vec4(nan_inf_view(hdr, exposure()), 1.0);
 #else
