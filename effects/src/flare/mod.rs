@@ -66,6 +66,7 @@ pub struct Flare {
     copy: Shader,
     vao: VertexArray,
     triangle: FullscreenTriangle,
+    lens: Option<Framebuffer>,
 }
 
 impl Flare {
@@ -96,13 +97,15 @@ impl Flare {
             copy: crate::shader(ctx, "flare/copy.glsl", &[])?,
             vao: VertexArray::new(ctx, "flare-quads"),
             triangle: FullscreenTriangle::new(ctx),
+            lens: None,
         })
     }
 
-    /// Records the output size (the flare owns no size-dependent buffer). A zero dimension makes
-    /// `apply` a plain copy.
+    /// Records the output size and drops the lens target of [`Flare::render_lens`] (made again
+    /// at the new size on first use). A zero dimension makes `apply` a plain copy.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
         self.size = size;
+        self.lens = None;
         Ok(())
     }
 
@@ -219,14 +222,26 @@ impl Flare {
         )
     }
 
-    /// The sprites [`Flare::apply`] would draw now, or none when [`Flare::is_visible`] is false:
-    /// what the post chain composites inside its tone-mapping pass.
-    pub fn visible_sprites(&self, sun: &SunScreen, sun_color: Vec3) -> Vec<Sprite> {
-        if self.is_visible(sun) {
-            self.sprites(sun, sun_color)
-        } else {
-            Vec::new()
+    /// Draws the sprites alone, additively over black, into the flare's own full-size RGBA16F
+    /// "lens" target and returns it; `None` (and no pass) when [`Flare::is_visible`] is false.
+    /// This is what the post chain adds inside its tone-mapping pass: a clear plus the sprites'
+    /// own pixels, instead of [`Flare::apply`]'s full-screen copy.
+    pub fn render_lens(&mut self, sun: &SunScreen, sun_color: Vec3) -> Result<Option<&Texture2D>> {
+        let _state = self.atlas.context().guard();
+        if !self.is_visible(sun) {
+            return Ok(None);
         }
+        if self.lens.as_ref().is_none_or(|l| l.size() != self.size) {
+            let ctx = self.atlas.context().clone();
+            let (w, h) = self.size;
+            self.lens = Some(Framebuffer::color_target(&ctx, w, h, TextureFormat::Rgba16f, "flare-lens")?);
+        }
+        let sprites = self.sprites(sun, sun_color);
+        let lens = self.lens.as_ref().expect("made above");
+        let _group = DebugGroup::new("flare-lens");
+        lens.clear([0.0; 4]);
+        self.draw_sprites(&sprites, lens);
+        Ok(Some(lens.color(0)))
     }
 
     /// Writes `input + flare` into `output` (same size as `input`). With nothing to show (see

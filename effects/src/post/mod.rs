@@ -5,8 +5,9 @@
 //! the effects that need it) and an output framebuffer, your own or borrowed.
 //!
 //! **Folded composites.** Bloom renders its reduced-resolution bloom texture, scattering its
-//! reduced-resolution rays, the flare computes its sprites on the CPU from the occlusion query;
-//! then one full-resolution pass adds all three to the input and tone maps the sum
+//! reduced-resolution rays, the flare draws its sprites over black into its lens target (a clear
+//! and the sprites' own pixels); then one full-resolution pass adds all three to the input and
+//! tone maps the sum
 //! ([`crate::tonemap::Tonemap::apply_layers`]). The unfolded chain ran a full-resolution
 //! composite per effect and rounded each intermediate to fp16; this one has no intermediate HDR
 //! image at all. The math is the effects' own composites, in the same order.
@@ -242,13 +243,18 @@ impl PostChain {
             }
             _ => None,
         };
-        let mut sprites = Vec::new();
-        if let (true, Some(fl), Some((_, depth_fb))) = (f.flare, self.flare.as_mut(), self.depth_fbo.as_ref()) {
-            timed(&mut timer, "flare-query", || fl.query_visibility(depth_fb, &screen));
-            sprites = fl.visible_sprites(&screen, sun_color);
-        }
-        let atlas = self.flare.as_ref().map(|fl| fl.atlas());
-        let layers = Layers { bloom, rays, sprites: &sprites, atlas };
+        let lens = match (f.flare, self.flare.as_mut(), self.depth_fbo.as_ref()) {
+            (true, Some(fl), Some((_, depth_fb))) => {
+                timed(&mut timer, "flare-query", || fl.query_visibility(depth_fb, &screen));
+                if fl.is_visible(&screen) {
+                    timed(&mut timer, "flare", || fl.render_lens(&screen, sun_color))?
+                } else {
+                    None
+                }
+            }
+            _ => None,
+        };
+        let layers = Layers { bloom, rays, lens };
         let tonemap = &mut self.tonemap;
         timed(&mut timer, "tonemap", || tonemap.apply_layers(input.color, &layers, output))
     }

@@ -3,14 +3,17 @@
 //! it, so the chain pays one full-resolution pass instead of one per effect (and stores no
 //! intermediate HDR image, so nothing is rounded to fp16 in between).
 //!
-//! Each layer is a `#define` (`BLOOM_ADD`/`BLOOM_MIX`, `RAYS`, `SPRITES`); a frame without a layer
+//! Each layer is a `#define` (`BLOOM_ADD`/`BLOOM_MIX`, `RAYS`, `LENS`); a frame without a layer
 //! runs the plain program. The math is the effects' own composites: bloom `c + s·b` (Gaussian) or
-//! `mix(c, b, s)` (mip chain), `+ rays`, `+ Σ sprite colour × atlas mask`, with the input
-//! sanitised first as the unfolded chain's first composite did.
+//! `mix(c, b, s)` (mip chain), `+ rays`, `+ lens` (the flare's sprites drawn over black), with the
+//! input sanitised first as the unfolded chain's first composite did.
+//!
+//! The sprites are rasterised into the flare's lens target ([`crate::flare::Flare::render_lens`])
+//! rather than evaluated per pixel here: a loop over ten quads with explicit-gradient atlas
+//! lookups in every pixel cost llvmpipe 13× a copy pass, the clear plus the sprites' own pixels
+//! well under one.
 
-use gfx_gl::{gl, Program, Texture2D};
-
-use crate::flare::layout::{Sprite, MAX_SPRITES};
+use gfx_gl::{Program, Texture2D};
 
 /// How the bloom texture combines with the input.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,15 +31,13 @@ pub struct Layers<'a> {
     pub bloom: Option<(&'a Texture2D, BloomBlend)>,
     /// The light-scattering rays (any size: sampled bilinearly), added.
     pub rays: Option<&'a Texture2D>,
-    /// Lens-flare sprites (at most [`MAX_SPRITES`]; more are ignored), added; needs `atlas`.
-    pub sprites: &'a [Sprite],
-    /// The flare's sprite atlas.
-    pub atlas: Option<&'a Texture2D>,
+    /// The lens flare's sprites over black, the input's size (texel for texel), added.
+    pub lens: Option<&'a Texture2D>,
 }
 
 impl Layers<'_> {
     /// Nothing composited.
-    pub const NONE: Layers<'static> = Layers { bloom: None, rays: None, sprites: &[], atlas: None };
+    pub const NONE: Layers<'static> = Layers { bloom: None, rays: None, lens: None };
 }
 
 /// The `#define`-selected part of a program variant.
@@ -44,7 +45,7 @@ impl Layers<'_> {
 pub(super) struct LayerKey {
     bloom: u8,
     rays: bool,
-    sprites: bool,
+    lens: bool,
 }
 
 impl LayerKey {
@@ -56,7 +57,7 @@ impl LayerKey {
                 Some((_, BloomBlend::Mix(_))) => 2,
             },
             rays: l.rays.is_some(),
-            sprites: !l.sprites.is_empty() && l.atlas.is_some(),
+            lens: l.lens.is_some(),
         }
     }
 
@@ -70,9 +71,8 @@ impl LayerKey {
         if self.rays {
             d.push(("RAYS", "1".into()));
         }
-        if self.sprites {
-            d.push(("SPRITES", "1".into()));
-            d.push(("MAX_SPRITES", MAX_SPRITES.to_string()));
+        if self.lens {
+            d.push(("LENS", "1".into()));
         }
         d
     }
@@ -81,7 +81,7 @@ impl LayerKey {
 /// Texture units: 0 input, 1 adapted luminance, then these.
 const BLOOM_UNIT: u32 = 2;
 const RAYS_UNIT: u32 = 3;
-const ATLAS_UNIT: u32 = 4;
+const LENS_UNIT: u32 = 4;
 
 /// Binds the layers' textures and sets their uniforms on the bound program `p`.
 pub(super) fn bind(p: &Program, l: &Layers) {
@@ -99,18 +99,8 @@ pub(super) fn bind(p: &Program, l: &Layers) {
         tex.bind(RAYS_UNIT);
         p.set_i32("u_rays", RAYS_UNIT as i32);
     }
-    if let (false, Some(atlas)) = (l.sprites.is_empty(), l.atlas) {
-        let sprites = &l.sprites[..l.sprites.len().min(MAX_SPRITES)];
-        let quads: Vec<f32> =
-            sprites.iter().flat_map(|s| [s.center.x, s.center.y, s.half_size.x, s.half_size.y]).collect();
-        let colors: Vec<f32> =
-            sprites.iter().flat_map(|s| [s.color.x, s.color.y, s.color.z, s.shape.channel() as f32]).collect();
-        atlas.bind(ATLAS_UNIT);
-        p.set_i32("u_atlas", ATLAS_UNIT as i32);
-        p.set_i32("u_sprite_count", sprites.len() as i32);
-        unsafe {
-            gl::Uniform4fv(p.location("u_quad"), sprites.len() as i32, quads.as_ptr());
-            gl::Uniform4fv(p.location("u_color"), sprites.len() as i32, colors.as_ptr());
-        }
+    if let Some(tex) = l.lens {
+        tex.bind(LENS_UNIT);
+        p.set_i32("u_lens", LENS_UNIT as i32);
     }
 }

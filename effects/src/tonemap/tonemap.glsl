@@ -3,9 +3,8 @@
 // sRGB curve; AUTO_EXPOSURE (exposure from the adapted luminance); VIEW_NAN_INF (debug view).
 // Folded composites of the post chain (each absent costs nothing): BLOOM_ADD or BLOOM_MIX (the
 // bloom texture, bilinear, `+ s*b` or `mix(c, b, s)`), RAYS (+ light-scattering rays, bilinear),
-// SPRITES (+ the lens flare's sprites, evaluated per pixel from the same quads and atlas the
-// flare's own pass rasterises; MAX_SPRITES is the array size). Any layer first sanitises the
-// input, as the first composite of the unfolded chain did.
+// LENS (+ the lens flare's sprites drawn over black, texel for texel). Any layer first sanitises
+// the input, as the first composite of the unfolded chain did.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -26,13 +25,10 @@ uniform float u_bloom_strength;
 #ifdef RAYS
 uniform sampler2D u_rays;
 #endif
-#ifdef SPRITES
-uniform sampler2D u_atlas;
-uniform int u_sprite_count;
-uniform vec4 u_quad[MAX_SPRITES];   // xy centre, zw half size (NDC)
-uniform vec4 u_color[MAX_SPRITES];  // rgb colour, w atlas channel
+#ifdef LENS
+uniform sampler2D u_lens;
 #endif
-#if defined(BLOOM_ADD) || defined(BLOOM_MIX) || defined(RAYS) || defined(SPRITES)
+#if defined(BLOOM_ADD) || defined(BLOOM_MIX) || defined(RAYS) || defined(LENS)
 #define LAYERS 1
 #endif
 
@@ -86,19 +82,9 @@ vec3 composite(vec3 c) {
 #ifdef RAYS
     c += texture(u_rays, v_uv).rgb;
 #endif
-#ifdef SPRITES
-    vec2 ndc = v_uv * 2.0 - 1.0;
-    vec2 px = 1.0 / vec2(textureSize(u_input, 0));
-    for (int k = 0; k < u_sprite_count; ++k) {
-        vec4 q = u_quad[k];
-        vec2 local = (ndc - q.xy) / q.zw * 0.5 + 0.5;
-        if (all(greaterThanEqual(local, vec2(0.0))) && all(lessThan(local, vec2(1.0)))) {
-            // The rasterised quad's derivatives, given explicitly (this is non-uniform flow).
-            vec2 d = px / q.zw;
-            float mask = textureGrad(u_atlas, local, vec2(d.x, 0.0), vec2(0.0, d.y))[int(u_color[k].w)];
-            c += u_color[k].rgb * mask;
-        }
-    }
+#ifdef LENS
+    ivec2 size = textureSize(u_lens, 0);
+    c += texelFetch(u_lens, clamp(ivec2(v_uv * vec2(size)), ivec2(0), size - 1), 0).rgb;
 #endif
     // Clamp finite values to the fp16 maximum as each unfolded composite did; a NaN or Inf that a
     // layer produced stays, for VIEW_NAN_INF to show (tone mapping sanitises it anyway).
