@@ -27,9 +27,8 @@
 //!   ([`shadow::ShadowMap::render`]) rather than filtering an image.
 //! - [`pbr::Pbr`] is `new(ctx, settings)` and `render(scene, frame, target)`: it draws geometry
 //!   into the target's own size, so it has nothing to resize.
-//! - [`flare::Flare::resize`] only records the size (for the sprites' aspect ratio): the flare
-//!   owns no size-dependent buffer. It also needs a per-frame
-//!   [`flare::Flare::query_visibility`] against the scene depth before `apply`.
+//! - [`flare::Flare`] needs a per-frame [`flare::Flare::query_visibility`] against the scene
+//!   depth before `apply`: the sun's visibility comes from an occlusion query read frames later.
 //! - [`scattering::Scattering::apply`] takes the scene depth and the sun (screen position and
 //!   colour) besides input and output; [`post::PostChain::apply`] bundles all of them in one
 //!   [`post::PostInput`].

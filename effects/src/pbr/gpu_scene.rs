@@ -74,6 +74,8 @@ pub struct GpuScene {
     textures: Vec<Texture2D>,
     bounds: Aabb,
     triangles: usize,
+    /// Changes on every transform update (shadow caching).
+    revision: u64,
 }
 
 impl GpuScene {
@@ -130,12 +132,14 @@ impl GpuScene {
             textures,
             bounds: scene.bounds(),
             triangles,
+            revision: next_revision(),
         })
     }
 
     /// Re-uploads every object's matrices (one buffer write) after transforms changed.
     pub fn update_transforms(&mut self, scene: &Scene) {
         let _state = self.ctx.guard();
+        self.revision = next_revision();
         self.objects.update(0, &object_data(scene, &self.order));
         self.bounds = scene.bounds();
     }
@@ -310,4 +314,15 @@ impl crate::shadow::ShadowCaster for GpuScene {
     fn bounds(&self) -> Aabb {
         self.bounds
     }
+
+    fn revision(&self) -> Option<u64> {
+        Some(self.revision)
+    }
+}
+
+/// Source of [`GpuScene`] revisions: unique across scenes, new on every transform update.
+static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+fn next_revision() -> u64 {
+    REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }

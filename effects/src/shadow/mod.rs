@@ -70,6 +70,29 @@ pub trait ShadowCaster {
     fn draw_geometry(&self);
     /// World bounds of every caster.
     fn bounds(&self) -> gfx_core::Aabb;
+    /// A value that changes whenever the casters' geometry or transforms change, unique across
+    /// casters; `None` (the default) means unknown, and the map is redrawn every frame.
+    fn revision(&self) -> Option<u64> {
+        None
+    }
+}
+
+/// What a cached map was drawn for: the casters' revision, the sun and every cascade's fit.
+#[derive(Clone, Debug, PartialEq)]
+struct CacheKey {
+    revision: u64,
+    to_light: [u32; 3],
+    cascades: Vec<[u32; 16]>,
+}
+
+impl CacheKey {
+    fn of(revision: u64, to_light: Vec3, cascades: &[Cascade]) -> CacheKey {
+        CacheKey {
+            revision,
+            to_light: to_light.to_array().map(f32::to_bits),
+            cascades: cascades.iter().map(|c| c.matrices.view_projection.to_cols_array().map(f32::to_bits)).collect(),
+        }
+    }
 }
 
 /// Per-cascade uniform names (GL 4.3 sets array elements by name).
@@ -97,6 +120,7 @@ pub struct ShadowMap {
     to_light: Vec3,
     active: bool,
     passes: u64,
+    cached: Option<CacheKey>,
 }
 
 impl ShadowMap {
@@ -118,6 +142,7 @@ impl ShadowMap {
             to_light: Vec3::Y,
             active: false,
             passes: 0,
+            cached: None,
         })
     }
 
@@ -140,6 +165,7 @@ impl ShadowMap {
         self.settings = settings;
         self.cascades.clear();
         self.active = false;
+        self.cached = None;
         Ok(())
     }
 
@@ -157,6 +183,11 @@ impl ShadowMap {
         let dir = dir.normalize();
         self.to_light = -dir;
         self.cascades = fit_cascades(&self.settings, self.layout.tile, dir, &caster.bounds(), camera);
+        let key = caster.revision().filter(|_| self.settings.cache).map(|r| CacheKey::of(r, -dir, &self.cascades));
+        if key.is_some() && key == self.cached {
+            return true;
+        }
+        self.cached = key;
         let _group = DebugGroup::new("shadow-pass");
         self.atlas.bind();
         unsafe {
@@ -182,7 +213,8 @@ impl ShadowMap {
         self.active
     }
 
-    /// How many shadow passes have been rendered since creation.
+    /// How many shadow passes have been drawn since creation (a render that kept the cached map
+    /// draws none).
     pub fn pass_count(&self) -> u64 {
         self.passes
     }

@@ -94,6 +94,12 @@ pub struct ShadowSettings {
     /// is fitted to start at the band, so it covers it). 0 turns blending off (and the shader
     /// has no blend code). Only used with `cascades > 1`. Default 0.1, range 0..=0.5.
     pub cascade_blend: f32,
+    /// Keep the map while the sun, the casters ([`ShadowCaster::revision`](super::ShadowCaster))
+    /// and every cascade's fitted matrices are unchanged: the pass is skipped and the map is the
+    /// one it would draw, texel for texel. With `snap_to_texels`, a moving camera refits in whole
+    /// texels, so small moves keep the map too. Casters without a revision are always redrawn.
+    /// Default true.
+    pub cache: bool,
 }
 
 impl ShadowSettings {
@@ -110,6 +116,7 @@ impl ShadowSettings {
         cascade_lambda: 0.75,
         max_distance: 100.0,
         cascade_blend: 0.1,
+        cache: true,
     };
     /// 2048² map, one cascade, 3×3 hardware taps.
     pub const MEDIUM: ShadowSettings =

@@ -4,6 +4,7 @@
 //! (`rotation`), and (ignored) the presets' cost.
 
 mod blend;
+mod cache;
 mod cost;
 mod gpu;
 mod raycast;
