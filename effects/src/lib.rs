@@ -47,9 +47,10 @@
 //! guard, [`gfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
 //! runs every pass, reads each piece back with `glGet*` and compares the output bit for bit.
 //!
-//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of
-//! ~100 `glGet*` calls at the start of the outermost public call and writes it back with ~130
-//! calls at the end; nested guards (each effect inside [`post::PostChain::apply`]) cost nothing.
+//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 86
+//! `glGet*`/`glIsEnabled` queries at the start of the outermost public call, sets the baseline
+//! and writes the state back at the end: 226 GL calls in all (`tests/tests/counters.rs` counts
+//! them); nested guards (each effect inside [`post::PostChain::apply`]) cost nothing.
 //! On a driver with a command thread the first `glGet` waits for that thread to drain; doing all
 //! of them before any glfx command is queued makes that one wait per call, never one between
 //! passes. A shadow cache of the state would avoid the wait, but would be wrong as soon as the

@@ -1,5 +1,6 @@
 //! GL buffer objects.
 
+use crate::gl;
 use gl::types::{GLenum, GLsizeiptr, GLuint};
 
 use crate::context::Context;

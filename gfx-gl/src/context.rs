@@ -11,6 +11,7 @@
 //! - `Context::new` (cargo feature `sdl`, on by default) opens an SDL2 window or a headless
 //!   surface and creates the context itself; see [`crate::window`].
 
+use crate::gl;
 use std::any::{Any, TypeId};
 use std::cell::{Cell, RefCell};
 use std::ffi::{c_void, CStr};

@@ -1,5 +1,6 @@
 //! KHR_debug (core in GL 4.3): the message callback, error counting, debug groups and labels.
 
+use crate::gl;
 use std::cell::{Cell, RefCell};
 use std::ffi::{c_void, CStr, CString};
 

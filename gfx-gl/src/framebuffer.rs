@@ -1,6 +1,7 @@
 //! Framebuffer objects: owned ones with their attachments, and borrowed ones (a host's FBO name,
 //! including a non-zero default framebuffer, with a viewport rectangle).
 
+use crate::gl;
 use gl::types::{GLenum, GLuint};
 
 use crate::context::Context;

@@ -17,6 +17,7 @@
 
 pub mod buffer;
 pub mod context;
+pub mod counters;
 pub mod debug;
 pub mod error;
 pub mod framebuffer;
@@ -50,4 +51,8 @@ pub use vertex_array::VertexArray;
 #[cfg(feature = "sdl")]
 pub use window::{ContextConfig, SdlWindow};
 
-pub use gl;
+/// The `gl` crate; with the `counting` feature, its functions glfx calls are counted.
+#[cfg(not(feature = "counting"))]
+pub use ::gl;
+#[cfg(feature = "counting")]
+pub mod gl;

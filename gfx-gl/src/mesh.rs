@@ -1,5 +1,6 @@
 //! A [`MeshData`] uploaded to the GPU.
 
+use crate::gl;
 use gfx_core::{MeshData, Vertex};
 
 use crate::buffer::{Buffer, BufferTarget, BufferUsage};

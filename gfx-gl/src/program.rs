@@ -1,5 +1,6 @@
 //! Linked GLSL programs and their uniforms.
 
+use crate::gl;
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::ffi::CString;

@@ -1,5 +1,6 @@
 //! Timer and occlusion queries.
 
+use crate::gl;
 use gl::types::{GLenum, GLuint};
 
 use crate::context::Context;

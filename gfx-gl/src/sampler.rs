@@ -1,5 +1,6 @@
 //! Sampler objects: sampling state that overrides a texture's own when bound to a unit.
 
+use crate::gl;
 use gl::types::GLuint;
 
 use crate::context::Context;

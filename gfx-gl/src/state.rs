@@ -24,6 +24,7 @@
 //! host always does. `gl_calls_per_guard` in the tests counts the calls; `docs/HOST.md` gives
 //! the measured time.
 
+use crate::gl;
 use std::cell::{Cell, RefCell};
 
 use gl::types::{GLboolean, GLenum, GLfloat, GLint, GLuint};

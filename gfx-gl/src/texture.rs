@@ -1,5 +1,6 @@
 //! 2-D textures: colour, float, sRGB and depth formats, with mips.
 
+use crate::gl;
 use std::path::Path;
 
 use gl::types::{GLenum, GLuint};

@@ -7,6 +7,7 @@
 //!
 //! [`TimingMode::auto`] picks from the renderer string.
 
+use crate::gl;
 use std::collections::{HashMap, VecDeque};
 use std::time::Instant;
 

@@ -1,5 +1,6 @@
 //! Vertex array objects.
 
+use crate::gl;
 use gl::types::GLuint;
 
 use crate::buffer::Buffer;

@@ -5,6 +5,7 @@
 //! functions and installs the KHR_debug callback when asked. A host that has its own context
 //! uses [`Context::from_loader`] instead and needs none of this module.
 
+use crate::gl;
 use sdl2::video::{GLContext, GLProfile, SwapInterval, Window};
 
 use crate::context::{check_version, query_info, Context};

@@ -1,0 +1,86 @@
+//! What glfx asks of the driver per frame (gfx-gl's `counting` feature), independent of the
+//! driver's speed: for a static scene the lit pass issues the same GL calls for 100 objects as
+//! for 10,000 (one indirect multi-draw per draw group), and uploads only the frame's uniforms.
+
+use effects::hdr::{HdrFormat, HdrTarget};
+use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use effects::post::{PostChain, PostInput, PostSettings};
+use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use gfx_gl::counters::{self, GlCounters};
+use glam::{Mat4, Vec3};
+use glfx_tests::quad::target;
+use glfx_tests::with_gl;
+
+fn grid(n: usize) -> Scene {
+    let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 60.0, 60.0), Vec3::ZERO, 1.0, 1.0, 0.1, 500.0));
+    let cube = s.add_mesh(primitives::cube(0.5));
+    let m = s.add_material(Material::default());
+    let side = (n as f32).sqrt().ceil() as usize;
+    for i in 0..n {
+        let p = Vec3::new((i % side) as f32 - side as f32 / 2.0, 0.0, (i / side) as f32 - side as f32 / 2.0);
+        s.add_draw(cube, m, Mat4::from_translation(p));
+    }
+    s.sun = Some(Sun::new(Vec3::new(0.3, -1.0, 0.2), Vec3::ONE, 3.0));
+    s
+}
+
+/// Counts for the third frame of the lit pass (the first two compile and warm up).
+fn lit_frame_counts(ctx: &gfx_gl::Context, n: usize) -> GlCounters {
+    let scene = grid(n);
+    let gpu = GpuScene::new(ctx, &scene).unwrap();
+    let mut pbr = Pbr::new(ctx, PbrSettings { shadows: false, ..PbrSettings::HIGH }).unwrap();
+    let hdr = HdrTarget::new(ctx, (64, 64), HdrFormat::Rgba16f).unwrap();
+    let frame = Frame { scene: &scene, camera: &scene.camera, shadow: None };
+    for _ in 0..2 {
+        pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+    }
+    counters::reset();
+    pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+    counters::get().expect("the tests build gfx-gl with the counting feature")
+}
+
+#[test]
+fn lit_pass_calls_are_flat_in_the_object_count_and_uploads_are_uniforms_only() {
+    with_gl(|ctx| {
+        let few = lit_frame_counts(ctx, 100);
+        let many = lit_frame_counts(ctx, 10_000);
+        println!("lit pass per frame: 100 objects {few:?}, 10,000 objects {many:?}");
+        assert!(few.calls > 20, "the counter sees the pass's calls ({few:?})");
+        assert!(many.calls <= 2 * few.calls, "calls grow with objects: {few:?} -> {many:?}");
+        assert!(many.upload_bytes <= 1024, "a static frame uploads uniforms only: {many:?}");
+        assert_eq!(few.upload_bytes, many.upload_bytes, "the same uniforms whatever the object count");
+    });
+}
+
+#[test]
+fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
+    with_gl(|ctx| {
+        let (w, h) = (64, 48);
+        let hdr = HdrTarget::new(ctx, (w, h), HdrFormat::Rgba16f).unwrap();
+        hdr.clear();
+        let out = target(ctx, w, h, gfx_gl::TextureFormat::Rgba8);
+        let mut chain = PostChain::new(ctx, (w, h), PostSettings::HIGH).unwrap();
+        let cam = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let input = PostInput {
+            color: hdr.color(),
+            depth: Some(hdr.depth()),
+            view_projection: cam.view_projection(),
+            eye: cam.position,
+            sun: Some(Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 20.0)),
+        };
+        for _ in 0..3 {
+            chain.apply(&input, &out).unwrap();
+        }
+        counters::reset();
+        chain.apply(&input, &out).unwrap();
+        let c = counters::get().unwrap();
+        println!("post chain per frame (bloom, scattering, flare, tone mapping): {c:?}");
+        assert!(c.calls > 50 && c.calls < 1500, "{c:?}");
+        assert!(c.upload_bytes < 4096, "{c:?}");
+        counters::reset();
+        drop(ctx.guard());
+        let g = counters::get().unwrap();
+        println!("one outermost state guard (record, baseline, restore): {g:?}");
+        assert!(g.calls > 150 && g.calls < 400 && g.upload_bytes == 0, "{g:?}");
+    });
+}
