@@ -1,8 +1,9 @@
 //! The SDL2 window and the GL context gfx-gl creates itself (cargo feature `sdl`, on by default).
 //!
-//! [`Context::new`] opens a window (or, headless, a hidden one on SDL's `offscreen` driver, which
-//! gives an EGL context with no display server), creates a GL 4.3 core context, loads the GL
-//! functions and installs the KHR_debug callback when asked. A host that has its own context
+//! [`Context::new`] opens a window (or, headless, a hidden one: on SDL's `offscreen` driver, which
+//! gives an EGL context with no display server, and where that fails, as on Windows, which has no
+//! EGL, on the platform's normal driver), creates a GL 4.3 core context, loads the GL functions
+//! and installs the KHR_debug callback when asked. A host that has its own context
 //! uses [`Context::from_loader`] instead and needs none of this module.
 
 use sdl2::video::{GLContext, GLProfile, SwapInterval, Window};
@@ -123,12 +124,79 @@ impl Context {
     }
 }
 
+/// The video driver the headless path tries first: SDL's `offscreen` driver gives an EGL context
+/// with no display server (Linux with Mesa). Windows has no EGL, so there it fails and the
+/// headless path falls back to a hidden window on the platform's normal driver (WGL).
+const OFFSCREEN: &str = "offscreen";
+
+/// The SDL hint that picks the video driver; read once, when the video subsystem starts.
+const VIDEODRIVER_HINT: &str = "SDL_VIDEODRIVER";
+
+/// One try at a window and context on one video driver, and why it failed.
+struct Failed {
+    /// The driver tried (`offscreen`, `windows`, `x11`, ...; "the platform default" if SDL did not
+    /// get as far as picking one).
+    driver: String,
+    error: GlError,
+}
+
 fn open(config: &ContextConfig) -> Result<SdlWindow> {
-    if config.headless {
-        sdl2::hint::set("SDL_VIDEODRIVER", "offscreen");
+    if !config.headless {
+        return open_on(config, None).map_err(|f| f.error);
     }
-    let sdl = sdl2::init().map_err(GlError::Sdl)?;
-    let video = sdl.video().map_err(GlError::Sdl)?;
+    let offscreen = match open_on(config, Some(OFFSCREEN)) {
+        Ok(w) => return Ok(w),
+        Err(f) => f,
+    };
+    // Everything the first try made is dropped by now; SDL only starts the video subsystem on a
+    // new driver after the last `Sdl` is gone (SDL_Quit), so a live `Sdl` elsewhere in the process
+    // would pin the old driver.
+    if unsafe { sdl2::sys::SDL_WasInit(sdl2::sys::SDL_INIT_VIDEO) } != 0 {
+        return Err(GlError::Sdl(format!(
+            "headless: the {OFFSCREEN} driver failed ({}), and another SDL context is still alive in this \
+             process, so no other video driver can be tried",
+            offscreen.error
+        )));
+    }
+    match open_on(config, None) {
+        Ok(w) => Ok(w),
+        Err(native) => {
+            let tried = format!(
+                "headless: tried the video drivers {OFFSCREEN} (EGL, no display server): {}; then {} (a hidden window): {}",
+                offscreen.error, native.driver, native.error
+            );
+            Err(match native.error {
+                GlError::Version { .. } => GlError::Version { obtained: tried },
+                _ => GlError::Sdl(tried),
+            })
+        }
+    }
+}
+
+/// Resets the video driver hint to its default (the `SDL_VIDEODRIVER` environment variable, or
+/// SDL's own choice), so a later try or a later context is not bound to an earlier try's driver.
+fn reset_video_driver_hint() {
+    let name = std::ffi::CString::new(VIDEODRIVER_HINT).expect("no NUL in the hint name");
+    unsafe { sdl2::sys::SDL_ResetHint(name.as_ptr()) };
+}
+
+/// Opens a window and a GL 4.3 core context on `driver` (`None`: SDL's default for the platform).
+/// A headless window is hidden. On failure everything made so far is dropped (SDL quit).
+fn open_on(config: &ContextConfig, driver: Option<&str>) -> std::result::Result<SdlWindow, Failed> {
+    let default_driver = || driver.unwrap_or("the platform default").to_owned();
+    if let Some(d) = driver {
+        sdl2::hint::set(VIDEODRIVER_HINT, d);
+    }
+    let sdl = sdl2::init().map_err(|e| Failed { driver: default_driver(), error: GlError::Sdl(e) });
+    let video = sdl.and_then(|sdl| {
+        let video = sdl.video().map_err(|e| Failed { driver: default_driver(), error: GlError::Sdl(e) })?;
+        Ok((sdl, video))
+    });
+    if driver.is_some() {
+        reset_video_driver_hint();
+    }
+    let (sdl, video) = video?;
+    let failed = |error: GlError| Failed { driver: video.current_video_driver().to_owned(), error };
     let attr = video.gl_attr();
     attr.set_context_profile(GLProfile::Core);
     attr.set_context_version(4, 3);
@@ -145,17 +213,17 @@ fn open(config: &ContextConfig) -> Result<SdlWindow> {
     if config.resizable {
         builder.resizable();
     }
-    let window = builder.build().map_err(|e| GlError::Sdl(e.to_string()))?;
-    let gl_context = window.gl_create_context().map_err(|e| GlError::Version {
-        obtained: format!("no context ({e}); driver: {}", video.current_video_driver()),
+    let window = builder.build().map_err(|e| failed(GlError::Sdl(e.to_string())))?;
+    let gl_context = window.gl_create_context().map_err(|e| {
+        failed(GlError::Version { obtained: format!("no context ({e}); driver: {}", video.current_video_driver()) })
     })?;
-    window.gl_make_current(&gl_context).map_err(GlError::Sdl)?;
+    window.gl_make_current(&gl_context).map_err(|e| failed(GlError::Sdl(e)))?;
     gl::load_with(|s| video.gl_get_proc_address(s) as *const _);
     let interval = if config.vsync { SwapInterval::VSync } else { SwapInterval::Immediate };
     // Some drivers (offscreen EGL) refuse a swap interval; that is harmless.
     let _ = video.gl_set_swap_interval(interval);
     if attr.context_profile() != GLProfile::Core {
-        return Err(GlError::Version { obtained: format!("{:?} profile", attr.context_profile()) });
+        return Err(failed(GlError::Version { obtained: format!("{:?} profile", attr.context_profile()) }));
     }
     Ok(SdlWindow { gl_context, window, video, sdl })
 }
