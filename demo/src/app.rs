@@ -32,7 +32,8 @@ pub fn open_context(args: &Args) -> Result<Context> {
         ContextConfig::windowed("glfx", args.width, args.height)
     };
     let ctx = Context::new(&config).context("creating the OpenGL 4.3 context")?;
-    eprintln!("GL: {} | {} | {}", ctx.info().renderer, ctx.info().version, ctx.info().vendor);
+    let driver = ctx.window().map_or("none", |w| w.video().current_video_driver());
+    eprintln!("GL: {} | {} | {} | video driver: {driver}", ctx.info().renderer, ctx.info().version, ctx.info().vendor);
     if let Some(dir) = &args.shader_dir {
         anyhow::ensure!(dir.is_dir(), "--shader-dir {}: not a folder", dir.display());
         ctx.shaders().borrow_mut().set_override_root(dir);

@@ -13,11 +13,38 @@ use glam::{Mat4, Quat, Vec3};
 /// Texture size of the procedural PBR sets.
 const TEXTURE_SIZE: u32 = 512;
 
-/// The folder with the committed assets: `$GLFX_ASSETS`, or the repository's `assets/`.
-pub fn assets_dir() -> PathBuf {
-    std::env::var_os("GLFX_ASSETS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets"))
+/// Where [`assets_dir`] found the assets.
+#[derive(Clone, Debug)]
+pub struct Assets {
+    /// The folder (it holds `models/`).
+    pub dir: PathBuf,
+    /// Which of the places it was: "next to the executable", "in the source tree" or "GLFX_ASSETS".
+    pub found: &'static str,
+}
+
+/// The folder with the committed assets. Searched in this order, the first that holds `models/`
+/// wins:
+/// 1. `assets/` next to the executable (an unpacked release: `demo`, `demo.exe` beside `assets/`);
+/// 2. the source tree's `assets/` (a path fixed at build time: a binary run from its checkout);
+/// 3. `$GLFX_ASSETS`.
+///
+/// The error names every place searched.
+pub fn assets_dir() -> Result<Assets> {
+    let mut candidates: Vec<(&'static str, Option<PathBuf>)> = Vec::new();
+    let exe = std::env::current_exe().ok().and_then(|e| e.parent().map(|d| d.join("assets")));
+    candidates.push(("next to the executable", exe));
+    candidates.push(("in the source tree", Some(Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets"))));
+    candidates.push(("GLFX_ASSETS", std::env::var_os("GLFX_ASSETS").map(PathBuf::from)));
+    let mut searched = Vec::new();
+    for (found, dir) in candidates {
+        match dir {
+            Some(dir) if dir.join("models").is_dir() => return Ok(Assets { dir, found }),
+            Some(dir) => searched.push(format!("{} ({found})", dir.display())),
+            None if found == "GLFX_ASSETS" => searched.push("$GLFX_ASSETS (not set)".into()),
+            None => searched.push(format!("({found}: unknown)")),
+        }
+    }
+    anyhow::bail!("no assets folder (one holding models/) found; searched: {}", searched.join(", "))
 }
 
 fn camera(position: Vec3, target: Vec3, aspect: f32) -> Camera {
@@ -154,10 +181,14 @@ fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
 }
 
 fn add_dragon(s: &mut Scene) {
-    let path = assets_dir().join("models/dragon_48k.obj");
     let transform = trs(Vec3::new(1.5, 0.0, 1.0), Quat::from_rotation_y(-0.6), Vec3::splat(2.5));
     let jade = scalar_material(s, "dragon", Vec3::new(0.25, 0.6, 0.35), 0.3, 0.0);
-    match gfx_core::load_obj(&path) {
+    let model = assets_dir().and_then(|a| {
+        eprintln!("assets: {} ({})", a.dir.display(), a.found);
+        let path = a.dir.join("models/dragon_48k.obj");
+        Ok(gfx_core::load_obj(&path)?)
+    });
+    match model {
         Ok(model) => {
             for m in model.meshes {
                 let mesh = s.add_mesh(m.data);
@@ -165,7 +196,7 @@ fn add_dragon(s: &mut Scene) {
             }
         }
         Err(e) => {
-            eprintln!("warning: {e}; the dragon is replaced by a sphere");
+            eprintln!("warning: {e:#}; the dragon is replaced by a sphere");
             let sphere = s.add_mesh(primitives::uv_sphere(0.5, 32, 16));
             s.add_draw(sphere, jade, Mat4::from_translation(Vec3::new(1.5, 0.5, 1.0)));
         }
