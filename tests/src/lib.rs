@@ -41,9 +41,16 @@ pub fn with_gl<R>(f: impl FnOnce(&Context) -> R) -> R {
     with_gl_sized(64, 64, f)
 }
 
-/// Where tests write their output images: `target/test-output/`.
+/// Where tests write their output images: `$GLFX_TEST_OUTPUT` when set, else the source tree's
+/// `target/test-output/` (a path fixed at build time), else, for a test binary run away from its
+/// checkout, `glfx-test-output/` in the system's temporary folder.
 pub fn output_dir() -> std::path::PathBuf {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../target/test-output");
+    let source_tree = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = match std::env::var_os("GLFX_TEST_OUTPUT") {
+        Some(d) => std::path::PathBuf::from(d),
+        None if source_tree.is_dir() => source_tree.join("../target/test-output"),
+        None => std::env::temp_dir().join("glfx-test-output"),
+    };
     let _ = std::fs::create_dir_all(&dir);
     dir
 }
