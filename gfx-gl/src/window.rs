@@ -161,9 +161,15 @@ fn open(config: &ContextConfig) -> Result<SdlWindow> {
     match open_on(config, None) {
         Ok(w) => Ok(w),
         Err(native) => {
+            // With no display server, SDL's default choice on Linux is offscreen again.
+            let second = if native.driver == OFFSCREEN {
+                format!("then the platform's default driver, but only {OFFSCREEN} started (no display server?)")
+            } else {
+                format!("then {} (a hidden window)", native.driver)
+            };
             let tried = format!(
-                "headless: tried the video drivers {OFFSCREEN} (EGL, no display server): {}; then {} (a hidden window): {}",
-                offscreen.error, native.driver, native.error
+                "headless: tried the video drivers {OFFSCREEN} (EGL, no display server): {}; {second}: {}",
+                offscreen.error, native.error
             );
             Err(match native.error {
                 GlError::Version { .. } => GlError::Version { obtained: tried },
