@@ -4,27 +4,27 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
 use gfx_gl::{Context, ContextConfig, PassTimer, SdlWindow, TimingMode};
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 use sdl2::event::{Event, WindowEvent};
 use sdl2::keyboard::{Keycode, Mod};
 
-use crate::cli::Args;
 use crate::input::FlyInput;
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use crate::scenes;
+use demo::cli::{Args, DebugView, SceneName, Timing};
 
 /// Picks the timing mode from `--timing` and the renderer.
-pub fn timing_mode(flag: &str, ctx: &Context) -> TimingMode {
+pub fn timing_mode(flag: Timing, ctx: &Context) -> TimingMode {
     match flag {
-        "sync" => TimingMode::Sync,
-        "async" => TimingMode::Async,
-        "off" => TimingMode::Off,
-        _ => TimingMode::auto(ctx.info()),
+        Timing::Sync => TimingMode::Sync,
+        Timing::Async => TimingMode::Async,
+        Timing::Off => TimingMode::Off,
+        Timing::Auto => TimingMode::auto(ctx.info()),
     }
 }
 
-/// Opens the context (window or headless) and adds the shader override folder.
+/// Opens the context (window or headless) and adds the shader override folder (checked to be a
+/// folder by `cli::check_files`).
 pub fn open_context(args: &Args) -> Result<Context> {
     let config = if args.headless {
         ContextConfig::headless(args.width, args.height)
@@ -34,7 +34,6 @@ pub fn open_context(args: &Args) -> Result<Context> {
     let ctx = Context::new(&config).context("creating the OpenGL 4.3 context")?;
     eprintln!("GL: {} | {} | {}", ctx.info().renderer, ctx.info().version, ctx.info().vendor);
     if let Some(dir) = &args.shader_dir {
-        anyhow::ensure!(dir.is_dir(), "--shader-dir {}: not a folder", dir.display());
         ctx.shaders().borrow_mut().set_override_root(dir);
     }
     Ok(ctx)
@@ -43,16 +42,6 @@ pub fn open_context(args: &Args) -> Result<Context> {
 /// The SDL window of a context made by [`open_context`].
 fn window(ctx: &Context) -> Result<&SdlWindow> {
     ctx.window().context("the demo's GL context has no SDL window")
-}
-
-/// Applies `--camera x,y,z,yaw,pitch` (degrees) to the scene's camera.
-pub fn apply_camera_flag(args: &Args, scene: &mut gfx_core::Scene) {
-    if let Some([x, y, z, yaw, pitch]) = args.camera {
-        let c = &mut scene.camera;
-        c.position = Vec3::new(x, y, z);
-        c.yaw = yaw.to_radians();
-        c.pitch = pitch.to_radians().clamp(-gfx_core::camera::MAX_PITCH, gfx_core::camera::MAX_PITCH);
-    }
 }
 
 /// The fixed update tick, decoupled from rendering: how many ticks of `dt` are due.
@@ -88,19 +77,16 @@ fn spin_cube(scene: &mut gfx_core::Scene, angle: &mut f32, dt: f32) {
 }
 
 /// Runs the showcase until Esc, the window closes, or `--frames` frames were drawn.
-pub fn run(args: &Args) -> Result<()> {
+pub fn run(args: &Args, mut scene: gfx_core::Scene) -> Result<()> {
     let ctx = open_context(args)?;
-    let aspect = args.width as f32 / args.height as f32;
-    let mut scene = scenes::build(&args.scene, args.model.as_deref(), aspect)?;
-    apply_camera_flag(args, &mut scene);
-    let timer = PassTimer::new(&ctx, timing_mode(&args.timing, &ctx));
-    let features = Features::from_list(&args.effects);
+    let timer = PassTimer::new(&ctx, timing_mode(args.timing, &ctx));
+    let features = Features::from_effects(&args.effects);
     let mut renderer =
-        Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args)?, timer)?;
+        Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
     apply_debug_flag(&args.debug, &mut renderer)?;
     let mut events = window(&ctx)?.sdl().event_pump().map_err(anyhow::Error::msg)?;
     let (mut input, mut clock) = (FlyInput::new(), FixedTick::new(args.tick_rate));
-    let animated = args.scene == "cube" && args.model.is_none();
+    let animated = args.scene == SceneName::Cube && args.model.is_none();
     let (mut frames, mut title_at, mut frame_times, mut spin) = (0u64, Instant::now(), Vec::new(), 0.0f32);
     'frames: while args.frames.is_none_or(|n| frames < n) {
         for event in events.poll_iter() {
@@ -138,21 +124,20 @@ pub fn run(args: &Args) -> Result<()> {
     Ok(())
 }
 
-fn apply_debug_flag(views: &[String], r: &mut Renderer) -> Result<()> {
+fn apply_debug_flag(views: &[DebugView], r: &mut Renderer) -> Result<()> {
     use effects::debug::VertexAttribute as A;
     for v in views {
-        match v.as_str() {
-            "naninf" => {
+        match v {
+            DebugView::NanInf => {
                 r.post().toggle_nan_view()?;
             }
-            "hud" => r.debug.hud = true,
-            "normals" => r.debug.vertex = Some(A::Normal),
-            "tangents" => r.debug.vertex = Some(A::Tangent),
-            "bitangents" => r.debug.vertex = Some(A::Bitangent),
-            "uvs" => r.debug.vertex = Some(A::Uv),
-            "tbn" => r.debug.tbn = true,
-            "buffers" => r.debug.buffers = true,
-            _ => {}
+            DebugView::Hud => r.debug.hud = true,
+            DebugView::Normals => r.debug.vertex = Some(A::Normal),
+            DebugView::Tangents => r.debug.vertex = Some(A::Tangent),
+            DebugView::Bitangents => r.debug.vertex = Some(A::Bitangent),
+            DebugView::Uvs => r.debug.vertex = Some(A::Uv),
+            DebugView::Tbn => r.debug.tbn = true,
+            DebugView::Buffers => r.debug.buffers = true,
         }
     }
     Ok(())

@@ -4,28 +4,28 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
-use anyhow::Result;
+use anyhow::{Context as _, Result};
 use gfx_core::{primitives, Camera, Material, Scene, Sun};
 use gfx_gl::{gl, timing::median, Context, PassTimer};
 use glam::{Mat4, Vec3};
 
 use crate::app::{open_context, timing_mode};
-use crate::cli::Args;
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use crate::scenes;
+use demo::cli::{Args, Named, PresetName};
 use effects::post::PostFeatures;
 
 /// Warm-up frames before measuring each step.
 const WARMUP: usize = 3;
 
 /// `(pass, median CPU ms, median GPU ms)`.
-type PassRow = (String, f64, f64);
+pub type PassRow = (String, f64, f64);
 
-struct Step {
-    name: &'static str,
-    frame_ms: f64,
-    passes: Vec<PassRow>,
+/// One row of the table.
+pub struct Step {
+    pub name: &'static str,
+    pub frame_ms: f64,
+    pub passes: Vec<PassRow>,
 }
 
 fn steps() -> Vec<(&'static str, Features)> {
@@ -45,8 +45,8 @@ fn measure(
     features: Features,
     frames: usize,
 ) -> Result<(f64, Vec<PassRow>)> {
-    let timer = PassTimer::new(ctx, timing_mode(&args.timing, ctx));
-    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, Preset::from_args(args)?, timer)?;
+    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
     let mut times = Vec::new();
     for i in 0..WARMUP + frames {
         if i == WARMUP {
@@ -142,12 +142,10 @@ fn naive_loop(shader: &gfx_gl::Shader, gpu: &effects::pbr::GpuScene, scene: &Sce
 }
 
 /// Runs the benchmark and prints (and optionally writes) the tables.
-pub fn run(args: &Args) -> Result<()> {
+pub fn run(args: &Args, scene: Scene) -> Result<()> {
     let args = Args { headless: true, ..args.clone() };
     let ctx = open_context(&args)?;
     let frames = args.frames.unwrap_or(20) as usize;
-    let mut scene = scenes::build(&args.scene, args.model.as_deref(), args.width as f32 / args.height as f32)?;
-    crate::app::apply_camera_flag(&args, &mut scene);
     let mut rows = Vec::new();
     for (name, features) in steps() {
         let (frame_ms, passes) = measure(&ctx, &args, &scene, features, frames)?;
@@ -169,7 +167,13 @@ pub fn run(args: &Args) -> Result<()> {
     let info = ctx.info();
     let header = format!(
         "glfx bench | scene {} | preset {} | {}x{} | {} frames | {} | {}",
-        args.scene, args.preset, args.width, args.height, frames, info.renderer, info.version
+        args.scene.name(),
+        args.preset.name(),
+        args.width,
+        args.height,
+        frames,
+        info.renderer,
+        info.version
     );
     let mut table = markdown(&header, &rows, &submit);
     let _ = writeln!(
@@ -182,7 +186,8 @@ pub fn run(args: &Args) -> Result<()> {
     }
     println!("{table}");
     if let Some(path) = &args.json {
-        std::fs::write(path, json(&args, info, &rows, &submit, copy_ms))?;
+        let report = crate::bench_json::Report::new(&args, info, frames, &rows, &submit, copy_ms);
+        std::fs::write(path, report.to_json()?).with_context(|| format!("writing --json {}", path.display()))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
@@ -215,49 +220,6 @@ fn markdown(header: &str, rows: &[Step], submit: &[(usize, f64, f64)]) -> String
     s
 }
 
-fn json(args: &Args, info: &gfx_gl::GlInfo, rows: &[Step], submit: &[(usize, f64, f64)], copy_ms: f64) -> String {
-    let esc = |s: &str| s.replace('\\', "\\\\").replace('"', "\\\"");
-    let steps: Vec<String> = rows
-        .iter()
-        .map(|r| {
-            let passes: Vec<String> = r
-                .passes
-                .iter()
-                .map(|(n, c, g)| format!("{{\"name\":\"{}\",\"cpu_ms\":{},\"gpu_ms\":{}}}", esc(n), num(*c), num(*g)))
-                .collect();
-            format!(
-                "{{\"step\":\"{}\",\"frame_ms\":{},\"passes\":[{}]}}",
-                esc(r.name),
-                num(r.frame_ms),
-                passes.join(",")
-            )
-        })
-        .collect();
-    let sub: Vec<String> = submit
-        .iter()
-        .map(|(n, b, l)| format!("{{\"objects\":{n},\"batched_ms\":{},\"naive_ms\":{}}}", num(*b), num(*l)))
-        .collect();
-    format!(
-        "{{\"scene\":\"{}\",\"preset\":\"{}\",\"width\":{},\"height\":{},\"renderer\":\"{}\",\"copy_ms\":{},\"steps\":[{}],\"submit\":[{}]}}\n",
-        esc(&args.scene),
-        esc(&args.preset),
-        args.width,
-        args.height,
-        esc(&info.renderer),
-        num(copy_ms),
-        steps.join(","),
-        sub.join(",")
-    )
-}
-
-fn num(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4}")
-    } else {
-        "null".into()
-    }
-}
-
 /// Median ms of one full-screen copy pass: the floor for any post effect, and the unit of the
 /// relative costs in docs/EFFECTS.md.
 fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
@@ -282,16 +244,15 @@ fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
 fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_ms: f64) -> Result<String> {
     let all = Features { post: PostFeatures { bloom: true, scattering: true, flare: true }, ..steps()[2].1.clone() };
     let mut s = String::from("\nPer-pass cost by preset, all effects on (median ms, and x one copy pass):\n\n| pass |");
-    let names = ["low", "medium", "high", "ultra"];
     let mut columns = Vec::new();
-    for n in names {
-        let a = Args { preset: n.into(), ..args.clone() };
+    for &(n, preset) in PresetName::NAMES {
+        let a = Args { preset, ..args.clone() };
         let (frame, passes) = measure(ctx, &a, scene, all.clone(), frames)?;
         eprintln!("preset {n}: {frame:.2} ms");
         columns.push((frame, passes));
         let _ = write!(s, " {n} |");
     }
-    s.push_str("\n|---|---|---|---|---|\n");
+    let _ = writeln!(s, "\n|---|{}", "---|".repeat(columns.len()));
     let pass_names: Vec<String> = columns[0].1.iter().map(|p| p.0.clone()).collect();
     for pass in pass_names {
         let _ = write!(s, "| {pass} |");

@@ -2,30 +2,49 @@
 
 mod app;
 mod bench;
-mod cli;
+mod bench_json;
 mod debug_views;
 mod input;
 mod presets;
 mod renderer;
 mod scenes;
 mod sky;
+mod soak;
+
+use demo::cli::{self, Mode};
+
+/// Exit code of a usage error: a bad flag, value, path or input file, found before any GL.
+const USAGE: i32 = 2;
 
 fn main() {
-    let argv: Vec<String> = std::env::args().skip(1).collect();
-    let args = match cli::parse(&argv) {
+    let args = match cli::parse(std::env::args_os().skip(1)) {
         Ok(a) => a,
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(2);
-        }
+        Err(e) => usage_error(&e),
     };
     if args.help {
-        println!("{}", cli::HELP);
+        println!("{}", cli::help());
         return;
     }
-    let result = if args.bench { bench::run(&args) } else { app::run(&args) };
+    if let Err(e) = cli::check_files(&args) {
+        usage_error(&e);
+    }
+    // Every input file is read before the GL context exists.
+    let scene = match scenes::build(&args) {
+        Ok(s) => s,
+        Err(e) => usage_error(&format!("{e:#}")),
+    };
+    let result = match args.mode {
+        Mode::Run => app::run(&args, scene),
+        Mode::Bench => bench::run(&args, scene),
+        Mode::Soak => soak::run(&args, scene),
+    };
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }
+}
+
+fn usage_error(e: &dyn std::fmt::Display) -> ! {
+    eprintln!("error: {e}");
+    std::process::exit(USAGE);
 }

@@ -1,6 +1,5 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
-use anyhow::{bail, Result};
 use effects::bloom::BloomSettings;
 use effects::flare::FlareSettings;
 use effects::hdr::HdrFormat;
@@ -8,7 +7,7 @@ use effects::scattering::ScatteringSettings;
 use effects::shadow::ShadowSettings;
 use effects::tonemap::{Encode, Operator, TonemapSettings};
 
-use crate::cli::Args;
+use demo::cli::{Args, Gamma, PresetName, SceneName, ToneMapper};
 use effects::post::{PostFeatures, PostSettings};
 
 /// The quality preset of every effect.
@@ -21,36 +20,35 @@ pub struct Preset {
 }
 
 impl Preset {
-    /// The named preset (`low`, `medium`, `high`, `ultra`; anything else is `high`) with the
-    /// default tone mapping (ACES, exact sRGB).
-    pub fn named(name: &str) -> Preset {
+    /// The named preset with the default tone mapping (ACES, exact sRGB).
+    pub fn named(name: PresetName) -> Preset {
         let (shadow, bloom, scattering, flare, hdr_format) = match name {
-            "low" => (
+            PresetName::Low => (
                 ShadowSettings::LOW,
                 BloomSettings::LOW,
                 ScatteringSettings::LOW,
                 FlareSettings::LOW,
                 HdrFormat::R11g11b10f,
             ),
-            "medium" => (
+            PresetName::Medium => (
                 ShadowSettings::MEDIUM,
                 BloomSettings::MEDIUM,
                 ScatteringSettings::MEDIUM,
                 FlareSettings::MEDIUM,
                 HdrFormat::Rgba16f,
             ),
-            "ultra" => (
-                ShadowSettings::ULTRA,
-                BloomSettings::ULTRA,
-                ScatteringSettings::ULTRA,
-                FlareSettings::ULTRA,
-                HdrFormat::Rgba16f,
-            ),
-            _ => (
+            PresetName::High => (
                 ShadowSettings::HIGH,
                 BloomSettings::HIGH,
                 ScatteringSettings::HIGH,
                 FlareSettings::HIGH,
+                HdrFormat::Rgba16f,
+            ),
+            PresetName::Ultra => (
+                ShadowSettings::ULTRA,
+                BloomSettings::ULTRA,
+                ScatteringSettings::ULTRA,
+                FlareSettings::ULTRA,
                 HdrFormat::Rgba16f,
             ),
         };
@@ -68,34 +66,33 @@ impl Preset {
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
-    pub fn from_args(args: &Args) -> Result<Preset> {
-        let mut p = Preset::named(&args.preset);
-        if args.scene == "spheres" && args.model.is_none() {
+    pub fn from_args(args: &Args) -> Preset {
+        let mut p = Preset::named(args.preset);
+        if args.scene == SceneName::Spheres && args.model.is_none() {
             // The benchmark scene is specified with 2048² shadow maps (per cascade).
             p.shadow.map_size = if p.shadow.cascades == 1 { 2048 } else { 4096 };
         }
         let t = &mut p.post.tonemap;
-        if let Some(op) = &args.tonemap {
-            t.operator = match op.as_str() {
-                "exposure" => Operator::Exposure,
-                "reinhard" => Operator::Reinhard,
-                "aces" => Operator::Aces,
-                "agx" => Operator::AgX,
-                "neutral" => Operator::Neutral,
-                "none" => Operator::None,
-                other => bail!("--tonemap '{other}': expected exposure, reinhard, aces, agx, neutral or none"),
-            };
+        if let Some(op) = args.tonemap {
+            t.operator = operator(op);
         }
         t.exposure = args.exposure;
-        if let Some(g) = &args.gamma {
-            t.encode = match g.as_str() {
-                "srgb" => Encode::Srgb,
-                n => match n.parse::<f32>() {
-                    Ok(v) if (1.0..=3.0).contains(&v) => Encode::Gamma(v),
-                    _ => bail!("--gamma '{n}': expected srgb or a number in 1..=3"),
-                },
-            };
-        }
-        Ok(p)
+        t.encode = match args.gamma {
+            Gamma::Srgb => Encode::Srgb,
+            Gamma::Power(g) => Encode::Gamma(g),
+        };
+        p
+    }
+}
+
+/// The effects' operator of a `--tonemap` name.
+pub fn operator(t: ToneMapper) -> Operator {
+    match t {
+        ToneMapper::Exposure => Operator::Exposure,
+        ToneMapper::Reinhard => Operator::Reinhard,
+        ToneMapper::Aces => Operator::Aces,
+        ToneMapper::Agx => Operator::AgX,
+        ToneMapper::Neutral => Operator::Neutral,
+        ToneMapper::None => Operator::None,
     }
 }

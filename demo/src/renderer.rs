@@ -11,6 +11,8 @@ use effects::shadow::ShadowMap;
 
 use effects::post::{PostChain, PostFeatures, PostInput};
 
+use demo::cli::Effect;
+
 use crate::debug_views::{DebugViews, Shown};
 use crate::presets::Preset;
 use crate::sky::Sky;
@@ -30,10 +32,11 @@ pub struct Features {
 
 impl Features {
     /// From the `--effects` list.
-    pub fn from_list(list: &[String]) -> Features {
-        let has = |n: &str| list.iter().any(|e| e == n);
-        let post = PostFeatures { bloom: has("bloom"), scattering: has("scattering"), flare: has("flare") };
-        Features { lighting: true, normal_maps: has("normal-maps"), shadows: has("shadows"), post }
+    pub fn from_effects(list: &[Effect]) -> Features {
+        let has = |e: Effect| list.contains(&e);
+        let post =
+            PostFeatures { bloom: has(Effect::Bloom), scattering: has(Effect::Scattering), flare: has(Effect::Flare) };
+        Features { lighting: true, normal_maps: has(Effect::NormalMaps), shadows: has(Effect::Shadows), post }
     }
 }
 

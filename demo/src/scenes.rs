@@ -4,6 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context as _, Result};
+use demo::cli::{Args, SceneName};
 use gfx_core::texgen::{self, Image8, TextureSet};
 use gfx_core::{
     primitives, Camera, Material, MaterialId, PointLight, Scene, Sun, TextureDesc, TextureId, TextureSource,
@@ -190,14 +191,21 @@ pub fn model(path: &Path, aspect: f32) -> Result<Scene> {
     Ok(s)
 }
 
-/// Builds the scene named on the command line.
-pub fn build(name: &str, model_path: Option<&Path>, aspect: f32) -> Result<Scene> {
-    if let Some(p) = model_path {
-        return model(p, aspect);
+/// Builds the scene named on the command line (`--scene` or `--model`), with `--camera`
+/// applied. Reads every input file; needs no GL.
+pub fn build(args: &Args) -> Result<Scene> {
+    let aspect = args.width as f32 / args.height as f32;
+    let mut scene = match (&args.model, args.scene) {
+        (Some(p), _) => model(p, aspect)?,
+        (None, SceneName::Spheres) => spheres(aspect),
+        (None, SceneName::Cube) => cube(aspect),
+        (None, SceneName::Default) => showcase(aspect),
+    };
+    if let Some([x, y, z, yaw, pitch]) = args.camera {
+        let c = &mut scene.camera;
+        c.position = Vec3::new(x, y, z);
+        c.yaw = yaw.to_radians();
+        c.pitch = pitch.to_radians().clamp(-gfx_core::camera::MAX_PITCH, gfx_core::camera::MAX_PITCH);
     }
-    Ok(match name {
-        "spheres" => spheres(aspect),
-        "cube" => cube(aspect),
-        _ => showcase(aspect),
-    })
+    Ok(scene)
 }

@@ -1,0 +1,154 @@
+//! Checks of each value (ranges, names, lists) and, in [`check_files`], of the paths.
+
+use std::ffi::OsString;
+use std::path::{Path, PathBuf};
+
+use super::{usage, Args, DebugView, Effect, Gamma, Mode, Named, UsageError, GAMMA_RANGE, MAX_SIZE};
+
+fn number<T: std::str::FromStr>(flag: &str, s: &str) -> Result<T, UsageError> {
+    s.trim().parse().map_err(|_| usage!("{flag} '{s}': not a number"))
+}
+
+/// A width or height: 1..=[`MAX_SIZE`].
+pub fn size(flag: &str, s: &str) -> Result<u32, UsageError> {
+    let n: u64 = number(flag, s)?;
+    if n == 0 || n > MAX_SIZE as u64 {
+        return Err(usage!("{flag} '{s}': must be within 1..={MAX_SIZE}"));
+    }
+    Ok(n as u32)
+}
+
+/// `--tick-rate`: (0, 10000] Hz.
+pub fn tick_rate(s: &str) -> Result<f64, UsageError> {
+    let v: f64 = number("--tick-rate", s)?;
+    if !(v.is_finite() && v > 0.0 && v <= 10_000.0) {
+        return Err(usage!("--tick-rate '{s}': must be within (0, 10000] Hz"));
+    }
+    Ok(v)
+}
+
+/// `--exposure`: a finite number > 0.
+pub fn exposure(s: &str) -> Result<f32, UsageError> {
+    let v: f32 = number("--exposure", s)?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(usage!("--exposure '{s}': must be a finite number > 0"));
+    }
+    Ok(v)
+}
+
+/// `--gamma`: `srgb` or a number in [`GAMMA_RANGE`].
+pub fn gamma(s: &str) -> Result<Gamma, UsageError> {
+    if s.trim().eq_ignore_ascii_case("srgb") {
+        return Ok(Gamma::Srgb);
+    }
+    match s.trim().parse::<f32>() {
+        Ok(v) if GAMMA_RANGE.contains(&v) => Ok(Gamma::Power(v)),
+        _ => Err(usage!("--gamma '{s}': expected srgb or a number in 1..=3")),
+    }
+}
+
+/// `--frames`: at least 1.
+pub fn frames(s: &str) -> Result<u64, UsageError> {
+    match number::<u64>("--frames", s)? {
+        0 => Err(usage!("--frames '{s}': must be at least 1")),
+        n => Ok(n),
+    }
+}
+
+/// One named value (`--scene`, `--preset`, `--tonemap`, `--timing`).
+pub fn named<T: Named>(flag: &str, s: &str) -> Result<T, UsageError> {
+    T::from_name(s).ok_or_else(|| usage!("{flag} '{s}': unknown {}, expected {}", T::WHAT, T::expected()))
+}
+
+/// A comma list of named values, without duplicates.
+pub fn list<T: Named>(flag: &str, s: &str) -> Result<Vec<T>, UsageError> {
+    let mut out = Vec::new();
+    for item in s.split(',') {
+        let v: T = named(flag, item)?;
+        if !out.contains(&v) {
+            out.push(v);
+        }
+    }
+    Ok(out)
+}
+
+/// `--effects`: `all`, `none` (or empty) or a list.
+pub fn effects(s: &str) -> Result<Vec<Effect>, UsageError> {
+    match s.trim() {
+        "all" => Ok(super::all_effects()),
+        "none" | "" => Ok(Vec::new()),
+        _ => list("--effects", s),
+    }
+}
+
+/// `--camera x,y,z,yaw,pitch`: five finite numbers.
+pub fn camera(s: &str) -> Result<[f32; 5], UsageError> {
+    let parts: Vec<&str> = s.split(',').collect();
+    if parts.len() != 5 {
+        return Err(usage!("--camera '{s}': expected 5 numbers x,y,z,yaw,pitch, got {}", parts.len()));
+    }
+    let mut out = [0.0f32; 5];
+    for (o, p) in out.iter_mut().zip(&parts) {
+        *o = match p.trim().parse::<f32>() {
+            Ok(v) if v.is_finite() => v,
+            _ => return Err(usage!("--camera '{s}': '{}' is not a finite number", p.trim())),
+        };
+    }
+    Ok(out)
+}
+
+/// A path value: present and not empty.
+pub fn path(flag: &str, v: Result<OsString, lexopt::Error>) -> Result<PathBuf, UsageError> {
+    let v = v.map_err(|_| usage!("{flag} needs a value (see --help)"))?;
+    if v.is_empty() {
+        return Err(usage!("{flag}: the path is empty"));
+    }
+    Ok(PathBuf::from(v))
+}
+
+/// Options that only make sense together.
+pub fn combination(a: &Args) -> Result<(), UsageError> {
+    if a.mode == Mode::Soak && a.frames.is_none() {
+        return Err(usage!("soak: --frames <N> is required"));
+    }
+    if a.mode != Mode::Run && a.debug.contains(&DebugView::NanInf) {
+        return Err(usage!("--debug naninf: only in the showcase, not in bench or soak"));
+    }
+    Ok(())
+}
+
+/// Checks every path named on the command line: the model is a readable file, the shader
+/// folder a folder, and the outputs' folders exist.
+pub fn check_files(a: &Args) -> Result<(), UsageError> {
+    if let Some(m) = &a.model {
+        let meta = std::fs::metadata(m).map_err(|e| usage!("--model {}: {}", m.display(), io_cause(&e)))?;
+        if meta.is_dir() {
+            return Err(usage!("--model {}: is a folder, expected an .obj file", m.display()));
+        }
+    }
+    if let Some(d) = &a.shader_dir {
+        match std::fs::metadata(d) {
+            Ok(meta) if meta.is_dir() => {}
+            Ok(_) => return Err(usage!("--shader-dir {}: not a folder", d.display())),
+            Err(e) => return Err(usage!("--shader-dir {}: {}", d.display(), io_cause(&e))),
+        }
+    }
+    for (flag, out) in [("--screenshot", &a.screenshot), ("--json", &a.json)] {
+        if let Some(p) = out {
+            let parent = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            if !parent.is_dir() {
+                return Err(usage!("{flag} {}: folder {} does not exist", p.display(), parent.display()));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The OS error without its `(os error N)` suffix.
+fn io_cause(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file or folder".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => e.to_string(),
+    }
+}

@@ -1,0 +1,202 @@
+//! Command-line options, parsed with `lexopt` into typed values once. [`parse`] is a pure
+//! function of the argument list (the fuzz target calls it); [`check_files`] then checks the
+//! paths. Both run before the GL context exists, and both are usage errors (exit code 2).
+
+use std::ffi::OsString;
+use std::path::PathBuf;
+
+mod check;
+mod names;
+
+pub use check::check_files;
+pub use names::{all_effects, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing, ToneMapper, GAMMA_RANGE};
+
+/// A usage error: one line naming the input and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UsageError(pub String);
+
+impl std::fmt::Display for UsageError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for UsageError {}
+
+/// Builds a [`UsageError`] from a `format!` argument list.
+macro_rules! usage {
+    ($($t:tt)*) => { $crate::cli::UsageError(format!($($t)*)) };
+}
+pub(crate) use usage;
+
+/// What the demo runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// The showcase, windowed or `--headless`.
+    Run,
+    /// `demo bench`: the cost table.
+    Bench,
+    /// `demo soak`: resizes, toggles and reloads for `--frames` frames, checking for leaks.
+    Soak,
+}
+
+/// All options.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Args {
+    pub mode: Mode,
+    pub width: u32,
+    pub height: u32,
+    pub tick_rate: f64,
+    pub scene: SceneName,
+    pub model: Option<PathBuf>,
+    pub preset: PresetName,
+    pub effects: Vec<Effect>,
+    pub tonemap: Option<ToneMapper>,
+    pub exposure: f32,
+    pub gamma: Gamma,
+    pub camera: Option<[f32; 5]>,
+    pub headless: bool,
+    pub frames: Option<u64>,
+    pub screenshot: Option<PathBuf>,
+    pub shader_dir: Option<PathBuf>,
+    pub timing: Timing,
+    pub json: Option<PathBuf>,
+    pub debug: Vec<DebugView>,
+    pub all_presets: bool,
+    pub help: bool,
+}
+
+impl Default for Args {
+    fn default() -> Self {
+        Args {
+            mode: Mode::Run,
+            width: 1280,
+            height: 720,
+            tick_rate: 60.0,
+            scene: SceneName::Default,
+            model: None,
+            preset: PresetName::High,
+            effects: all_effects(),
+            tonemap: None,
+            exposure: 1.0,
+            gamma: Gamma::Srgb,
+            camera: None,
+            headless: false,
+            frames: None,
+            screenshot: None,
+            shader_dir: None,
+            timing: Timing::Auto,
+            json: None,
+            debug: Vec::new(),
+            all_presets: false,
+            help: false,
+        }
+    }
+}
+
+impl Args {
+    /// True when `--effects` has `e`.
+    pub fn has(&self, e: Effect) -> bool {
+        self.effects.contains(&e)
+    }
+}
+
+/// The largest accepted width and height.
+pub const MAX_SIZE: u32 = 16384;
+
+/// Parses the arguments after the program name. Pure: no file system access, no panics.
+pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageError> {
+    use lexopt::Arg::{Long, Short, Value};
+    // The thesis's single-dash `-tick_rate` is kept as a spelling of `--tick-rate`.
+    let argv = argv.into_iter().map(|a| if a == "-tick_rate" { "--tick-rate".into() } else { a });
+    let mut p = lexopt::Parser::from_args(argv);
+    let mut a = Args::default();
+    while let Some(arg) = p.next().map_err(|e| usage!("{e} (see --help)"))? {
+        match arg {
+            Value(v) if a.mode == Mode::Run && v == "bench" => a.mode = Mode::Bench,
+            Value(v) if a.mode == Mode::Run && v == "soak" => a.mode = Mode::Soak,
+            Value(v) => return Err(usage!("unexpected argument '{}' (see --help)", v.to_string_lossy())),
+            Short('w') | Long("width") => a.width = check::size("--width", &text(&mut p, "--width")?)?,
+            Short('h') | Long("height") => a.height = check::size("--height", &text(&mut p, "--height")?)?,
+            Long("tick-rate") => a.tick_rate = check::tick_rate(&text(&mut p, "--tick-rate")?)?,
+            Long("scene") => a.scene = check::named("--scene", &text(&mut p, "--scene")?)?,
+            Long("model") => a.model = Some(check::path("--model", p.value())?),
+            Long("preset") => a.preset = check::named("--preset", &text(&mut p, "--preset")?)?,
+            Long("effects") => a.effects = check::effects(&text(&mut p, "--effects")?)?,
+            Long("tonemap") => a.tonemap = Some(check::named("--tonemap", &text(&mut p, "--tonemap")?)?),
+            Long("exposure") => a.exposure = check::exposure(&text(&mut p, "--exposure")?)?,
+            Long("gamma") => a.gamma = check::gamma(&text(&mut p, "--gamma")?)?,
+            Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
+            Long("headless") => a.headless = true,
+            Long("frames") => a.frames = Some(check::frames(&text(&mut p, "--frames")?)?),
+            Long("screenshot") => a.screenshot = Some(check::path("--screenshot", p.value())?),
+            Long("shader-dir") => a.shader_dir = Some(check::path("--shader-dir", p.value())?),
+            Long("timing") => a.timing = check::named("--timing", &text(&mut p, "--timing")?)?,
+            Long("json") => a.json = Some(check::path("--json", p.value())?),
+            Long("debug") => a.debug = check::list("--debug", &text(&mut p, "--debug")?)?,
+            Long("all-presets") => a.all_presets = true,
+            Long("help") | Short('?') => a.help = true,
+            other => return Err(usage!("{} (see --help)", other.unexpected())),
+        }
+    }
+    check::combination(&a)?;
+    Ok(a)
+}
+
+/// The flag's value as UTF-8 text.
+fn text(p: &mut lexopt::Parser, flag: &str) -> Result<String, UsageError> {
+    let v = p.value().map_err(|_| usage!("{flag} needs a value (see --help)"))?;
+    v.into_string().map_err(|v| usage!("{flag} '{}': not valid UTF-8", v.to_string_lossy()))
+}
+
+/// `demo --help`. The names of scenes, presets, tone mappers, effects, debug views and timing
+/// modes come from their tables in [`names`].
+pub fn help() -> String {
+    format!(
+        "\
+glfx demo: a real-time OpenGL 4.3 scene with PBR, shadows and post effects
+
+USAGE:
+    demo [OPTIONS]            run the showcase (a window, or --headless)
+    demo bench [OPTIONS]      render headless and print the cost of each effect
+    demo soak --frames <N>    render headless, resizing, toggling and reloading; fail on leaks
+
+OPTIONS:
+    -w, --width <N>           width in pixels (default 1280)
+    -h, --height <N>          height in pixels (default 720)
+        --tick-rate <HZ>      fixed update rate (default 60)
+        --scene <NAME>        {scenes} (default: default)
+        --model <PATH.obj>    view any OBJ file, auto-framed, with the default lights
+        --preset <P>          {presets} (default high)
+        --effects <LIST>      comma list of {effects}; all; none
+        --tonemap <OP>        {tonemaps}
+        --exposure <X>        exposure multiplier (default 1)
+        --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
+        --camera <x,y,z,yaw,pitch>  start pose (degrees)
+        --headless            no window (SDL offscreen driver)
+        --frames <N>          render N frames, then exit
+        --screenshot <PATH>   write a PNG of the last frame (with --frames)
+        --shader-dir <DIR>    read and hot-reload shaders from DIR
+        --timing <MODE>       {timings} (GPU pass timing)
+        --debug <LIST>        start with debug views: {debug}
+        --json <PATH>         (bench) also write the table as JSON
+        --all-presets         (bench) also time every pass under each preset
+        --help                this text
+
+KEYS:
+    W/A/S/D move, Space up, Left Shift down, mouse look; G grabs the mouse
+    wheel or +/- speed; Esc quits; F12 screenshot
+    Alt+D overlay (FPS, passes, camera, scene); Ctrl+D vertex debug view; Ctrl+N TBN vectors
+    Ctrl+B intermediate buffers; Ctrl+I NaN/Inf view
+    N normal maps, H shadows, B bloom, V light scattering, F lens flare, T next tone mapper",
+        scenes = SceneName::choices(),
+        presets = PresetName::choices(),
+        effects = Effect::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(","),
+        tonemaps = ToneMapper::choices(),
+        timings = Timing::choices(),
+        debug = DebugView::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(","),
+    )
+}
+
+#[cfg(test)]
+mod tests;

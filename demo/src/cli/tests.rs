@@ -1,0 +1,110 @@
+use super::*;
+
+fn args(s: &str) -> Result<Args, UsageError> {
+    parse(s.split_whitespace().map(OsString::from))
+}
+
+fn err(s: &str) -> String {
+    args(s).unwrap_err().0
+}
+
+#[test]
+fn defaults_and_flags() {
+    let a = args("").unwrap();
+    assert_eq!(a, Args::default());
+    assert_eq!((a.width, a.height, a.tick_rate), (1280, 720, 60.0));
+    let a = args("-w 640 -h 360 --tick-rate 120 --effects shadows,bloom --headless --frames 3").unwrap();
+    assert_eq!((a.width, a.height, a.tick_rate, a.frames), (640, 360, 120.0, Some(3)));
+    assert_eq!(a.effects, [Effect::Shadows, Effect::Bloom]);
+    assert_eq!(args("bench --scene spheres --json x.json").unwrap().mode, Mode::Bench);
+    assert_eq!(args("-w 64 bench").unwrap().mode, Mode::Bench);
+    assert_eq!(args("soak --frames 10").unwrap().mode, Mode::Soak);
+    // The thesis's spellings.
+    assert_eq!(args("-tick_rate 30").unwrap().tick_rate, 30.0);
+    assert_eq!(args("--width=320 -h180").unwrap().height, 180);
+    assert!(args("--help").unwrap().help);
+}
+
+#[test]
+fn typed_values() {
+    let a = args("--preset ULTRA --tonemap agx --gamma 2.2 --timing sync --debug hud,tbn --scene cube").unwrap();
+    assert_eq!(a.preset, PresetName::Ultra);
+    assert_eq!(a.tonemap, Some(ToneMapper::Agx));
+    assert_eq!(a.gamma, Gamma::Power(2.2));
+    assert_eq!(a.timing, Timing::Sync);
+    assert_eq!(a.debug, [DebugView::Hud, DebugView::Tbn]);
+    assert_eq!(a.scene, SceneName::Cube);
+    assert_eq!(args("--effects none").unwrap().effects, []);
+    assert_eq!(args("--effects all").unwrap().effects, all_effects());
+    assert_eq!(args("--camera 1,2,3,90,-10").unwrap().camera, Some([1.0, 2.0, 3.0, 90.0, -10.0]));
+}
+
+#[test]
+fn every_name_round_trips_and_is_in_help() {
+    fn check<T: Named + std::fmt::Debug>(help: &str) {
+        for &(n, v) in T::NAMES {
+            assert_eq!(T::from_name(n), Some(v), "{n}");
+            assert_eq!(v.name(), n);
+            assert!(help.contains(n), "--help does not list {} '{n}'", T::WHAT);
+        }
+    }
+    let h = help();
+    check::<SceneName>(&h);
+    check::<PresetName>(&h);
+    check::<ToneMapper>(&h);
+    check::<Effect>(&h);
+    check::<DebugView>(&h);
+    check::<Timing>(&h);
+}
+
+#[test]
+fn bad_values_name_the_input_and_the_cause() {
+    let cases = [
+        ("-w 0", "--width '0': must be within 1..=16384"),
+        ("-h 100000", "--height '100000': must be within 1..=16384"),
+        ("-w -5", "--width '-5': not a number"),
+        ("--exposure nan", "--exposure 'nan': must be a finite number > 0"),
+        ("--exposure -1", "--exposure '-1': must be a finite number > 0"),
+        ("--gamma 0", "--gamma '0': expected srgb or a number in 1..=3"),
+        ("--gamma -2", "--gamma '-2': expected srgb or a number in 1..=3"),
+        ("--camera 1,2,3", "--camera '1,2,3': expected 5 numbers x,y,z,yaw,pitch, got 3"),
+        ("--camera 1,2,nan,4,5", "--camera '1,2,nan,4,5': 'nan' is not a finite number"),
+        ("--tick-rate 0", "--tick-rate '0': must be within (0, 10000] Hz"),
+        ("--tick-rate nan", "--tick-rate 'nan': must be within (0, 10000] Hz"),
+        ("--scene moon", "--scene 'moon': unknown scene, expected default, spheres or cube"),
+        ("--preset extreme", "--preset 'extreme': unknown preset, expected low, medium, high or ultra"),
+        ("--tonemap filmic", "--tonemap 'filmic': unknown tone mapper, expected exposure, reinhard, aces, agx"),
+        ("--effects fog", "--effects 'fog': unknown effect, expected normal-maps"),
+        ("--debug x", "--debug 'x': unknown debug view"),
+        ("--timing later", "--timing 'later': unknown timing mode"),
+        ("--frames 0", "--frames '0': must be at least 1"),
+        ("soak", "soak: --frames <N> is required"),
+        ("--frobnicate", "invalid option '--frobnicate'"),
+        ("-w", "--width needs a value"),
+        ("stray", "unexpected argument 'stray'"),
+    ];
+    for (input, want) in cases {
+        let got = err(input);
+        assert!(got.contains(want), "{input}: got '{got}', want '{want}'");
+        assert!(!got.contains('\n'), "{input}: more than one line: {got}");
+    }
+}
+
+#[test]
+fn bad_paths_are_usage_errors() {
+    let dir = std::env::temp_dir().join(format!("glfx-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let check = |s: String| check_files(&parse(s.split_whitespace().map(OsString::from)).unwrap()).map_err(|e| e.0);
+    let d = dir.display();
+    assert_eq!(check(format!("--model {d}")).unwrap_err(), format!("--model {d}: is a folder, expected an .obj file"));
+    assert_eq!(
+        check(format!("--model {d}/no.obj")).unwrap_err(),
+        format!("--model {d}/no.obj: no such file or folder")
+    );
+    let missing = format!("--shader-dir {d}/nope: no such file or folder");
+    assert_eq!(check(format!("--shader-dir {d}/nope")).unwrap_err(), missing);
+    let nodir = format!("--screenshot {d}/a/b.png: folder {d}/a does not exist");
+    assert_eq!(check(format!("--screenshot {d}/a/b.png")).unwrap_err(), nodir);
+    assert!(check(format!("--shader-dir {d} --json {d}/x.json")).is_ok());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -1,0 +1,6 @@
+//! stub
+use anyhow::Result;
+use demo::cli::Args;
+pub fn run(_args: &Args, _scene: gfx_core::Scene) -> Result<()> {
+    Ok(())
+}
