@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context as _, Result};
+use anyhow::Result;
 use demo::cli::{Args, SceneName};
 use gfx_core::texgen::{self, Image8, TextureSet};
 use gfx_core::{
@@ -173,21 +173,14 @@ fn add_dragon(s: &mut Scene) {
     }
 }
 
-/// An OBJ file with the default lights, the camera framing its bounds.
+/// An OBJ file with the default lights, the camera framing its bounds, its textures decoded.
 pub fn model(path: &Path, aspect: f32) -> Result<Scene> {
-    let obj = gfx_core::load_obj(path).with_context(|| format!("loading --model {}", path.display()))?;
-    let mut s = Scene::new(camera(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, aspect));
-    s.add_obj(obj);
-    let b = s.bounds();
-    let radius = (b.extent().length() * 0.5).max(1e-3);
-    let eye = b.center() + Vec3::new(0.6, 0.45, 1.0).normalize() * radius * 2.4;
-    s.camera = Camera::looking_at(eye, b.center(), 60f32.to_radians(), aspect, radius * 0.01, radius * 20.0);
-    let ground = s.add_mesh(primitives::plane(radius * 8.0, radius * 8.0, 1, 4.0));
-    let gm = scalar_material(&mut s, "ground", Vec3::splat(0.5), 0.8, 0.0);
-    s.add_draw(ground, gm, Mat4::from_translation(Vec3::new(b.center().x, b.min.y, b.center().z)));
-    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
-    s.point_lights.push(PointLight { position: eye, color: Vec3::ONE, intensity: 2.0, range: radius * 10.0 });
-    s.ambient = Vec3::splat(0.1);
+    // gfx-core's errors name the file and the cause.
+    let obj = gfx_core::load_obj(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+    let mut s = gfx_core::viewer::model_scene(obj, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+    for w in s.decode_texture_files() {
+        eprintln!("warning: {w}");
+    }
     Ok(s)
 }
 

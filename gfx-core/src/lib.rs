@@ -17,6 +17,8 @@
 //!   errors that name the file and line.
 //! - [`scene`]: the scene description (meshes, materials, textures, draw
 //!   items, sun, point lights, camera) addressed by typed handles.
+//! - [`texture_file`]: PNG/JPEG decoding to RGBA8 with decoder limits; [`viewer`]: the
+//!   auto-framed scene of one OBJ model.
 //! - [`brdf`]: a plain-Rust reference of the Cook-Torrance GGX BRDF the GLSL
 //!   shaders implement, used to check them.
 //!
@@ -39,6 +41,8 @@ pub mod scene;
 mod scene_ops;
 pub mod tangents;
 pub mod texgen;
+pub mod texture_file;
+pub mod viewer;
 
 pub use aabb::Aabb;
 pub use camera::Camera;
@@ -46,7 +50,7 @@ pub use error::CoreError;
 pub use glam;
 pub use light::LightMatrices;
 pub use mesh::{MeshData, Vertex};
-pub use obj::{load_obj, ObjMesh, ObjModel};
+pub use obj::{load_obj, parse_obj, ObjMesh, ObjModel};
 pub use scene::{
     DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun, TextureDesc, TextureId,
     TextureSource,

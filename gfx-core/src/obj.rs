@@ -43,38 +43,74 @@ pub struct ObjModel {
     pub material_paths: Vec<MaterialPaths>,
 }
 
+/// The largest OBJ or MTL file read (1 GiB): a bigger one, or a device such as `/dev/zero`
+/// that never ends, is an error instead of an exhausted memory.
+pub const MAX_FILE_BYTES: u64 = 1 << 30;
+
+/// Reads a regular file of at most [`MAX_FILE_BYTES`] as UTF-8 text.
+pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, String> {
+    use std::io::Read as _;
+    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read {what}: {e}"))?;
+    if !meta.is_file() {
+        return Err(format!("cannot read {what}: not a regular file"));
+    }
+    let mut bytes = Vec::new();
+    let file = std::fs::File::open(path).map_err(|e| format!("cannot read {what}: {e}"))?;
+    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read {what}: {e}"))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(format!("{what} is larger than {MAX_FILE_BYTES} bytes"));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("{what} is not UTF-8 text ({e})"))
+}
+
 /// Loads an OBJ file and the MTL files it names.
 ///
 /// Errors name the file and, for a parse error, the first bad line found
-/// by a scan of the file (`CoreError::Obj`).
+/// by a scan of the file (`CoreError::Obj`). A file without faces or without vertices is an
+/// error too: there would be nothing to draw or frame.
 pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CoreError::obj(path, None, format!("cannot read OBJ file: {e}")))?;
+    let text = read_text(path, "OBJ file").map_err(|m| CoreError::obj(path, None, m))?;
+    parse_obj(path, &text, &|mtl: &Path| read_text(mtl, "material library"))
+}
+
+/// Parses OBJ `text` (named `path` in errors; MTL paths are relative to its folder), reading
+/// each material library through `read_mtl`. Pure when `read_mtl` is: the fuzz target's entry.
+pub fn parse_obj(
+    path: &Path,
+    text: &str,
+    read_mtl: &dyn Fn(&Path) -> Result<String, String>,
+) -> Result<ObjModel, CoreError> {
+    // Validate first: tobj accepts some bad statements silently (`f 1 2` becomes a degenerate
+    // triangle) and its errors do not say where.
+    if let Some((line, detail)) = find_bad_line(text) {
+        return Err(CoreError::obj(path, Some(line), detail));
+    }
     let options = tobj::LoadOptions { triangulate: true, single_index: true, ..Default::default() };
     let obj_dir = path.parent().unwrap_or(Path::new("")).to_path_buf();
     // The folder of each loaded material, in tobj's merge order.
     let material_dirs: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
     let loader = |mtl: &Path| {
         let full = obj_dir.join(mtl);
-        let result = tobj::load_mtl(&full);
-        match &result {
-            Ok((mats, _)) => {
+        let loaded = read_mtl(&full)
+            .and_then(|text| tobj::load_mtl_buf(&mut Cursor::new(text.as_bytes())).map_err(|e| e.to_string()));
+        match loaded {
+            Ok((mats, names)) => {
                 let dir = full.parent().unwrap_or(Path::new("")).to_path_buf();
-                let mut dirs = material_dirs.borrow_mut();
-                for _ in 0..mats.len() {
-                    dirs.push(dir.clone());
-                }
+                material_dirs.borrow_mut().extend(std::iter::repeat_n(dir, mats.len()));
+                Ok((mats, names))
             }
-            Err(e) => eprintln!(
-                "warning: {}: material library {} could not be loaded ({e}); using default materials",
-                path.display(),
-                full.display()
-            ),
+            Err(e) => {
+                eprintln!(
+                    "warning: {}: material library {} could not be loaded ({e}); using default materials",
+                    path.display(),
+                    full.display()
+                );
+                Err(tobj::LoadError::OpenFileFailed)
+            }
         }
-        result
     };
     let (models, materials) = tobj::load_obj_buf(&mut Cursor::new(text.as_bytes()), &options, loader)
-        .map_err(|e| parse_error(path, &text, e))?;
+        .map_err(|e| parse_error(path, text, e))?;
     let materials = materials.unwrap_or_default();
     let dirs = material_dirs.into_inner();
     let mut model = ObjModel::default();
@@ -90,7 +126,35 @@ pub fn load_obj(path: &Path) -> Result<ObjModel, CoreError> {
             convert_mesh(&m.mesh).map_err(|msg| CoreError::obj(path, None, format!("mesh '{}': {msg}", m.name)))?;
         model.meshes.push(ObjMesh { name: m.name, data, material });
     }
+    check_drawable(path, text, &model)?;
     Ok(model)
+}
+
+/// A model with no triangles has nothing to draw and an empty box to frame.
+fn check_drawable(path: &Path, text: &str, model: &ObjModel) -> Result<(), CoreError> {
+    if model.meshes.iter().any(|m| m.data.triangle_count() > 0) {
+        return Ok(());
+    }
+    let (v, f) = count_statements(text);
+    let message = match (v, f) {
+        (0, _) => "no vertices ('v' lines): nothing to draw".to_string(),
+        (v, 0) => format!("no faces ('f' lines) among {v} vertices: nothing to draw"),
+        (v, f) => format!("no triangles from {f} faces and {v} vertices: nothing to draw"),
+    };
+    Err(CoreError::obj(path, None, message))
+}
+
+/// `v` and `f` statements in `text`.
+fn count_statements(text: &str) -> (usize, usize) {
+    let mut counts = (0, 0);
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => counts.0 += 1,
+            Some("f") => counts.1 += 1,
+            _ => {}
+        }
+    }
+    counts
 }
 
 fn parse_error(path: &Path, text: &str, e: tobj::LoadError) -> CoreError {

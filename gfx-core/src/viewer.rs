@@ -1,0 +1,57 @@
+//! A scene that shows one OBJ model: the camera frames its bounds, with a ground plane, a sun
+//! and a light at the eye. This is the demo's `--model`, here so that it can be tested and
+//! fuzzed without a GL context.
+
+use std::path::Path;
+
+use crate::error::CoreError;
+use crate::obj::ObjModel;
+use crate::{primitives, Camera, Material, PointLight, Scene, Sun};
+use glam::{Mat4, Vec3};
+
+/// The largest model extent framed (1e15 units): beyond it the camera's depth range loses all
+/// precision in f32.
+pub const MAX_EXTENT: f32 = 1e15;
+
+/// The viewer scene of `model`, loaded from `source` (named in errors). Errors when there is
+/// nothing to frame: no geometry, or bounds that are not finite or beyond [`MAX_EXTENT`].
+pub fn model_scene(model: ObjModel, source: &Path, aspect: f32) -> Result<Scene, CoreError> {
+    let fail = |message: String| CoreError::obj(source, None, message);
+    if !(aspect.is_finite() && aspect > 0.0) {
+        return Err(fail(format!("aspect ratio {aspect} is not a positive number")));
+    }
+    let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, 1.0, aspect, 0.1, 100.0));
+    s.add_obj(model);
+    let b = s.bounds();
+    if b.is_empty() {
+        return Err(fail("no geometry to frame: the model's bounding box is empty".into()));
+    }
+    let extent = b.extent().length();
+    if !(extent.is_finite() && extent <= MAX_EXTENT && b.center().is_finite()) {
+        return Err(fail(format!(
+            "cannot frame the model: its bounding box {:?}..{:?} is larger than {MAX_EXTENT:e}",
+            b.min.to_array(),
+            b.max.to_array()
+        )));
+    }
+    let radius = (extent * 0.5).max(1e-3);
+    let eye = b.center() + Vec3::new(0.6, 0.45, 1.0).normalize() * radius * 2.4;
+    s.camera = Camera::looking_at(eye, b.center(), 60f32.to_radians(), aspect, radius * 0.01, radius * 20.0);
+    let ground = s.add_mesh(primitives::plane(radius * 8.0, radius * 8.0, 1, 4.0));
+    let gm = s.add_material(Material {
+        name: "ground".into(),
+        albedo: Vec3::splat(0.5),
+        roughness: 0.8,
+        metallic: 0.0,
+        ..Material::default()
+    });
+    s.add_draw(ground, gm, Mat4::from_translation(Vec3::new(b.center().x, b.min.y, b.center().z)));
+    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
+    s.point_lights.push(PointLight { position: eye, color: Vec3::ONE, intensity: 2.0, range: radius * 10.0 });
+    s.ambient = Vec3::splat(0.1);
+    if !s.camera.view_projection().is_finite() {
+        return Err(fail(format!("cannot frame the model: the camera for radius {radius:e} is not finite")));
+    }
+    s.validate().map_err(|e| fail(e.to_string()))?;
+    Ok(s)
+}
