@@ -1,6 +1,6 @@
 //! `#include` expansion and the line-level helpers of the preprocessor.
 
-use super::{syntax, PreprocessError, SourceLoader};
+use super::{syntax, PreprocessError, SourceLoader, MAX_INCLUDE_DEPTH, MAX_STAGE_BYTES};
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
 use std::rc::Rc;
@@ -55,6 +55,12 @@ impl Ctx<'_> {
         writeln!(out.source, "{}", super::line_directive(index, first)).unwrap();
         for (i, line) in lines.iter().enumerate() {
             let n = first + i as u32;
+            if out.source.len() > MAX_STAGE_BYTES {
+                // A file included many times over (a diamond without `#pragma once`) grows
+                // exponentially with the depth.
+                let msg = format!("the expanded stage exceeds {MAX_STAGE_BYTES} bytes: is a file included many times without #pragma once?");
+                return Err(syntax(file, n, msg));
+            }
             let d = directive(line);
             if directive_is(d, "version") {
                 let msg = "remove #version, the preprocessor prepends it";
@@ -90,6 +96,9 @@ impl Ctx<'_> {
                 chain.push(target);
                 let (file, line) = (file.to_string(), n);
                 return Err(PreprocessError::IncludeCycle { chain, file, line });
+            }
+            if stack.len() >= MAX_INCLUDE_DEPTH {
+                return Err(syntax(file, n, format!("includes nested deeper than {MAX_INCLUDE_DEPTH} files")));
             }
             let text = self.load(&target, Some((file, n)))?;
             if out.once.contains(&target) {

@@ -91,6 +91,13 @@ pub struct StageSource {
     pub files: Vec<String>,
 }
 
+/// The largest expanded source of one stage (4 MiB; glfx's largest is under 64 KiB). Past it,
+/// preprocessing fails instead of exhausting memory on an include graph that fans out.
+pub const MAX_STAGE_BYTES: usize = 4 << 20;
+
+/// The deepest `#include` nesting accepted.
+pub const MAX_INCLUDE_DEPTH: usize = 32;
+
 /// Every `#line` encodes its file in the line number too: file `k`, line `n` is emitted as
 /// `#line k*LINE_STRIDE+n k`. Mesa reports the wrong source-string number for many errors
 /// (always 0), but keeps line numbers right, so the mapping reads the file from the line.

@@ -367,3 +367,35 @@ fn closure_loader_works() {
     let p = preprocess("c.glsl", &loader, &[]).unwrap();
     assert_eq!(stages(&p), [Stage::Compute]);
 }
+
+/// Files `f0.glsl` .. `f{n}.glsl` where each includes the next `fan` times (no `#pragma once`).
+fn fan_out(depth: usize, fan: usize) -> HashMap<String, String> {
+    let mut files = HashMap::new();
+    let include = |i: usize| format!("#include \"f{i}.glsl\"\n").repeat(fan);
+    files.insert("f0.glsl".to_string(), format!("#VERTEX\n{}#FRAGMENT\nvoid main(){{}}\n", include(1)));
+    for i in 1..depth {
+        files.insert(format!("f{i}.glsl"), include(i + 1));
+    }
+    files.insert(format!("f{depth}.glsl"), "float x = 1.0; // some text to copy\n".to_string());
+    files
+}
+
+#[test]
+fn include_fan_out_is_refused_not_expanded() {
+    // Fuzz regression (fuzz/corpus/preprocess/fan_out): 20^7 copies of f7 ran the preprocessor
+    // out of time and memory.
+    let t = std::time::Instant::now();
+    let err = preprocess("f0.glsl", &fan_out(7, 20), &[]).unwrap_err().to_string();
+    assert!(err.contains(&format!("the expanded stage exceeds {MAX_STAGE_BYTES} bytes")), "{err}");
+    assert!(t.elapsed().as_secs() < 5, "took {:?}", t.elapsed());
+    // A modest fan-out is fine.
+    assert!(preprocess("f0.glsl", &fan_out(3, 4), &[]).is_ok());
+}
+
+#[test]
+fn include_depth_is_limited() {
+    let deep = fan_out(MAX_INCLUDE_DEPTH + 5, 1);
+    let err = preprocess("f0.glsl", &deep, &[]).unwrap_err().to_string();
+    assert!(err.ends_with(&format!("includes nested deeper than {MAX_INCLUDE_DEPTH} files")), "{err}");
+    assert!(preprocess("f0.glsl", &fan_out(MAX_INCLUDE_DEPTH - 2, 1), &[]).is_ok());
+}
