@@ -11,7 +11,7 @@
 
 use crate::error::CoreError;
 use crate::mesh::MeshData;
-use crate::obj_scan::find_bad_line;
+use crate::obj_scan::{find_bad_line, find_bad_mtl_line};
 use crate::scene::{Material, MaterialPaths};
 use crate::tangents::unit_or;
 use glam::{Vec2, Vec3};
@@ -91,8 +91,11 @@ pub fn parse_obj(
     let material_dirs: RefCell<Vec<PathBuf>> = RefCell::new(Vec::new());
     let loader = |mtl: &Path| {
         let full = obj_dir.join(mtl);
-        let loaded = read_mtl(&full)
-            .and_then(|text| tobj::load_mtl_buf(&mut Cursor::new(text.as_bytes())).map_err(|e| e.to_string()));
+        let loaded = read_mtl(&full).and_then(|text| match find_bad_mtl_line(&text) {
+            // Validated first: tobj panics on some bad lines (see `find_bad_mtl_line`).
+            Some((line, detail)) => Err(format!("line {line}: {detail}")),
+            None => tobj::load_mtl_buf(&mut Cursor::new(text.as_bytes())).map_err(|e| e.to_string()),
+        });
         match loaded {
             Ok((mats, names)) => {
                 let dir = full.parent().unwrap_or(Path::new("")).to_path_buf();

@@ -87,3 +87,19 @@ pub(crate) fn find_bad_line(text: &str) -> Option<(usize, String)> {
     }
     None
 }
+
+/// The first MTL line that would make `tobj` panic instead of failing: a colour statement
+/// (`Ka`, `Kd`, `Ks`, `Ke`) with fewer than three values. tobj 4.0.5 `unwrap`s the
+/// conversion of what it read to `[f32; 3]` (src/lib.rs:783, `parse_float3`).
+pub(crate) fn find_bad_mtl_line(text: &str) -> Option<(usize, String)> {
+    for (i, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if let Some(k @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+            let n = words.count();
+            if n < 3 {
+                return Some((i + 1, format!("'{k}' needs 3 values, got {n}")));
+            }
+        }
+    }
+    None
+}

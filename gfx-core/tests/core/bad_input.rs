@@ -139,3 +139,16 @@ fn mtl_textures_missing_not_images_or_huge_fall_back_to_one_pixel() {
     }
     scene.validate().unwrap();
 }
+
+#[test]
+fn mtl_colour_with_two_values_is_a_warning_not_a_tobj_panic() {
+    // Fuzz regression (obj_scene): tobj 4.0.5 panics in parse_float3 on `Kd 0.8 0.21`.
+    for bad in ["Kd 0.8 0.21", "Ka", "Ks 1", "Ke 1 2"] {
+        let mtl = format!("newmtl a\n{bad}\n");
+        let read = move |_: &Path| Ok(mtl.clone());
+        let obj = "mtllib m.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let model = parse_obj(Path::new("m.obj"), obj, &read).expect(bad);
+        assert!(model.materials.is_empty(), "{bad}: the library is skipped with a warning");
+        assert_eq!(model.meshes[0].material, None);
+    }
+}
