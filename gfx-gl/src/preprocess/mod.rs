@@ -91,9 +91,9 @@ pub struct StageSource {
     pub files: Vec<String>,
 }
 
-/// The largest expanded source of one stage (4 MiB; glfx's largest is under 64 KiB). Past it,
+/// The largest expanded source of one stage (1 MiB; all of glfx's shaders together are 40 KB). Past it,
 /// preprocessing fails instead of exhausting memory on an include graph that fans out.
-pub const MAX_STAGE_BYTES: usize = 4 << 20;
+pub const MAX_STAGE_BYTES: usize = 1 << 20;
 
 /// The deepest `#include` nesting accepted.
 pub const MAX_INCLUDE_DEPTH: usize = 32;

@@ -382,7 +382,7 @@ fn fan_out(depth: usize, fan: usize) -> HashMap<String, String> {
 
 #[test]
 fn include_fan_out_is_refused_not_expanded() {
-    // Fuzz regression (fuzz/corpus/preprocess/fan_out): 20^7 copies of f7 ran the preprocessor
+    // Found while fuzzing the preprocessor: 20^7 copies of f7 (a 2.7 KB input) ran it
     // out of time and memory.
     let t = std::time::Instant::now();
     let err = preprocess("f0.glsl", &fan_out(7, 20), &[]).unwrap_err().to_string();
