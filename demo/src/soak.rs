@@ -1,6 +1,262 @@
-//! stub
-use anyhow::Result;
-use demo::cli::Args;
-pub fn run(_args: &Args, _scene: gfx_core::Scene) -> Result<()> {
-    Ok(())
+//! `demo soak --frames N`: the default scene, headless, for N frames. Every few frames one step
+//! of a cycle runs: resizes (1x1, 0x0, back, and 4096x2160 in the second cycle), every effect
+//! toggled, every tone mapper and preset, and the sky shader reloaded broken and then good from
+//! a temporary `--shader-dir`. Each cycle ends in the start state, where the GL live-object
+//! count must equal its start value; RSS must not grow by more than 1% after the warm-up (the
+//! first two cycles). Every 500 frames it prints the object count, RSS and GL errors.
+
+use std::path::PathBuf;
+
+use anyhow::{bail, Context as _, Result};
+use demo::cli::{Args, Effect, Named, PresetName, ToneMapper};
+use gfx_core::Scene;
+use gfx_gl::{Context, PassTimer};
+
+use crate::app::{open_context, timing_mode};
+use crate::presets::{operator, Preset};
+use crate::renderer::{Features, Renderer};
+
+/// Frames between two steps.
+const STEP_FRAMES: u64 = 5;
+/// Frames between two reports.
+const REPORT_FRAMES: u64 = 500;
+/// Cycles before the RSS baseline is taken.
+const WARMUP_CYCLES: u64 = 2;
+/// The largest allowed RSS growth after the warm-up.
+const MAX_RSS_GROWTH: f64 = 0.01;
+/// The hot-reloaded shader and its good text.
+const SHADER: (&str, &str) = ("sky.glsl", include_str!("sky.glsl"));
+
+/// One perturbation.
+#[derive(Clone, Copy, Debug)]
+enum Step {
+    Resize(u32, u32),
+    ResizeBack,
+    /// Turns the effect off if it is on, on if it is off.
+    EffectFlip(Effect),
+    EffectsBack,
+    ToneMapper(ToneMapper),
+    ToneMapperBack,
+    Preset(PresetName),
+    PresetBack,
+    Shader {
+        broken: bool,
+    },
+}
+
+/// The steps of cycle `n`; the last ones restore the start state.
+fn cycle(n: u64, start: PresetName) -> Vec<Step> {
+    let mut s = vec![Step::Resize(1, 1), Step::Resize(0, 0), Step::ResizeBack];
+    if n == 1 {
+        s.extend([Step::Resize(4096, 2160), Step::ResizeBack]);
+    }
+    s.push(Step::Shader { broken: true });
+    s.extend(Effect::NAMES.iter().map(|&(_, e)| Step::EffectFlip(e)));
+    s.push(Step::EffectsBack);
+    s.push(Step::Shader { broken: false });
+    s.extend(ToneMapper::NAMES.iter().map(|&(_, t)| Step::ToneMapper(t)));
+    s.push(Step::ToneMapperBack);
+    s.extend(PresetName::NAMES.iter().filter(|(_, p)| *p != start).map(|&(_, p)| Step::Preset(p)));
+    s.push(Step::PresetBack);
+    s
+}
+
+/// The soak's state: the renderer and what the steps change.
+struct Soak<'a> {
+    ctx: Context,
+    args: &'a Args,
+    scene: Scene,
+    renderer: Renderer,
+    shader_dir: PathBuf,
+}
+
+impl Soak<'_> {
+    fn renderer(ctx: &Context, args: &Args, scene: &Scene, preset: PresetName, size: (u32, u32)) -> Result<Renderer> {
+        let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+        let preset = Preset::from_args(&Args { preset, ..args.clone() });
+        Renderer::new(ctx, scene, size, Features::from_effects(&args.effects), preset, timer)
+    }
+
+    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.renderer.resize(size)?;
+        if size.0 > 0 && size.1 > 0 {
+            self.scene.camera.set_viewport(size.0, size.1);
+        }
+        Ok(())
+    }
+
+    fn apply(&mut self, step: Step) -> Result<()> {
+        let base = (self.args.width, self.args.height);
+        let f = &mut self.renderer.features;
+        match step {
+            Step::EffectFlip(Effect::NormalMaps) => f.normal_maps = !f.normal_maps,
+            Step::EffectFlip(Effect::Shadows) => f.shadows = !f.shadows,
+            Step::EffectFlip(Effect::Bloom) => f.post.bloom = !f.post.bloom,
+            Step::EffectFlip(Effect::Scattering) => f.post.scattering = !f.post.scattering,
+            Step::EffectFlip(Effect::Flare) => f.post.flare = !f.post.flare,
+            Step::EffectsBack => *f = Features::from_effects(&self.args.effects),
+            _ => {}
+        }
+        match step {
+            Step::Resize(w, h) => self.resize((w, h))?,
+            Step::ResizeBack => self.resize(base)?,
+            Step::EffectFlip(_) | Step::EffectsBack => {}
+            Step::ToneMapper(t) => self.set_operator(operator(t))?,
+            Step::ToneMapperBack => {
+                let t = Preset::from_args(self.args).post.tonemap.operator;
+                self.set_operator(t)?
+            }
+            Step::Preset(p) => self.rebuild(p)?,
+            Step::PresetBack => self.rebuild(self.args.preset)?,
+            Step::Shader { broken } => self.write_shader(broken)?,
+        }
+        Ok(())
+    }
+
+    fn set_operator(&mut self, op: effects::tonemap::Operator) -> Result<()> {
+        let post = self.renderer.post();
+        let t = effects::tonemap::TonemapSettings { operator: op, ..post.settings().tonemap.clone() };
+        Ok(post.set_tonemap(t)?)
+    }
+
+    /// A new renderer for `preset`; the old one and every GL object it held are dropped.
+    fn rebuild(&mut self, preset: PresetName) -> Result<()> {
+        let features = self.renderer.features.clone();
+        let size = (self.args.width, self.args.height);
+        self.renderer = Soak::renderer(&self.ctx, self.args, &self.scene, preset, size)?;
+        self.renderer.features = features;
+        Ok(())
+    }
+
+    /// Writes the sky shader into the override folder: broken (a `#error`) or good.
+    fn write_shader(&self, broken: bool) -> Result<()> {
+        let (name, good) = SHADER;
+        let text = if broken { format!("{good}\n#error soak: broken on purpose\n") } else { good.to_string() };
+        let path = self.shader_dir.join(name);
+        std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+    }
+}
+
+/// Resident set size in bytes, from `/proc/self/statm` (pages of 4 KiB).
+fn rss_bytes() -> u64 {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
+    statm.split_whitespace().nth(1).and_then(|p| p.parse::<u64>().ok()).unwrap_or(0) * 4096
+}
+
+fn mib(bytes: u64) -> f64 {
+    bytes as f64 / (1024.0 * 1024.0)
+}
+
+/// Runs the soak; an error (exit code 1) on a leak, RSS growth or GL error.
+pub fn run(args: &Args, scene: Scene) -> Result<()> {
+    let frames = args.frames.context("soak needs --frames")?;
+    let shader_dir = std::env::temp_dir().join(format!("glfx-soak-{}", std::process::id()));
+    std::fs::create_dir_all(&shader_dir).with_context(|| format!("creating {}", shader_dir.display()))?;
+    let result = soak(args, scene, frames, shader_dir.clone());
+    let _ = std::fs::remove_dir_all(&shader_dir);
+    result
+}
+
+fn soak(args: &Args, scene: Scene, frames: u64, shader_dir: PathBuf) -> Result<()> {
+    let args = Args { headless: true, shader_dir: Some(shader_dir.clone()), ..args.clone() };
+    std::fs::write(shader_dir.join(SHADER.0), SHADER.1)?;
+    let ctx = open_context(&args)?;
+    let renderer = Soak::renderer(&ctx, &args, &scene, args.preset, (args.width, args.height))?;
+    let mut s = Soak { ctx: ctx.clone(), args: &args, scene, renderer, shader_dir };
+    let window = ctx.window().context("the soak's context has no SDL window")?;
+    let mut monitor = Monitor::default();
+    let (mut n, mut steps, mut step_i) = (0u64, cycle(0, args.preset), 0usize);
+    for frame in 0..frames {
+        if frame > 0 && frame % STEP_FRAMES == 0 {
+            if step_i == steps.len() {
+                monitor.end_of_cycle(&ctx, n, frame)?;
+                (n, step_i) = (n + 1, 0);
+                steps = cycle(n, args.preset);
+            }
+            s.apply(steps[step_i])?;
+            step_i += 1;
+        }
+        ctx.poll_shaders();
+        let camera = s.scene.camera;
+        s.renderer.render(&s.scene, &camera)?;
+        window.swap();
+        if frame == 0 {
+            monitor.start(&ctx);
+        }
+        if (frame + 1) % REPORT_FRAMES == 0 || frame + 1 == frames {
+            monitor.report(&ctx, frame + 1)?;
+        }
+    }
+    monitor.summary(&ctx, frames, n)
+}
+
+/// The figures the soak checks.
+#[derive(Default)]
+struct Monitor {
+    start_objects: i64,
+    start_rss: u64,
+    warm_rss: Option<u64>,
+    max_rss: u64,
+    gl_errors: u64,
+}
+
+impl Monitor {
+    fn start(&mut self, ctx: &Context) {
+        (self.start_objects, self.start_rss) = (ctx.live_objects(), rss_bytes());
+        println!("soak start: {} GL objects, RSS {:.1} MiB", self.start_objects, mib(self.start_rss));
+    }
+
+    /// Called in the start state after cycle `n`.
+    fn end_of_cycle(&mut self, ctx: &Context, n: u64, frame: u64) -> Result<()> {
+        let objects = ctx.live_objects();
+        if objects != self.start_objects {
+            bail!(
+                "soak: after cycle {n} (frame {frame}) {objects} GL objects are alive, {} at the start",
+                self.start_objects
+            );
+        }
+        let rss = rss_bytes();
+        self.max_rss = self.max_rss.max(rss);
+        match self.warm_rss {
+            None if n + 1 >= WARMUP_CYCLES => self.warm_rss = Some(rss),
+            Some(warm) if rss as f64 > warm as f64 * (1.0 + MAX_RSS_GROWTH) => bail!(
+                "soak: RSS grew from {:.1} MiB after the warm-up to {:.1} MiB after cycle {n} (limit +{}%)",
+                mib(warm),
+                mib(rss),
+                MAX_RSS_GROWTH * 100.0
+            ),
+            _ => {}
+        }
+        Ok(())
+    }
+
+    fn report(&mut self, ctx: &Context, frame: u64) -> Result<()> {
+        let errors = match ctx.check_gl_errors() {
+            Ok(()) => "none".to_string(),
+            Err(e) => {
+                self.gl_errors += 1;
+                e.lines().next().unwrap_or("").to_string()
+            }
+        };
+        let rss = rss_bytes();
+        println!("soak frame {frame}: {} GL objects, RSS {:.1} MiB, GL errors: {errors}", ctx.live_objects(), mib(rss));
+        Ok(())
+    }
+
+    fn summary(&self, ctx: &Context, frames: u64, cycles: u64) -> Result<()> {
+        let (rss, warm) = (rss_bytes(), self.warm_rss.map_or("-".into(), |w| format!("{:.1} MiB", mib(w))));
+        println!(
+            "soak done: {frames} frames, {cycles} cycles; GL objects {} at the start, {} now; RSS {:.1} MiB at the start, {warm} after the warm-up, {:.1} MiB at the end (max at a cycle end {:.1} MiB); {} reports with GL errors",
+            self.start_objects,
+            ctx.live_objects(),
+            mib(self.start_rss),
+            mib(rss),
+            mib(self.max_rss),
+            self.gl_errors
+        );
+        if self.gl_errors > 0 {
+            bail!("soak: GL errors were reported");
+        }
+        Ok(())
+    }
 }
