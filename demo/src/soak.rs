@@ -42,12 +42,14 @@ enum Step {
     Shader {
         broken: bool,
     },
+    /// Compares the object count with the previous checkpoint of the same cycle.
+    Checkpoint,
 }
 
-/// The steps of cycle `n`; the last ones restore the start state.
-fn cycle(n: u64, start: PresetName) -> Vec<Step> {
-    let mut s = vec![Step::Resize(1, 1), Step::Resize(0, 0), Step::ResizeBack];
-    if n == 1 {
+/// Resizes, effect flips, tone mappers and a shader reload, ending in the start state.
+fn perturb(s: &mut Vec<Step>, big: bool) {
+    s.extend([Step::Resize(1, 1), Step::Resize(0, 0), Step::ResizeBack]);
+    if big {
         s.extend([Step::Resize(4096, 2160), Step::ResizeBack]);
     }
     s.push(Step::Shader { broken: true });
@@ -56,6 +58,18 @@ fn cycle(n: u64, start: PresetName) -> Vec<Step> {
     s.push(Step::Shader { broken: false });
     s.extend(ToneMapper::NAMES.iter().map(|&(_, t)| Step::ToneMapper(t)));
     s.push(Step::ToneMapperBack);
+}
+
+/// The steps of cycle `n`. The perturbations run twice on one renderer: the first pass may
+/// create objects that are kept for reuse (a tone mapper's program), the second must create
+/// none, which the checkpoints compare. Then every other preset, and back: a new renderer, so
+/// the cycle ends with the object count of the first frame.
+fn cycle(n: u64, start: PresetName) -> Vec<Step> {
+    let mut s = Vec::new();
+    perturb(&mut s, n == 1);
+    s.push(Step::Checkpoint);
+    perturb(&mut s, false);
+    s.push(Step::Checkpoint);
     s.extend(PresetName::NAMES.iter().filter(|(_, p)| *p != start).map(|&(_, p)| Step::Preset(p)));
     s.push(Step::PresetBack);
     s
@@ -100,7 +114,7 @@ impl Soak<'_> {
         match step {
             Step::Resize(w, h) => self.resize((w, h))?,
             Step::ResizeBack => self.resize(base)?,
-            Step::EffectFlip(_) | Step::EffectsBack => {}
+            Step::EffectFlip(_) | Step::EffectsBack | Step::Checkpoint => {}
             Step::ToneMapper(t) => self.set_operator(operator(t))?,
             Step::ToneMapperBack => {
                 let t = Preset::from_args(self.args).post.tonemap.operator;
@@ -137,8 +151,18 @@ impl Soak<'_> {
     }
 }
 
-/// Resident set size in bytes, from `/proc/self/statm` (pages of 4 KiB).
+/// Resident set size in bytes, from `/proc/self/statm` (pages of 4 KiB), after glibc has given
+/// its free heap memory back to the system: what is measured is the memory in use, not the
+/// allocator's cache (a freed 64 MiB arena heap otherwise lingers for a few cycles).
 fn rss_bytes() -> u64 {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn malloc_trim(pad: usize) -> i32;
+        }
+        // SAFETY: glibc's malloc_trim takes no pointers and may be called at any time.
+        unsafe { malloc_trim(0) };
+    }
     let statm = std::fs::read_to_string("/proc/self/statm").unwrap_or_default();
     statm.split_whitespace().nth(1).and_then(|p| p.parse::<u64>().ok()).unwrap_or(0) * 4096
 }
@@ -173,7 +197,10 @@ fn soak(args: &Args, scene: Scene, frames: u64, shader_dir: PathBuf) -> Result<(
                 (n, step_i) = (n + 1, 0);
                 steps = cycle(n, args.preset);
             }
-            s.apply(steps[step_i])?;
+            match steps[step_i] {
+                Step::Checkpoint => monitor.checkpoint(&ctx, n, frame)?,
+                step => s.apply(step)?,
+            }
             step_i += 1;
         }
         ctx.poll_shaders();
@@ -194,6 +221,7 @@ fn soak(args: &Args, scene: Scene, frames: u64, shader_dir: PathBuf) -> Result<(
 #[derive(Default)]
 struct Monitor {
     start_objects: i64,
+    checkpoint: Option<i64>,
     start_rss: u64,
     warm_rss: Option<u64>,
     max_rss: u64,
@@ -204,6 +232,19 @@ impl Monitor {
     fn start(&mut self, ctx: &Context) {
         (self.start_objects, self.start_rss) = (ctx.live_objects(), rss_bytes());
         println!("soak start: {} GL objects, RSS {:.1} MiB", self.start_objects, mib(self.start_rss));
+    }
+
+    /// The first checkpoint of a cycle records the object count, the second compares.
+    fn checkpoint(&mut self, ctx: &Context, n: u64, frame: u64) -> Result<()> {
+        let objects = ctx.live_objects();
+        match self.checkpoint.take() {
+            None => self.checkpoint = Some(objects),
+            Some(first) if first != objects => bail!(
+                "soak: cycle {n} (frame {frame}): {objects} GL objects after the second pass, {first} after the first"
+            ),
+            Some(_) => {}
+        }
+        Ok(())
     }
 
     /// Called in the start state after cycle `n`.
@@ -246,7 +287,7 @@ impl Monitor {
     fn summary(&self, ctx: &Context, frames: u64, cycles: u64) -> Result<()> {
         let (rss, warm) = (rss_bytes(), self.warm_rss.map_or("-".into(), |w| format!("{:.1} MiB", mib(w))));
         println!(
-            "soak done: {frames} frames, {cycles} cycles; GL objects {} at the start, {} now; RSS {:.1} MiB at the start, {warm} after the warm-up, {:.1} MiB at the end (max at a cycle end {:.1} MiB); {} reports with GL errors",
+            "soak done: {frames} frames, {cycles} full cycles; GL objects {} at the start, {} now; RSS {:.1} MiB at the start, {warm} after the warm-up, {:.1} MiB at the end (max at a cycle end {:.1} MiB); {} reports with GL errors",
             self.start_objects,
             ctx.live_objects(),
             mib(self.start_rss),

@@ -13,7 +13,7 @@ fn soak_300_frames_keeps_the_object_count() {
         .expect("run the soak");
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "soak failed:\n{stdout}\n{stderr}");
-    assert!(stdout.contains("soak done: 300 frames, 2 cycles;"), "{stdout}");
+    assert!(stdout.contains("soak done: 300 frames, 1 full cycles;"), "{stdout}");
     assert!(stdout.contains("0 reports with GL errors"), "{stdout}");
     // The broken shader was reported and the good one reloaded, each cycle.
     assert!(stderr.matches("shader reload failed").count() >= 2, "{stderr}");
