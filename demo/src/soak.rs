@@ -22,6 +22,8 @@ const STEP_FRAMES: u64 = 5;
 const REPORT_FRAMES: u64 = 500;
 /// Cycles before the RSS baseline is taken.
 const WARMUP_CYCLES: u64 = 2;
+/// RSS is the least of this many last cycle ends.
+const SETTLE_CYCLES: usize = 3;
 /// The largest allowed RSS growth after the warm-up.
 const MAX_RSS_GROWTH: f64 = 0.01;
 /// The hot-reloaded shader and its good text.
@@ -224,6 +226,9 @@ struct Monitor {
     checkpoint: Option<i64>,
     start_rss: u64,
     warm_rss: Option<u64>,
+    recent_rss: Vec<u64>,
+    settled_rss: u64,
+    end_objects: i64,
     max_rss: u64,
     gl_errors: u64,
 }
@@ -256,14 +261,24 @@ impl Monitor {
                 self.start_objects
             );
         }
+        self.end_objects = objects;
+        // The driver frees deleted resources once the GPU (llvmpipe's threads) is done with them.
+        unsafe { gfx_gl::gl::Finish() };
         let rss = rss_bytes();
         self.max_rss = self.max_rss.max(rss);
+        self.recent_rss.push(rss);
+        if self.recent_rss.len() > SETTLE_CYCLES {
+            self.recent_rss.remove(0);
+        }
+        // A leak raises every sample; a transient peak (a driver's deferred free) only one.
+        let settled = self.recent_rss.iter().copied().min().unwrap_or(rss);
+        self.settled_rss = settled;
         match self.warm_rss {
-            None if n + 1 >= WARMUP_CYCLES => self.warm_rss = Some(rss),
-            Some(warm) if rss as f64 > warm as f64 * (1.0 + MAX_RSS_GROWTH) => bail!(
-                "soak: RSS grew from {:.1} MiB after the warm-up to {:.1} MiB after cycle {n} (limit +{}%)",
+            None if n + 1 >= WARMUP_CYCLES => self.warm_rss = Some(settled),
+            Some(warm) if settled as f64 > warm as f64 * (1.0 + MAX_RSS_GROWTH) => bail!(
+                "soak: RSS grew from {:.1} MiB after the warm-up to {:.1} MiB (the least of the last {SETTLE_CYCLES} cycle ends) after cycle {n} (limit +{}%)",
                 mib(warm),
-                mib(rss),
+                mib(settled),
                 MAX_RSS_GROWTH * 100.0
             ),
             _ => {}
@@ -285,14 +300,18 @@ impl Monitor {
     }
 
     fn summary(&self, ctx: &Context, frames: u64, cycles: u64) -> Result<()> {
-        let (rss, warm) = (rss_bytes(), self.warm_rss.map_or("-".into(), |w| format!("{:.1} MiB", mib(w))));
+        let warm = self.warm_rss.map_or("-".into(), |w| format!("{:.1} MiB", mib(w)));
         println!(
-            "soak done: {frames} frames, {cycles} full cycles; GL objects {} at the start, {} now; RSS {:.1} MiB at the start, {warm} after the warm-up, {:.1} MiB at the end (max at a cycle end {:.1} MiB); {} reports with GL errors",
+            "soak done: {frames} frames, {cycles} full cycles; GL objects {} at the start, {} at the last cycle end, \
+             {} now; RSS {:.1} MiB at the start, {warm} after the warm-up, {:.1} MiB at the last cycle ends \
+             (highest single cycle end {:.1} MiB), {:.1} MiB now; {} reports with GL errors",
             self.start_objects,
+            self.end_objects,
             ctx.live_objects(),
             mib(self.start_rss),
-            mib(rss),
+            mib(self.settled_rss),
             mib(self.max_rss),
+            mib(rss_bytes()),
             self.gl_errors
         );
         if self.gl_errors > 0 {
