@@ -65,6 +65,7 @@ impl Preset {
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
     pub fn from_args(args: &Args) -> Preset {
         let mut p = Preset::named(args.preset);
+        p.shadow.cache = args.static_shadows;
         if args.scene == SceneName::Spheres && args.model.is_none() {
             // The benchmark scene is specified with 2048² shadow maps (per cascade).
             p.shadow.map_size = if p.shadow.cascades == 1 { 2048 } else { 4096 };

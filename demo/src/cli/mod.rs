@@ -63,6 +63,9 @@ pub struct Args {
     pub json: Option<PathBuf>,
     pub debug: Vec<DebugView>,
     pub all_presets: bool,
+    /// Keep the shadow map while nothing it depends on changed (`ShadowSettings::cache`);
+    /// `--dynamic-shadows` redraws it every frame, as a dynamic scene (and the peer by default) does.
+    pub static_shadows: bool,
     pub help: bool,
 }
 
@@ -89,6 +92,7 @@ impl Default for Args {
             json: None,
             debug: Vec::new(),
             all_presets: false,
+            static_shadows: true,
             help: false,
         }
     }
@@ -135,6 +139,8 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("json") => a.json = Some(check::path("--json", p.value())?),
             Long("debug") => a.debug = check::list("--debug", &text(&mut p, "--debug")?)?,
             Long("all-presets") => a.all_presets = true,
+            Long("dynamic-shadows") => a.static_shadows = false,
+            Long("static-shadows") => a.static_shadows = true,
             Long("help") | Short('?') => a.help = true,
             other => return Err(usage!("{} (see --help)", other.unexpected())),
         }
@@ -173,7 +179,7 @@ OPTIONS:
         --exposure <X>        exposure multiplier (default 1)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
-        --headless            no window (SDL offscreen driver)
+        --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)
         --frames <N>          render N frames, then exit
         --screenshot <PATH>   write a PNG of the last frame (with --frames)
         --shader-dir <DIR>    read and hot-reload shaders from DIR
@@ -181,6 +187,8 @@ OPTIONS:
         --debug <LIST>        start with debug views: {debug}
         --json <PATH>         (bench) also write the table as JSON
         --all-presets         (bench) also time every pass under each preset
+        --dynamic-shadows     redraw the shadow map every frame (default: keep it while the sun,
+                              the casters and the cascade fit are unchanged; --static-shadows)
         --help                this text
 
 KEYS:

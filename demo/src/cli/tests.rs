@@ -23,6 +23,9 @@ fn defaults_and_flags() {
     assert_eq!(args("-tick_rate 30").unwrap().tick_rate, 30.0);
     assert_eq!(args("--width=320 -h180").unwrap().height, 180);
     assert!(args("--help").unwrap().help);
+    assert!(a.static_shadows, "shadow caching is the default");
+    assert!(!args("--dynamic-shadows").unwrap().static_shadows);
+    assert!(args("--dynamic-shadows --static-shadows").unwrap().static_shadows);
 }
 
 #[test]
