@@ -5,7 +5,7 @@
 use demo::cli::{Args, Named};
 use serde::Serialize;
 
-use crate::bench::Step;
+use crate::bench::{GeometryRow, Step, SubmitRow};
 
 /// The whole file.
 #[derive(Serialize)]
@@ -24,14 +24,20 @@ pub struct Report<'a> {
     pub copy_ms: f64,
     pub steps: Vec<StepJson<'a>>,
     pub submit: Vec<Submit>,
+    /// P4: frame and depth-only ms against triangles.
+    pub geometry: Vec<Geometry<'a>>,
 }
 
 /// One configuration of the table.
 #[derive(Serialize)]
 pub struct StepJson<'a> {
-    pub step: &'static str,
+    pub step: &'a str,
     pub frame_ms: f64,
     pub passes: Vec<Pass<'a>>,
+    /// GL calls in one frame.
+    pub gl_calls: u64,
+    /// Bytes uploaded in one frame (buffers, textures, uniform values).
+    pub upload_bytes: u64,
 }
 
 /// One pass's medians.
@@ -48,6 +54,19 @@ pub struct Submit {
     pub objects: usize,
     pub batched_ms: f64,
     pub naive_ms: f64,
+    pub batched_gl_calls: u64,
+    pub batched_upload_bytes: u64,
+    pub naive_gl_calls: u64,
+    pub naive_upload_bytes: u64,
+}
+
+/// One P4 point.
+#[derive(Serialize)]
+pub struct Geometry<'a> {
+    pub mesh: &'a str,
+    pub triangles: usize,
+    pub frame_ms: f64,
+    pub depth_ms: f64,
 }
 
 impl<'a> Report<'a> {
@@ -57,15 +76,18 @@ impl<'a> Report<'a> {
         info: &'a gfx_gl::GlInfo,
         frames: usize,
         rows: &'a [Step],
-        submit: &[(usize, f64, f64)],
+        submit: &[SubmitRow],
+        geometry: &'a [GeometryRow],
         copy_ms: f64,
     ) -> Report<'a> {
         let steps = rows
             .iter()
             .map(|r| StepJson {
-                step: r.name,
+                step: &r.name,
                 frame_ms: r.frame_ms,
                 passes: r.passes.iter().map(|(n, c, g)| Pass { name: n, cpu_ms: *c, gpu_ms: *g }).collect(),
+                gl_calls: r.counts.calls,
+                upload_bytes: r.counts.upload_bytes,
             })
             .collect();
         Report {
@@ -82,7 +104,19 @@ impl<'a> Report<'a> {
             steps,
             submit: submit
                 .iter()
-                .map(|&(objects, batched_ms, naive_ms)| Submit { objects, batched_ms, naive_ms })
+                .map(|r| Submit {
+                    objects: r.objects,
+                    batched_ms: r.batched_ms,
+                    naive_ms: r.naive_ms,
+                    batched_gl_calls: r.batched.calls,
+                    batched_upload_bytes: r.batched.upload_bytes,
+                    naive_gl_calls: r.naive.calls,
+                    naive_upload_bytes: r.naive.upload_bytes,
+                })
+                .collect(),
+            geometry: geometry
+                .iter()
+                .map(|g| Geometry { mesh: &g.name, triangles: g.triangles, frame_ms: g.frame_ms, depth_ms: g.depth_ms })
                 .collect(),
         }
     }
@@ -107,8 +141,12 @@ mod tests {
             major_minor: (4, 5),
             core_profile: true,
         };
-        let rows = [Step { name: "+PBR", frame_ms: 1.5, passes: vec![("lit".into(), 0.25, f64::NAN)] }];
-        let report = Report::new(&Args::default(), &info, 20, &rows, &[(100, 0.5, 2.0)], 0.125);
+        let counts = gfx_gl::counters::GlCounters { calls: 250, upload_bytes: 208 };
+        let rows = [Step { name: "+PBR".into(), frame_ms: 1.5, passes: vec![("lit".into(), 0.25, f64::NAN)], counts }];
+        let submit =
+            [SubmitRow { objects: 100, batched_ms: 0.5, naive_ms: 2.0, batched: counts, naive: Default::default() }];
+        let geometry = [GeometryRow { name: "dragon_11k x1".into(), triangles: 11_000, frame_ms: 3.0, depth_ms: 1.0 }];
+        let report = Report::new(&Args::default(), &info, 20, &rows, &submit, &geometry, 0.125);
         let text = report.to_json().unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
         assert_eq!(v["renderer"], "llvm\u{1}pipe \"x\" \\ \n");
@@ -130,5 +168,9 @@ mod tests {
             (Some(100), Some(0.5), Some(2.0))
         );
         assert_eq!(v["copy_ms"].as_f64(), Some(0.125));
+        assert_eq!((step["gl_calls"].as_u64(), step["upload_bytes"].as_u64()), (Some(250), Some(208)));
+        assert_eq!((s["batched_gl_calls"].as_u64(), s["naive_gl_calls"].as_u64()), (Some(250), Some(0)));
+        let g = &v["geometry"][0];
+        assert_eq!((g["mesh"].as_str(), g["triangles"].as_u64()), (Some("dragon_11k x1"), Some(11_000)));
     }
 }

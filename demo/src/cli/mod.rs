@@ -66,6 +66,10 @@ pub struct Args {
     /// Keep the shadow map while nothing it depends on changed (`ShadowSettings::cache`);
     /// `--dynamic-shadows` redraws it every frame, as a dynamic scene (and the peer by default) does.
     pub static_shadows: bool,
+    /// `--effects` was given (bench: time that configuration as its own row).
+    pub effects_given: bool,
+    /// (bench) Time only the `--effects` configuration: the like-for-like run against a peer.
+    pub only_selected: bool,
     pub help: bool,
 }
 
@@ -93,6 +97,8 @@ impl Default for Args {
             debug: Vec::new(),
             all_presets: false,
             static_shadows: true,
+            effects_given: false,
+            only_selected: false,
             help: false,
         }
     }
@@ -126,7 +132,10 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("scene") => a.scene = check::named("--scene", &text(&mut p, "--scene")?)?,
             Long("model") => a.model = Some(check::path("--model", p.value())?),
             Long("preset") => a.preset = check::named("--preset", &text(&mut p, "--preset")?)?,
-            Long("effects") => a.effects = check::effects(&text(&mut p, "--effects")?)?,
+            Long("effects") => {
+                a.effects = check::effects(&text(&mut p, "--effects")?)?;
+                a.effects_given = true;
+            }
             Long("tonemap") => a.tonemap = Some(check::named("--tonemap", &text(&mut p, "--tonemap")?)?),
             Long("exposure") => a.exposure = check::exposure(&text(&mut p, "--exposure")?)?,
             Long("gamma") => a.gamma = check::gamma(&text(&mut p, "--gamma")?)?,
@@ -141,6 +150,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("all-presets") => a.all_presets = true,
             Long("dynamic-shadows") => a.static_shadows = false,
             Long("static-shadows") => a.static_shadows = true,
+            Long("only-selected") => a.only_selected = true,
             Long("help") | Short('?') => a.help = true,
             other => return Err(usage!("{} (see --help)", other.unexpected())),
         }
@@ -187,6 +197,7 @@ OPTIONS:
         --debug <LIST>        start with debug views: {debug}
         --json <PATH>         (bench) also write the table as JSON
         --all-presets         (bench) also time every pass under each preset
+        --only-selected       (bench) time only the --effects configuration (the peer's run)
         --dynamic-shadows     redraw the shadow map every frame (default: keep it while the sun,
                               the casters and the cascade fit are unchanged; --static-shadows)
         --help                this text

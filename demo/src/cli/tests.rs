@@ -26,6 +26,8 @@ fn defaults_and_flags() {
     assert!(a.static_shadows, "shadow caching is the default");
     assert!(!args("--dynamic-shadows").unwrap().static_shadows);
     assert!(args("--dynamic-shadows --static-shadows").unwrap().static_shadows);
+    assert!(!args("").unwrap().effects_given && args("--effects none").unwrap().effects_given);
+    assert!(args("bench --only-selected").unwrap().only_selected);
 }
 
 #[test]

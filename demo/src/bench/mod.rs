@@ -1,13 +1,19 @@
 //! `demo bench`: the thesis's table (no effects, +PBR, +shadows, +post) with the median frame
-//! time of each step and of each pass, and the CPU submit cost of batched against naive draws.
+//! time of each step and of each pass, and the issue-8 figures from the same run:
+//! - P1: with `--effects LIST`, that configuration as its own row (the peer's run is
+//!   `--scene spheres --preset medium --effects shadows --dynamic-shadows`; `--only-selected`
+//!   times nothing else);
+//! - P2: the post chain in copy passes;
+//! - P3: GL calls and bytes uploaded per frame, per row and for 100 to 10,000 objects;
+//! - P4: frame time against triangles on the dragon ([`geometry`]).
 
 use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use gfx_core::Scene;
+use gfx_gl::counters::{self, GlCounters};
 use gfx_gl::{gl, timing::median, Context, PassTimer};
-use glam::{Mat4, Vec3};
 
 use crate::app::{open_context, timing_mode};
 use crate::presets::Preset;
@@ -15,17 +21,25 @@ use crate::renderer::{Features, Renderer};
 use demo::cli::{Args, Named, PresetName};
 use effects::post::PostFeatures;
 
+mod geometry;
+mod submit;
+
+pub use geometry::GeometryRow;
+pub use submit::SubmitRow;
+
 /// Warm-up frames before measuring each step.
-const WARMUP: usize = 3;
+pub(crate) const WARMUP: usize = 3;
 
 /// `(pass, median CPU ms, median GPU ms)`.
 pub type PassRow = (String, f64, f64);
 
 /// One row of the table.
 pub struct Step {
-    pub name: &'static str,
+    pub name: String,
     pub frame_ms: f64,
     pub passes: Vec<PassRow>,
+    /// GL calls and bytes uploaded in one frame (the last).
+    pub counts: GlCounters,
 }
 
 fn steps() -> Vec<(&'static str, Features)> {
@@ -38,26 +52,25 @@ fn steps() -> Vec<(&'static str, Features)> {
     vec![("no effects", base), ("+PBR", pbr), ("+shadows", shadows), ("+post", post)]
 }
 
-fn measure(
-    ctx: &Context,
-    args: &Args,
-    scene: &Scene,
-    features: Features,
-    frames: usize,
-) -> Result<(f64, Vec<PassRow>)> {
+/// Renders `frames` frames after [`WARMUP`], each between two `glFinish`es: the median frame
+/// ms, every pass's medians, and the last frame's GL counts.
+pub(crate) fn measure(ctx: &Context, args: &Args, scene: &Scene, features: Features, frames: usize) -> Result<Step> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
     let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
     let mut times = Vec::new();
+    let mut counts = GlCounters::default();
     for i in 0..WARMUP + frames {
         if i == WARMUP {
             r.timer.reset();
         }
         unsafe { gl::Finish() };
+        counters::reset();
         let t = Instant::now();
         r.render(scene, &scene.camera)?;
         unsafe { gl::Finish() };
         if i >= WARMUP {
             times.push(t.elapsed().as_secs_f64() * 1e3);
+            counts = counters::get().unwrap_or_default();
         }
     }
     let passes = r
@@ -69,76 +82,23 @@ fn measure(
             (p.name.clone(), cpu, gpu)
         })
         .collect();
-    Ok((median(times.into_iter()), passes))
+    Ok(Step { name: String::new(), frame_ms: median(times.into_iter()), passes, counts })
 }
 
-/// A grid of `n` small cubes over 10 materials, for the submit benchmark.
-fn many_objects(n: usize) -> Scene {
-    let side = (n as f32).sqrt().ceil() as usize;
-    let mut s = Scene::new(Camera::looking_at(
-        Vec3::new(0.0, side as f32, side as f32),
-        Vec3::ZERO,
-        1.0,
-        16.0 / 9.0,
-        0.1,
-        500.0,
-    ));
-    let cube = s.add_mesh(primitives::cube(0.5));
-    let mats: Vec<_> = (0..10)
-        .map(|i| s.add_material(Material { albedo: Vec3::new(0.1 * i as f32, 0.5, 0.5), ..Material::default() }))
-        .collect();
-    for i in 0..n {
-        let p = Vec3::new((i % side) as f32 - side as f32 / 2.0, 0.0, (i / side) as f32 - side as f32 / 2.0);
-        s.add_draw(cube, mats[i % 10], Mat4::from_translation(p));
-    }
-    s.sun = Some(Sun::new(Vec3::new(-0.3, -1.0, -0.2).normalize(), Vec3::ONE, 3.0));
-    s
+fn named(name: impl Into<String>, step: Step) -> Step {
+    eprintln!("{}: {:.2} ms", name.into(), step.frame_ms);
+    step
 }
 
-/// Median CPU submit ms per frame, batched and naive, for `n` objects.
-fn submit_cost(ctx: &Context, n: usize) -> Result<(f64, f64)> {
-    let scene = many_objects(n);
-    let gpu = effects::pbr::GpuScene::new(ctx, &scene)?;
-    let mut pbr = effects::pbr::Pbr::new(ctx, effects::pbr::PbrSettings::HIGH)?;
-    let target = crate::renderer::ldr_target(ctx, (320, 180))?;
-    let naive = effects::shader(ctx, "pbr/pbr.glsl", &[("HAS_SUN", String::new()), ("NAIVE_DRAW", String::new())])?;
-    let (mut batched, mut looped) = (Vec::new(), Vec::new());
-    for i in 0..WARMUP + 15 {
-        unsafe { gl::Finish() };
-        let t = Instant::now();
-        let frame = effects::pbr::Frame { scene: &scene, camera: &scene.camera, shadow: None };
-        pbr.render(&gpu, &frame, &target)?;
-        let b = t.elapsed().as_secs_f64() * 1e3;
-        unsafe { gl::Finish() };
-        let t = Instant::now();
-        naive_loop(&naive, &gpu, &scene, &target);
-        let l = t.elapsed().as_secs_f64() * 1e3;
-        unsafe { gl::Finish() };
-        if i >= WARMUP {
-            batched.push(b);
-            looped.push(l);
-        }
-    }
-    Ok((median(batched.into_iter()), median(looped.into_iter())))
-}
-
-/// The per-object loop the batching replaces: material uniforms and the object index set
-/// before each of `n` draw calls.
-fn naive_loop(shader: &gfx_gl::Shader, gpu: &effects::pbr::GpuScene, scene: &Scene, target: &gfx_gl::Framebuffer) {
-    target.bind();
-    let p = shader.bind();
-    p.set_mat4("u_view_proj", &scene.camera.view_projection());
-    p.set_vec3("u_camera_pos", scene.camera.position);
-    if let Some(sun) = scene.sun {
-        p.set_vec3("u_sun_to_light", -sun.direction);
-        p.set_vec3("u_sun_radiance", sun.color * sun.intensity);
-    }
-    gpu.draw_naive(&p, |object| {
-        let m = &scene.materials[scene.items[object].material.0 as usize];
-        p.set_vec3("u_albedo", m.albedo);
-        p.set_f32("u_roughness", m.roughness);
-        p.set_f32("u_metallic", m.metallic);
-    });
+/// The `--effects` configuration, named after its list.
+fn selected(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Step> {
+    let list: Vec<&str> = args.effects.iter().map(|e| e.name()).collect();
+    let shadows = if args.static_shadows { "cached shadows" } else { "shadows redrawn" };
+    let name =
+        format!("selected: --effects {} ({shadows})", if list.is_empty() { "none".into() } else { list.join(",") });
+    let mut step = measure(ctx, args, scene, Features::from_effects(&args.effects), frames)?;
+    step.name = name.clone();
+    Ok(named(name, step))
 }
 
 /// Runs the benchmark and prints (and optionally writes) the tables.
@@ -147,22 +107,30 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     let ctx = open_context(&args)?;
     let frames = args.frames.unwrap_or(20) as usize;
     let mut rows = Vec::new();
-    for (name, features) in steps() {
-        let (frame_ms, passes) = measure(&ctx, &args, &scene, features, frames)?;
-        eprintln!("{name}: {frame_ms:.2} ms");
-        rows.push(Step { name, frame_ms, passes });
+    if args.effects_given || args.only_selected {
+        rows.push(selected(&ctx, &args, &scene, frames)?);
     }
-    // Irrelevant effects cost nothing: +post with scattering and flare off. When the sun is not
-    // in view this equals +post (those passes did not run); when it is, the gap is their cost.
-    let bloom_only =
-        Features { post: PostFeatures { bloom: true, scattering: false, flare: false }, ..steps()[3].1.clone() };
-    let (frame_ms, passes) = measure(&ctx, &args, &scene, bloom_only, frames)?;
-    rows.push(Step { name: "+post without scattering and flare", frame_ms, passes });
+    let full = !args.only_selected;
+    if full {
+        for (name, features) in steps() {
+            let step = measure(&ctx, &args, &scene, features, frames)?;
+            rows.push(named(name, Step { name: name.into(), ..step }));
+        }
+        // Irrelevant effects cost nothing: +post with scattering and flare off. When the sun is not
+        // in view this equals +post (those passes did not run); when it is, the gap is their cost.
+        let post = PostFeatures { bloom: true, scattering: false, flare: false };
+        let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
+        let name = "+post without scattering and flare";
+        rows.push(named(name, Step { name: name.into(), ..step }));
+    }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
-    for n in [100, 1000, 10000] {
-        let (b, l) = submit_cost(&ctx, n)?;
-        submit.push((n, b, l));
+    let mut geometry = Vec::new();
+    if full {
+        for n in [100, 1000, 10000] {
+            submit.push(submit::submit_cost(&ctx, n)?);
+        }
+        geometry = geometry::run(&ctx, &args, &steps()[2].1, frames)?;
     }
     let info = ctx.info();
     let header = format!(
@@ -175,47 +143,73 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         info.renderer,
         info.version
     );
-    let mut table = markdown(&header, &rows, &submit);
+    let mut table = markdown(&header, &rows);
     let _ = writeln!(
         table,
         "\nReference: one full-screen RGBA16F copy pass at {}x{}: {copy_ms:.3} ms (median)",
         args.width, args.height
     );
+    if full {
+        table.push_str(&post_in_copies(&rows, copy_ms));
+        table.push_str(&submit::table(&submit));
+        table.push_str(&geometry::table(&geometry));
+    }
     if args.all_presets {
         table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
     }
     println!("{table}");
     if let Some(path) = &args.json {
-        let report = crate::bench_json::Report::new(&args, info, frames, &rows, &submit, copy_ms);
+        let report = crate::bench_json::Report::new(&args, info, frames, &rows, &submit, &geometry, copy_ms);
         std::fs::write(path, report.to_json()?).with_context(|| format!("writing --json {}", path.display()))?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
 }
 
-fn markdown(header: &str, rows: &[Step], submit: &[(usize, f64, f64)]) -> String {
-    let mut s = format!("{header}\n\n| configuration | frame (median ms) | effect's cost (ms) |\n|---|---|---|\n");
-    let base = rows.first().map(|r| r.frame_ms).unwrap_or(0.0);
-    for (i, r) in rows.iter().enumerate() {
-        let cost = match i {
-            0 => "–".to_string(),
-            // Compared with +post: what scattering and flare cost in this view.
-            4 => format!("{:+.2} vs +post", r.frame_ms - rows[3].frame_ms),
-            _ => format!("{:+.2}", r.frame_ms - rows[i - 1].frame_ms),
-        };
-        let _ = writeln!(s, "| {} | {:.2} | {} |", r.name, r.frame_ms, cost);
+/// P2: the post chain's passes in units of one copy pass (the +post row).
+fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
+    let Some(post) = rows.iter().find(|r| r.name == "+post") else { return String::new() };
+    let post_passes = ["bloom", "scattering", "flare", "tonemap"];
+    let mut s = String::from(
+        "\nP2, the post chain in copy passes (+post row, GPU ms / copy ms):\n\n| pass | ms | copies |\n|---|---|---|\n",
+    );
+    let mut total = 0.0;
+    for (name, _, gpu) in post.passes.iter().filter(|p| post_passes.iter().any(|n| p.0.starts_with(n))) {
+        total += gpu;
+        let _ = writeln!(s, "| {name} | {gpu:.2} | {:.1} |", gpu / copy_ms.max(1e-9));
     }
-    let total = rows.get(3).map(|r| r.frame_ms).unwrap_or(base) - base;
-    let _ = writeln!(s, "\nAll effects over the baseline: {total:+.2} ms");
+    let _ = writeln!(s, "| whole chain | {total:.2} | {:.1} |", total / copy_ms.max(1e-9));
+    if !post.passes.iter().any(|p| p.0.starts_with("scattering")) {
+        s.push_str("\nThe sun is not in view, so scattering and flare drew nothing; face it with --camera for P2.\n");
+    }
+    s
+}
+
+fn markdown(header: &str, rows: &[Step]) -> String {
+    let mut s = format!(
+        "{header}\n\n| configuration | frame (median ms) | effect's cost (ms) | GL calls | bytes uploaded |\n|---|---|---|---|---|\n"
+    );
+    let ms = |name: &str| rows.iter().find(|r| r.name == name).map(|r| r.frame_ms);
+    let order = ["no effects", "+PBR", "+shadows", "+post"];
+    for r in rows {
+        let cost = match order.iter().position(|n| *n == r.name) {
+            Some(i) if i > 0 => ms(order[i - 1]).map(|p| format!("{:+.2}", r.frame_ms - p)),
+            // Compared with +post: what scattering and flare cost in this view.
+            _ if r.name.starts_with("+post without") => ms("+post").map(|p| format!("{:+.2} vs +post", r.frame_ms - p)),
+            _ => None,
+        };
+        let cost = cost.unwrap_or_else(|| "–".into());
+        let _ =
+            writeln!(s, "| {} | {:.2} | {cost} | {} | {} |", r.name, r.frame_ms, r.counts.calls, r.counts.upload_bytes);
+    }
+    if let (Some(base), Some(post)) = (ms("no effects"), ms("+post")) {
+        let _ = writeln!(s, "\nAll effects over the baseline: {:+.2} ms", post - base);
+    }
     for r in rows {
         let _ = writeln!(s, "\n{} — per pass (median):\n\n| pass | CPU ms | GPU ms |\n|---|---|---|", r.name);
         for (name, cpu, gpu) in &r.passes {
             let _ = writeln!(s, "| {name} | {cpu:.3} | {gpu:.3} |");
         }
-    }
-    let _ = writeln!(s, "\nCPU submit time per frame (median ms):\n\n| objects | batched (multi-draw indirect) | naive per-object uniforms | ratio |\n|---|---|---|---|");
-    for (n, b, l) in submit {
-        let _ = writeln!(s, "| {n} | {b:.3} | {l:.3} | {:.1}x |", l / b.max(1e-9));
     }
     s
 }
@@ -247,7 +241,7 @@ fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_m
     let mut columns = Vec::new();
     for &(n, preset) in PresetName::NAMES {
         let a = Args { preset, ..args.clone() };
-        let (frame, passes) = measure(ctx, &a, scene, all.clone(), frames)?;
+        let Step { frame_ms: frame, passes, .. } = measure(ctx, &a, scene, all.clone(), frames)?;
         eprintln!("preset {n}: {frame:.2} ms");
         columns.push((frame, passes));
         let _ = write!(s, " {n} |");
