@@ -19,7 +19,8 @@
 //! **Filtering.** The atlas is sampled through `sampler2DShadow` with linear filtering, so one
 //! tap is a hardware 2×2 PCF (Reeves et al. 1987, "Rendering antialiased shadows with depth
 //! maps"). Larger kernels, chosen by `#define`: 3×3 or 5×5 grids of hardware taps (Castaño
-//! 2013, "Shadow Mapping Summary") or a 16-tap Poisson disk of radius 2 texels, rotated per
+//! 2013, "Shadow Mapping Summary"), each drawn with 4 or 9 compares placed between texel
+//! pairs ([`pcf`]) or a 16-tap Poisson disk of radius 2 texels, rotated per
 //! pixel by an interleaved-gradient-noise angle (Jimenez 2014, "Next Generation Post Processing
 //! in Call of Duty: Advanced Warfare") so its fixed pattern turns into fine noise instead of
 //! banding. Taps are clamped half a texel inside their tile.
@@ -42,6 +43,7 @@
 
 pub mod atlas;
 pub mod fit;
+pub mod pcf;
 pub mod poisson;
 pub mod settings;
 

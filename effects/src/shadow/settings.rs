@@ -8,9 +8,11 @@ use crate::Result;
 pub enum PcfKernel {
     /// One hardware-filtered tap (2×2 texels). `#define SHADOW_PCF_HARDWARE`.
     Hardware2x2,
-    /// 3×3 hardware taps one texel apart (a 4×4 texel tent). `#define SHADOW_PCF_GRID3`.
+    /// 3×3 hardware taps one texel apart (a 4×4 texel tent), drawn as 4 compares placed
+    /// between texel pairs ([`pcf`](super::pcf)). `#define SHADOW_PCF_GRID3`.
     Grid3x3,
-    /// 5×5 hardware taps one texel apart (a 6×6 texel tent). `#define SHADOW_PCF_GRID5`.
+    /// 5×5 hardware taps one texel apart (a 6×6 texel tent), drawn as 9 compares.
+    /// `#define SHADOW_PCF_GRID5`.
     Grid5x5,
     /// 16 hardware taps on a Poisson disk of radius [`POISSON_RADIUS_TEXELS`], rotated per
     /// pixel by an interleaved-gradient-noise angle (see [`poisson`](super::poisson)).
@@ -43,12 +45,12 @@ impl PcfKernel {
         }
     }
 
-    /// Hardware compares per shaded pixel.
+    /// Hardware compares per shaded pixel (the grids' paired taps).
     pub fn taps(self) -> u32 {
         match self {
             PcfKernel::Hardware2x2 => 1,
-            PcfKernel::Grid3x3 => 9,
-            PcfKernel::Grid5x5 => 25,
+            PcfKernel::Grid3x3 => 4,
+            PcfKernel::Grid5x5 => 9,
             PcfKernel::Poisson16 => 16,
         }
     }

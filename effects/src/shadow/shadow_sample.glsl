@@ -10,7 +10,8 @@
 //
 // Defines: HAS_SHADOWS, SHADOW_CASCADES (1..4), SHADOW_CASCADE_BLEND (only with cascades > 1:
 // blend each cascade into the next over u_shadow_blend_start[i] .. u_shadow_split[i]), one of
-// SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3, SHADOW_PCF_GRID5, SHADOW_PCF_POISSON16 (+
+// SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3, SHADOW_PCF_GRID5 (drawn as 4 / 9 compares between
+// texel pairs; SHADOW_PCF_GRID_NAIVE draws the full 9 / 25), SHADOW_PCF_POISSON16 (+
 // SHADOW_POISSON_TAPS, SHADOW_POISSON_RADIUS; the disk is rotated per pixel by interleaved
 // gradient noise of gl_FragCoord, Jimenez 2014).
 #ifdef HAS_SHADOWS
@@ -63,8 +64,35 @@ float shadow_tap(vec2 uv, float depth, vec4 clamp_rect) {
     return texture(u_shadow_map, vec3(clamp(uv, clamp_rect.xy, clamp_rect.zw), depth));
 }
 
+#if defined(SHADOW_GRID_RADIUS) && !defined(SHADOW_PCF_GRID_NAIVE)
+// Pair k (0..R) of one axis at sub-texel f: (weight, offset past texel -R + 2k). The grid of
+// (2R+1)^2 taps one texel apart weighs each axis's 2R+2 texels (1-f, 1, ..., 1, f); one
+// bilinear compare between each pair of neighbours gives the same weights (effects::shadow::pcf).
+vec2 shadow_grid_pair(int k, float f) {
+    float a = k == 0 ? 1.0 - f : 1.0;
+    float b = k == SHADOW_GRID_RADIUS ? f : 1.0;
+    return vec2(a + b, b / (a + b));
+}
+#endif
+
 float shadow_filter(vec3 p, vec4 clamp_rect) {
-#if defined(SHADOW_GRID_RADIUS)
+#if defined(SHADOW_GRID_RADIUS) && !defined(SHADOW_PCF_GRID_NAIVE)
+    vec2 t = p.xy / u_shadow_texel - 0.5;
+    vec2 base = floor(t);
+    vec2 f = t - base;
+    float sum = 0.0;
+    for (int y = 0; y <= SHADOW_GRID_RADIUS; ++y) {
+        vec2 py = shadow_grid_pair(y, f.y);
+        for (int x = 0; x <= SHADOW_GRID_RADIUS; ++x) {
+            vec2 px = shadow_grid_pair(x, f.x);
+            vec2 texel = base + vec2(2 * x, 2 * y) - float(SHADOW_GRID_RADIUS) + vec2(px.y, py.y) + 0.5;
+            sum += px.x * py.x * shadow_tap(texel * u_shadow_texel, p.z, clamp_rect);
+        }
+    }
+    float side = float(2 * SHADOW_GRID_RADIUS + 1);
+    return sum / (side * side);
+#elif defined(SHADOW_GRID_RADIUS)
+    // The full grid (SHADOW_PCF_GRID_NAIVE: the reference the paired taps are tested against).
     float sum = 0.0;
     for (int y = -SHADOW_GRID_RADIUS; y <= SHADOW_GRID_RADIUS; ++y) {
         for (int x = -SHADOW_GRID_RADIUS; x <= SHADOW_GRID_RADIUS; ++x) {

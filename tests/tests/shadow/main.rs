@@ -7,6 +7,7 @@ mod blend;
 mod cache;
 mod cost;
 mod gpu;
+mod pcf;
 mod raycast;
 mod rotation;
 mod scene;
