@@ -94,6 +94,40 @@ impl MeshData {
         Ok(())
     }
 
+    /// True when the triangles bound a solid: with vertices welded by position (to 1e-6 of the
+    /// mesh's size, so a seam's duplicated vertices weld) and degenerate triangles ignored, every directed edge `a→b` is matched by as many `b→a`. Seen
+    /// from any direction, the nearest surface of such a mesh faces the viewer, so a depth-only
+    /// pass may cull its back faces and draw the same depth (the shadow pass does). An empty
+    /// mesh is not closed; two positions that round apart make it read as open, the safe side.
+    pub fn is_closed(&self) -> bool {
+        use std::collections::HashMap;
+        let cell = (self.aabb().extent().max_element() * 1e-6).max(f32::MIN_POSITIVE);
+        let mut weld: HashMap<[i64; 3], u32> = HashMap::new();
+        let ids: Vec<u32> = self
+            .positions
+            .iter()
+            .map(|p| {
+                let n = weld.len() as u32;
+                *weld.entry(p.to_array().map(|c| (c / cell).round() as i64)).or_insert(n)
+            })
+            .collect();
+        let mut balance: HashMap<(u32, u32), i64> = HashMap::new();
+        let mut faces = 0;
+        for [a, b, c] in self.triangles() {
+            let (Some(&a), Some(&b), Some(&c)) = (ids.get(a), ids.get(b), ids.get(c)) else { return false };
+            if a == b || b == c || c == a {
+                continue;
+            }
+            faces += 1;
+            for (u, v) in [(a, b), (b, c), (c, a)] {
+                // +1 for u→v, -1 for v→u, keyed by the unordered pair.
+                let (key, d) = if u < v { ((u, v), 1) } else { ((v, u), -1) };
+                *balance.entry(key).or_insert(0) += d;
+            }
+        }
+        faces > 0 && balance.values().all(|&d| d == 0)
+    }
+
     /// Recomputes `normals` as area-weighted averages of the face normals.
     /// Vertices with no usable face (unreferenced, or only zero-area faces)
     /// get +Y.
@@ -156,4 +190,24 @@ impl MeshData {
 /// Cofactor matrix: columns `b×c, c×a, a×b` of `m = [a b c]`, i.e. `det(m)·m⁻ᵀ`.
 fn cofactor(m: Mat3) -> Mat3 {
     Mat3::from_cols(m.y_axis.cross(m.z_axis), m.z_axis.cross(m.x_axis), m.x_axis.cross(m.y_axis))
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::primitives;
+
+    #[test]
+    fn solids_are_closed_and_open_or_flipped_meshes_are_not() {
+        assert!(primitives::cube(1.0).is_closed(), "split normals, welded by position");
+        assert!(primitives::uv_sphere(0.5, 64, 32).is_closed(), "seam and degenerate poles");
+        assert!(primitives::cylinder(0.5, 1.0, 24).is_closed());
+        assert!(!primitives::plane(2.0, 2.0, 2, 1.0).is_closed());
+        let mut holed = primitives::cube(1.0);
+        holed.indices.truncate(holed.indices.len() - 3);
+        assert!(!holed.is_closed(), "one face missing");
+        let mut flipped = primitives::cube(1.0);
+        flipped.indices.swap(0, 1);
+        assert!(!flipped.is_closed(), "one triangle wound the other way");
+        assert!(!crate::mesh::MeshData::default().is_closed());
+    }
 }

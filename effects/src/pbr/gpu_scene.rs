@@ -10,6 +10,7 @@ use gfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
 use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, VertexArray};
 use glam::Mat4;
 
+use super::depth_stream::{depth_order, multi_draw, DepthStream};
 use super::material::{MaterialFeatures, TextureUsage};
 use crate::Result;
 
@@ -71,6 +72,13 @@ pub struct GpuScene {
     /// Scene item index of each object, in draw order.
     order: Vec<usize>,
     groups: Vec<DrawGroup>,
+    /// World bounds of each group's objects (front-to-back order).
+    group_bounds: Vec<Aabb>,
+    /// Object-space bounds of each mesh.
+    mesh_bounds: Vec<Aabb>,
+    /// Whether each mesh is closed (its back faces may be culled in depth passes).
+    closed_meshes: Vec<bool>,
+    depth: DepthStream,
     textures: Vec<Texture2D>,
     bounds: Aabb,
     triangles: usize,
@@ -108,6 +116,8 @@ impl GpuScene {
         let ids: Vec<u32> = (0..order.len().max(1) as u32).collect();
         let idb = Buffer::with_data(ctx, BufferTarget::Vertex, &ids, BufferUsage::Static, "scene-object-ids");
         set_layout(&vao, &vb, &ib, &idb);
+        let closed_meshes: Vec<bool> = scene.meshes.iter().map(|m| m.is_closed()).collect();
+        let depth = DepthStream::new(ctx, &vertices, &ib, &idb, depth_order(scene, &order, &commands, &closed_meshes));
         let objects = Buffer::with_data(
             ctx,
             BufferTarget::Storage,
@@ -118,6 +128,8 @@ impl GpuScene {
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Static, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
+        let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
+        let group_bounds = group_bounds(scene, &order, &groups, &mesh_bounds);
         Ok(GpuScene {
             ctx: ctx.clone(),
             vao,
@@ -129,6 +141,10 @@ impl GpuScene {
             commands,
             order,
             groups,
+            group_bounds,
+            mesh_bounds,
+            closed_meshes,
+            depth,
             textures,
             bounds: scene.bounds(),
             triangles,
@@ -142,6 +158,28 @@ impl GpuScene {
         self.revision = next_revision();
         self.objects.update(0, &object_data(scene, &self.order));
         self.bounds = scene.bounds();
+        self.group_bounds = group_bounds(scene, &self.order, &self.groups, &self.mesh_bounds);
+        self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
+    }
+
+    /// Objects whose back faces a depth pass may cull: closed meshes with unmirrored transforms.
+    pub fn closed_object_count(&self) -> usize {
+        self.depth.closed_count()
+    }
+
+    /// Draws every object for a depth-only pass with the bound program, from the position-only
+    /// stream (the program may read only `a_position` and the object index); with
+    /// `cull_closed`, closed objects with their back faces culled. Leaves face culling disabled.
+    pub fn draw_depth(&self, cull_closed: bool) {
+        self.objects.bind_base(0);
+        self.depth.draw(cull_closed);
+    }
+
+    /// The groups' indices in draw order for a camera at `eye`: by features (one program per
+    /// run), then front to back, so the depth test rejects hidden fragments before they are
+    /// shaded. See [`front_to_back`].
+    pub fn draw_order(&self, eye: glam::Vec3) -> Vec<usize> {
+        front_to_back(&self.groups, &self.group_bounds, eye)
     }
 
     /// The draw groups, sorted by features then material.
@@ -193,11 +231,7 @@ impl GpuScene {
     }
 
     fn draw_commands(&self, first: usize, count: usize) {
-        if count == 0 {
-            return;
-        }
-        let offset = first * std::mem::size_of::<DrawCommand>();
-        unsafe { gl::MultiDrawElementsIndirect(gl::TRIANGLES, gl::UNSIGNED_INT, offset as *const _, count as i32, 0) };
+        multi_draw(first, count);
     }
 
     /// The naive reference loop for the benchmark: `per_object(item)` (which sets that item's
@@ -275,6 +309,35 @@ fn group_commands(scene: &Scene, order: &[usize]) -> Vec<DrawGroup> {
     groups
 }
 
+fn group_bounds(scene: &Scene, order: &[usize], groups: &[DrawGroup], meshes: &[Aabb]) -> Vec<Aabb> {
+    groups
+        .iter()
+        .map(|g| {
+            order[g.first..g.first + g.count].iter().fold(Aabb::empty(), |acc, &i| {
+                let it = &scene.items[i];
+                acc.union(&meshes[it.mesh.0 as usize].transformed(&it.transform))
+            })
+        })
+        .collect()
+}
+
+/// Group indices sorted by features, then by the distance from `eye` to the far side of each
+/// group's bounding sphere (centre distance + radius): small near objects first, and a large
+/// ground, whose nearest point is close but which most objects cover, after them.
+pub fn front_to_back(groups: &[DrawGroup], bounds: &[Aabb], eye: glam::Vec3) -> Vec<usize> {
+    let key = |i: usize| {
+        let b = &bounds[i];
+        let far = if b.is_empty() { f32::MAX } else { b.center().distance(eye) + b.half_extent().length() };
+        (groups[i].features.bits(), if far.is_finite() { far } else { f32::MAX })
+    };
+    let mut order: Vec<usize> = (0..groups.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
+    });
+    order
+}
+
 fn object_data(scene: &Scene, order: &[usize]) -> Vec<ObjectData> {
     let mut v: Vec<ObjectData> = order
         .iter()
@@ -311,6 +374,10 @@ impl crate::shadow::ShadowCaster for GpuScene {
         self.draw_all();
     }
 
+    fn draw_depth(&self, cull_closed: bool) {
+        GpuScene::draw_depth(self, cull_closed);
+    }
+
     fn bounds(&self) -> Aabb {
         self.bounds
     }
@@ -325,4 +392,31 @@ static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::n
 
 fn next_revision() -> u64 {
     REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec3;
+
+    fn group(features: MaterialFeatures) -> DrawGroup {
+        DrawGroup { material: MaterialId(0), features, first: 0, count: 1 }
+    }
+
+    #[test]
+    fn groups_go_by_features_then_front_to_back_with_the_ground_last() {
+        let plain = MaterialFeatures::default();
+        let textured = MaterialFeatures::of(&gfx_core::Material {
+            albedo_map: Some(TextureId(0)),
+            ..gfx_core::Material::default()
+        });
+        let ball = |z: f32| Aabb::new(Vec3::new(-0.4, 0.0, z - 0.4), Vec3::new(0.4, 0.8, z + 0.4));
+        let ground = Aabb::new(Vec3::new(-10.0, 0.0, -10.0), Vec3::new(10.0, 0.0, 10.0));
+        let groups = [group(plain), group(plain), group(plain), group(textured), group(plain)];
+        let bounds = [ground, ball(-3.0), ball(3.0), ball(4.0), Aabb::empty()];
+        let order = front_to_back(&groups, &bounds, Vec3::new(0.0, 4.0, 9.0));
+        let plain_first = plain.bits() < textured.bits();
+        let expected = if plain_first { vec![2, 1, 0, 4, 3] } else { vec![3, 2, 1, 0, 4] };
+        assert_eq!(order, expected, "near ball, far ball, ground, then empty; one run per feature set");
+    }
 }

@@ -26,6 +26,7 @@
 //! Batching: see [`gpu_scene`]. Program variants come from `#define`s: a material without a
 //! normal map runs no TBN code, a scene without point lights has no light loop.
 
+mod depth_stream;
 pub mod gpu_scene;
 pub mod material;
 pub mod settings;
@@ -183,7 +184,8 @@ impl Pbr {
         gpu.bind();
         let scene = self.scene_variant(frame);
         let mut current: Option<MaterialFeatures> = None;
-        for group in gpu.groups() {
+        for g in gpu.draw_order(frame.camera.position) {
+            let group = &gpu.groups()[g];
             let features = self.features(group);
             let shader = self.program(&scene, features)?;
             let program = shader.bind();

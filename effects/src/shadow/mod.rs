@@ -70,6 +70,14 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
 pub trait ShadowCaster {
     /// Draws every caster with the bound program (`common/object.glsl` inputs).
     fn draw_geometry(&self);
+    /// Draws every caster for the depth pass; the program reads only `a_position` and the
+    /// object index. With `cull_closed`, a caster may cull the back faces of its closed meshes
+    /// (the depth is the same) and must leave face culling disabled. The default draws
+    /// [`draw_geometry`](Self::draw_geometry) unculled.
+    fn draw_depth(&self, cull_closed: bool) {
+        let _ = cull_closed;
+        self.draw_geometry();
+    }
     /// World bounds of every caster.
     fn bounds(&self) -> gfx_core::Aabb;
     /// A value that changes whenever the casters' geometry or transforms change, unique across
@@ -204,7 +212,7 @@ impl ShadowMap {
             let [x, y, w, h] = self.layout.viewport(i as u32);
             unsafe { gl::Viewport(x as i32, y as i32, w as i32, h as i32) };
             program.set_mat4("u_light_view_projection", &c.matrices.view_projection);
-            caster.draw_geometry();
+            caster.draw_depth(self.settings.cull_closed_back_faces && !self.settings.cull_front_faces);
         }
         self.passes += 1;
         true

@@ -81,6 +81,11 @@ pub struct ShadowSettings {
     /// Render back faces only into the map (closed meshes stop self-shadowing; single-sided
     /// geometry such as a ground plane then casts nothing). Default false.
     pub cull_front_faces: bool,
+    /// Cull the back faces of closed meshes in the pass ([`ShadowCaster::draw_depth`](super::ShadowCaster)):
+    /// seen from the sun, a closed mesh's nearest surface faces it, so the map is the same
+    /// with half the triangles rasterised (open meshes are drawn double-sided as before).
+    /// Ignored with `cull_front_faces`. Default true.
+    pub cull_closed_back_faces: bool,
     /// Snap the light's box to whole texels so the map does not swim when the camera moves.
     /// With cascades this also fits each slice's bounding sphere instead of its tight box, so
     /// the texel size stays fixed under rotation too. Default true.
@@ -114,6 +119,7 @@ impl ShadowSettings {
         depth_bias_slope: 2.0,
         normal_offset_texels: 1.0,
         cull_front_faces: false,
+        cull_closed_back_faces: true,
         snap_to_texels: true,
         cascade_lambda: 0.75,
         max_distance: 100.0,

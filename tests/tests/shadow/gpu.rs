@@ -15,6 +15,8 @@ use crate::scene::{to_sun, Object, Shape};
 pub(crate) struct TestCaster {
     meshes: Vec<GpuMesh>,
     draws: Vec<(usize, u32)>,
+    /// Per draw: a closed mesh with an unmirrored transform (its back faces may be culled).
+    closed: Vec<bool>,
     _ids: Buffer,
     objects: Buffer,
     bounds: Aabb,
@@ -26,6 +28,7 @@ impl TestCaster {
         let mut draws = Vec::new();
         let mut matrices = Vec::new();
         let mut bounds = Aabb::empty();
+        let mut closed = Vec::new();
         for (i, o) in scene.iter().enumerate() {
             let data = match o.shape {
                 Shape::Plane(s) => plane(s, s, 4, 1.0),
@@ -34,6 +37,7 @@ impl TestCaster {
             };
             bounds = bounds.union(&data.aabb().transformed(&o.model));
             draws.push((datas.len(), i as u32));
+            closed.push(data.is_closed() && o.model.determinant() > 0.0);
             datas.push(data);
             matrices.push(o.model);
             matrices.push(o.model.inverse().transpose());
@@ -52,16 +56,26 @@ impl TestCaster {
             }
         }
         let objects = Buffer::with_data(ctx, BufferTarget::Storage, &matrices, BufferUsage::Static, "test-objects");
-        TestCaster { meshes, draws, _ids: ids, objects, bounds }
+        TestCaster { meshes, draws, closed, _ids: ids, objects, bounds }
     }
-}
 
-impl ShadowCaster for TestCaster {
-    fn draw_geometry(&self) {
+    /// Draws every object; with `cull_closed`, closed ones with their back faces culled.
+    fn draw(&self, cull_closed: bool) {
         self.objects.bind_base(0);
-        for &(mesh, object) in &self.draws {
+        for (&(mesh, object), &closed) in self.draws.iter().zip(&self.closed) {
             let m = &self.meshes[mesh];
             m.bind();
+            // Without cull_closed the pass's own face culling (cull_front_faces) stays as set.
+            if cull_closed {
+                unsafe {
+                    if closed {
+                        gl::Enable(gl::CULL_FACE);
+                        gl::CullFace(gl::BACK);
+                    } else {
+                        gl::Disable(gl::CULL_FACE);
+                    }
+                }
+            }
             unsafe {
                 gl::DrawElementsInstancedBaseInstance(
                     gl::TRIANGLES,
@@ -73,7 +87,22 @@ impl ShadowCaster for TestCaster {
                 )
             };
         }
-        unsafe { gl::BindVertexArray(0) };
+        unsafe {
+            if cull_closed {
+                gl::Disable(gl::CULL_FACE);
+            }
+            gl::BindVertexArray(0);
+        }
+    }
+}
+
+impl ShadowCaster for TestCaster {
+    fn draw_geometry(&self) {
+        self.draw(false);
+    }
+
+    fn draw_depth(&self, cull_closed: bool) {
+        self.draw(cull_closed);
     }
 
     fn bounds(&self) -> Aabb {

@@ -6,6 +6,7 @@
 mod blend;
 mod cache;
 mod cost;
+mod culling;
 mod gpu;
 mod pcf;
 mod raycast;
@@ -29,14 +30,20 @@ const SIZE: u32 = 256;
 
 /// Misclassified-pixel bounds per view: (LOW, HIGH, every other configuration). About 1.5x
 /// the figures measured on llvmpipe (see docs/effects/shadow.md).
-/// Measured: overview LOW 0.167%, HIGH 0.179%, worst other 0.226% (LOW+cull_front); close-up
-/// LOW 0.334%, HIGH 0.239%, worst other 0.507% (LOW+cull_front).
+/// Measured: overview LOW 0.165% (0.167% without culling closed back faces), HIGH 0.179%,
+/// worst other 0.226% (LOW+cull_front); close-up LOW 0.340% (0.334%), HIGH 0.240%, worst
+/// other 0.507% (LOW+cull_front). MEDIUM is the same with and without the culling (0.149%,
+/// 0.175%).
 const ACCURACY_BOUNDS: [(f64, f64, f64); 2] = [(0.0025, 0.0028, 0.0035), (0.005, 0.004, 0.0075)];
 
 fn accuracy_configs() -> Vec<(String, ShadowSettings)> {
     let mut configs: Vec<(String, ShadowSettings)> =
         ShadowSettings::PRESETS.iter().map(|(n, s)| (n.to_string(), s.clone())).collect();
     configs.push(("LOW+cull_front".into(), ShadowSettings { cull_front_faces: true, ..ShadowSettings::LOW }));
+    // The presets cull closed meshes' back faces; the same without.
+    for (n, s) in [("LOW", ShadowSettings::LOW), ("MEDIUM", ShadowSettings::MEDIUM)] {
+        configs.push((format!("{n}+no_cull"), ShadowSettings { cull_closed_back_faces: false, ..s }));
+    }
     // HIGH and ULTRA blend their cascades (0.1); also the widest band, and no blending.
     configs.push(("HIGH+blend_0".into(), ShadowSettings { cascade_blend: 0.0, ..ShadowSettings::HIGH }));
     configs.push(("ULTRA+blend_0.5".into(), ShadowSettings { cascade_blend: 0.5, ..ShadowSettings::ULTRA }));

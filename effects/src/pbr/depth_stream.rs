@@ -1,0 +1,101 @@
+//! The scene as depth-only passes (the shadow pass) draw it: positions only, from a tightly
+//! packed stream of their own (12 bytes a vertex instead of the lit pass's 48), and the draw
+//! commands reordered so that closed, unmirrored meshes come first. Their back faces may be
+//! culled: the nearest surface of a closed mesh, seen from any direction, faces the viewer
+//! ([`MeshData::is_closed`](gfx_core::MeshData::is_closed)), so the depth is the same.
+
+use gfx_core::{Scene, Vertex};
+use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, VertexArray};
+use glam::Mat3;
+
+use super::gpu_scene::DrawCommand;
+
+/// Positions, the shared indices and object ids, and the depth pass's command order.
+pub(crate) struct DepthStream {
+    vao: VertexArray,
+    _positions: Buffer,
+    indirect: Buffer,
+    commands: Vec<DrawCommand>,
+    /// The first `closed` commands may be drawn with back faces culled.
+    closed: usize,
+}
+
+/// `commands` (in object order) with the cullable ones first, and their count.
+pub(crate) fn depth_order(
+    scene: &Scene,
+    order: &[usize],
+    commands: &[DrawCommand],
+    closed_meshes: &[bool],
+) -> (Vec<DrawCommand>, usize) {
+    let cullable = |object: usize| {
+        let item = &scene.items[order[object]];
+        closed_meshes[item.mesh.0 as usize] && Mat3::from_mat4(item.transform).determinant() > 0.0
+    };
+    let (mut first, rest): (Vec<DrawCommand>, Vec<DrawCommand>) =
+        commands.iter().partition(|c| cullable(c.base_instance as usize));
+    let closed = first.len();
+    first.extend(rest);
+    (first, closed)
+}
+
+impl DepthStream {
+    /// Uploads the positions of `vertices` and the depth command list.
+    pub(crate) fn new(
+        ctx: &Context,
+        vertices: &[Vertex],
+        indices: &Buffer,
+        ids: &Buffer,
+        (commands, closed): (Vec<DrawCommand>, usize),
+    ) -> DepthStream {
+        let positions: Vec<[f32; 3]> = vertices.iter().map(|v| v.position).collect();
+        let positions =
+            Buffer::with_data(ctx, BufferTarget::Vertex, &positions, BufferUsage::Static, "scene-positions");
+        let vao = VertexArray::new(ctx, "scene-depth");
+        vao.attrib_f32(&positions, 0, 3, 12, 0);
+        vao.attrib_u32_instanced(ids, 4);
+        vao.set_index_buffer(indices);
+        let indirect =
+            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-commands");
+        DepthStream { vao, _positions: positions, indirect, commands, closed }
+    }
+
+    /// Replaces the command order (after transforms changed which objects are mirrored);
+    /// uploads only when it changed.
+    pub(crate) fn set_order(&mut self, (commands, closed): (Vec<DrawCommand>, usize)) {
+        if commands != self.commands {
+            self.indirect.update(0, &commands);
+            self.commands = commands;
+        }
+        self.closed = closed;
+    }
+
+    /// Commands whose back faces may be culled.
+    pub(crate) fn closed_count(&self) -> usize {
+        self.closed
+    }
+
+    /// Draws every object with the bound program; with `cull_closed`, the closed ones with back
+    /// faces culled (face culling is left disabled). The object SSBO must be bound.
+    pub(crate) fn draw(&self, cull_closed: bool) {
+        self.vao.bind();
+        self.indirect.bind();
+        let split = if cull_closed { self.closed } else { 0 };
+        if split > 0 {
+            unsafe {
+                gl::Enable(gl::CULL_FACE);
+                gl::CullFace(gl::BACK);
+            }
+            multi_draw(0, split);
+            unsafe { gl::Disable(gl::CULL_FACE) };
+        }
+        multi_draw(split, self.commands.len() - split);
+    }
+}
+
+pub(crate) fn multi_draw(first: usize, count: usize) {
+    if count == 0 {
+        return;
+    }
+    let offset = first * std::mem::size_of::<DrawCommand>();
+    unsafe { gl::MultiDrawElementsIndirect(gl::TRIANGLES, gl::UNSIGNED_INT, offset as *const _, count as i32, 0) };
+}

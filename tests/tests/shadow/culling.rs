@@ -1,0 +1,69 @@
+//! The depth pass culls the back faces of closed meshes (`cull_closed_back_faces`): the map is
+//! the one the unculled pass draws but at silhouette texels, where an edge-on back face with a
+//! smaller slope-scaled bias than the edge-on front face had won the depth test; there the
+//! culled map is farther (by the front face's larger bias). Open meshes (the ground) and
+//! mirrored objects are drawn double-sided. The image-level effect is in the ray-traced
+//! accuracy test (`LOW` against `LOW+no_cull`, `MEDIUM` against `MEDIUM+no_cull`).
+
+use effects::pbr::GpuScene;
+use effects::shadow::{ShadowMap, ShadowSettings};
+use gfx_core::glam::{Mat4, Vec3};
+use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_tests::with_gl;
+
+/// Spheres, cubes and a cylinder (closed), one mirrored cube, on a single-sided ground.
+fn scene() -> Scene {
+    let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, 1.0, 1.0, 0.1, 60.0));
+    let sphere = s.add_mesh(primitives::uv_sphere(0.4, 64, 32));
+    let cube = s.add_mesh(primitives::cube(0.7));
+    let cylinder = s.add_mesh(primitives::cylinder(0.3, 1.2, 24));
+    let ground = s.add_mesh(primitives::plane(10.0, 10.0, 1, 1.0));
+    let m = s.add_material(Material::default());
+    for i in 0..9 {
+        let p = Vec3::new((i % 3) as f32 * 1.3 - 1.3, 0.4, (i / 3) as f32 * 1.3 - 1.3);
+        let mesh = [sphere, cube, cylinder][i % 3];
+        s.add_draw(mesh, m, Mat4::from_translation(p) * Mat4::from_rotation_y(i as f32 * 0.4));
+    }
+    s.add_draw(cube, m, Mat4::from_translation(Vec3::new(2.5, 0.4, 0.0)) * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)));
+    s.add_draw(ground, m, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3), Vec3::ONE, 3.0));
+    s
+}
+
+/// Changed texels as a fraction of the covered ones. Measured on llvmpipe: 0.046% (MEDIUM),
+/// 0.046% (HIGH); the bound is 0.1%. Culling front instead of back faces changes 6.2%.
+const MAX_CHANGED: f64 = 1e-3;
+
+#[test]
+fn culling_closed_back_faces_changes_only_silhouette_texels() {
+    with_gl(|ctx| {
+        let s = scene();
+        let gpu = GpuScene::new(ctx, &s).unwrap();
+        assert_eq!(gpu.closed_object_count(), 9, "the 9 closed solids; not the mirrored cube or the ground");
+        let sun = s.sun.unwrap();
+        for settings in [ShadowSettings::MEDIUM, ShadowSettings::HIGH] {
+            let maps: Vec<Vec<f32>> = [true, false]
+                .into_iter()
+                .map(|cull| {
+                    let settings = ShadowSettings { cull_closed_back_faces: cull, ..settings.clone() };
+                    let mut map = ShadowMap::new(ctx, settings).unwrap();
+                    assert!(map.render(&gpu, &sun, &s.camera));
+                    map.depth_texture().read_rgba_f32(0)
+                })
+                .collect();
+            let texels = maps[0].len() / 4;
+            let changed = maps[0].chunks(4).zip(maps[1].chunks(4)).filter(|(a, b)| a[0] != b[0]).count();
+            let nearer = maps[0].chunks(4).zip(maps[1].chunks(4)).filter(|(a, b)| a[0] < b[0]).count();
+            let covered = maps[1].chunks(4).filter(|t| t[0] < 1.0).count();
+            let frac = changed as f64 / covered.max(1) as f64;
+            println!(
+                "{} cascades: {changed} texels differ, {:.3}% of {covered} covered",
+                settings.cascades,
+                frac * 100.0
+            );
+            assert!(covered > texels / 10, "the casters cover the map ({covered})");
+            assert_eq!(nearer, 0, "culling removes candidates: no texel can get nearer");
+            assert!(frac <= MAX_CHANGED, "{:.3}% of the covered texels changed by culling", frac * 100.0);
+        }
+    });
+}
