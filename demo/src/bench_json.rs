@@ -5,7 +5,7 @@
 use demo::cli::{Args, Named};
 use serde::Serialize;
 
-use crate::bench::{GeometryRow, Step, SubmitRow};
+use crate::bench::{GeometryRow, LodRow, Step, SubmitRow};
 
 /// The whole file.
 #[derive(Serialize)]
@@ -26,6 +26,22 @@ pub struct Report<'a> {
     pub submit: Vec<Submit>,
     /// P4: frame and depth-only ms against triangles.
     pub geometry: Vec<Geometry<'a>>,
+    /// The level-of-detail sweep.
+    pub lod: Vec<Lod>,
+}
+
+/// One bound of the level-of-detail sweep.
+#[derive(Serialize)]
+pub struct Lod {
+    pub max_error_px: f32,
+    pub frame_ms: f64,
+    pub triangles: usize,
+    pub mean_error_codes: f64,
+    pub max_error_codes: u8,
+    /// Fraction of pixels with a channel off by more than 5 codes.
+    pub over5: f64,
+    /// `null` for an identical frame.
+    pub psnr_db: f64,
 }
 
 /// One configuration of the table.
@@ -118,7 +134,25 @@ impl<'a> Report<'a> {
                 .iter()
                 .map(|g| Geometry { mesh: &g.name, triangles: g.triangles, frame_ms: g.frame_ms, depth_ms: g.depth_ms })
                 .collect(),
+            lod: Vec::new(),
         }
+    }
+
+    /// Adds the level-of-detail sweep.
+    pub fn with_lod(mut self, rows: &[LodRow]) -> Report<'a> {
+        self.lod = rows
+            .iter()
+            .map(|r| Lod {
+                max_error_px: r.max_error_px,
+                frame_ms: r.frame_ms,
+                triangles: r.triangles,
+                mean_error_codes: r.error.mean,
+                max_error_codes: r.error.max,
+                over5: r.error.over5,
+                psnr_db: r.error.psnr,
+            })
+            .collect();
+        self
     }
 
     /// The JSON text, one line and a newline.

@@ -20,11 +20,21 @@ pub struct Preset {
     /// The scene's HDR target (RGBA16F; R11G11B10F at low: half the bandwidth, 1.5-3% colour
     /// error).
     pub hdr_format: HdrFormat,
+    /// Level-of-detail bound: each object draws the coarsest level whose geometric error
+    /// projects to at most this many pixels (0: full detail). LOW 2, MEDIUM 1, HIGH 0.5,
+    /// ULTRA 0. See docs/PERFORMANCE.md for the measured image error of each bound.
+    pub lod_error_px: f32,
 }
 
 impl Preset {
     /// The named preset with the default tone mapping (ACES, exact sRGB).
     pub fn named(name: PresetName) -> Preset {
+        let lod_error_px = match name {
+            PresetName::Low => 2.0,
+            PresetName::Medium => 1.0,
+            PresetName::High => 0.5,
+            PresetName::Ultra => 0.0,
+        };
         let (shadow, bloom, scattering, flare, hdr_format) = match name {
             PresetName::Low => (
                 ShadowSettings::LOW,
@@ -59,13 +69,16 @@ impl Preset {
         let scattering = ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..scattering };
         let post =
             PostSettings { features: PostFeatures::ALL, bloom, scattering, flare, tonemap: TonemapSettings::FILMIC };
-        Preset { shadow, post, hdr_format }
+        Preset { shadow, post, hdr_format, lod_error_px }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
     pub fn from_args(args: &Args) -> Preset {
         let mut p = Preset::named(args.preset);
         p.shadow.cache = args.static_shadows;
+        if let Some(px) = args.lod {
+            p.lod_error_px = px;
+        }
         if args.scene == SceneName::Spheres && args.model.is_none() {
             // The benchmark scene is specified with 2048² shadow maps (per cascade).
             p.shadow.map_size = if p.shadow.cascades == 1 { 2048 } else { 4096 };

@@ -159,6 +159,7 @@ impl Renderer {
             return Ok(());
         }
         self.pbr.set_settings(self.pbr_settings())?;
+        self.gpu.select_lod(scene, camera, self.size.1, self.preset.lod_error_px);
         let shadows = self.shadow_pass(scene, camera)?;
         let hdr = &self.hdr;
         self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));

@@ -89,7 +89,8 @@ fn trs(t: Vec3, r: Quat, s: Vec3) -> Mat4 {
 /// The benchmark scene. Keep it exactly as specified: it is the standard for comparisons.
 pub fn spheres(aspect: f32) -> Scene {
     let mut s = Scene::new(camera(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, aspect));
-    let sphere = s.add_mesh(primitives::uv_sphere(0.4, 64, 32));
+    // Full detail is the specified 64 x 32; the coarser levels are for the LOD presets.
+    let sphere = s.add_mesh_with_lods(gfx_core::lod::uv_sphere_levels(0.4, 64, 32));
     for row in 0..7 {
         for col in 0..7 {
             let roughness = (col as f32 / 6.0).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
@@ -169,7 +170,7 @@ pub fn showcase(aspect: f32) -> Scene {
 }
 
 fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
-    let sphere = s.add_mesh(primitives::uv_sphere(0.3, 32, 16));
+    let sphere = s.add_mesh_with_lods(gfx_core::lod::uv_sphere_levels(0.3, 32, 16));
     for row in 0..n {
         for col in 0..n {
             let r = (col as f32 / (n - 1) as f32).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);

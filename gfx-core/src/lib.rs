@@ -33,6 +33,7 @@ pub mod brdf;
 pub mod camera;
 pub mod error;
 pub mod light;
+pub mod lod;
 pub mod mesh;
 pub mod obj;
 mod obj_scan;

@@ -180,11 +180,24 @@ pub struct SceneStats {
     pub point_lights: usize,
 }
 
+/// The levels of detail of one mesh besides its full-detail level.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshLods {
+    /// The mesh (its full-detail level is `Scene::meshes[mesh]`).
+    pub mesh: MeshId,
+    /// Error of the full-detail level itself (0 for an exact mesh), in mesh units.
+    pub base_error: f32,
+    /// Coarser levels, finest first, with growing errors.
+    pub coarser: Vec<crate::lod::LodLevel>,
+}
+
 /// Everything that is drawn, plus the lights and the camera.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Scene {
-    /// Geometry, addressed by [`MeshId`].
+    /// Geometry, addressed by [`MeshId`] (the full-detail level).
     pub meshes: Vec<MeshData>,
+    /// Coarser levels of some meshes ([`crate::lod`]); a mesh without an entry has one level.
+    pub lods: Vec<MeshLods>,
     /// Materials, addressed by [`MaterialId`].
     pub materials: Vec<Material>,
     /// Textures, addressed by [`TextureId`].

@@ -25,6 +25,26 @@ impl Scene {
         MeshId(id32(self.meshes.len() - 1))
     }
 
+    /// Adds a mesh with its levels of detail (finest first, errors growing; at least one) and
+    /// returns the handle of its full-detail level.
+    pub fn add_mesh_with_lods(&mut self, mut levels: Vec<crate::lod::LodLevel>) -> MeshId {
+        assert!(!levels.is_empty(), "a mesh has at least one level");
+        let full = levels.remove(0);
+        let id = self.add_mesh(full.mesh);
+        if !levels.is_empty() {
+            self.lods.push(crate::scene::MeshLods { mesh: id, base_error: full.error, coarser: levels });
+        }
+        id
+    }
+
+    /// The errors of `mesh`'s levels, finest (the full mesh) first: `[0.0]` without levels.
+    pub fn lod_errors(&self, mesh: MeshId) -> Vec<f32> {
+        match self.lods.iter().find(|l| l.mesh == mesh) {
+            Some(l) => std::iter::once(l.base_error).chain(l.coarser.iter().map(|c| c.error)).collect(),
+            None => vec![0.0],
+        }
+    }
+
     /// Adds a material and returns its handle.
     pub fn add_material(&mut self, material: Material) -> MaterialId {
         self.materials.push(material);
@@ -131,6 +151,21 @@ impl Scene {
     pub fn validate(&self) -> Result<(), CoreError> {
         for (i, mesh) in self.meshes.iter().enumerate() {
             mesh.validate().map_err(|e| CoreError::scene(format!("mesh {i}: {e}")))?;
+        }
+        for l in &self.lods {
+            if self.mesh(l.mesh).is_none() {
+                return Err(CoreError::scene(format!(
+                    "levels of detail for mesh {} of {}",
+                    l.mesh.0,
+                    self.meshes.len()
+                )));
+            }
+            for (j, c) in l.coarser.iter().enumerate() {
+                c.mesh.validate().map_err(|e| CoreError::scene(format!("mesh {} level {}: {e}", l.mesh.0, j + 1)))?;
+                if !(c.error >= 0.0 && c.error.is_finite()) {
+                    return Err(CoreError::scene(format!("mesh {} level {} error is {}", l.mesh.0, j + 1, c.error)));
+                }
+            }
         }
         for (i, t) in self.textures.iter().enumerate() {
             if let TextureSource::Rgba8 { width, height, pixels } = &t.source {

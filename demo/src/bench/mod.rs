@@ -5,7 +5,8 @@
 //!   times nothing else);
 //! - P2: the post chain in copy passes;
 //! - P3: GL calls and bytes uploaded per frame, per row and for 100 to 10,000 objects;
-//! - P4: frame time against triangles on the dragon ([`geometry`]).
+//! - P4: frame time against triangles on the dragon ([`geometry`]);
+//! - the level-of-detail sweep: frame time and image error per error bound ([`lod`]).
 
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -22,9 +23,11 @@ use demo::cli::{Args, Named, PresetName};
 use effects::post::PostFeatures;
 
 mod geometry;
+mod lod;
 mod submit;
 
 pub use geometry::GeometryRow;
+pub use lod::LodRow;
 pub use submit::SubmitRow;
 
 /// Warm-up frames before measuring each step.
@@ -125,12 +128,13 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
-    let mut geometry = Vec::new();
+    let (mut geometry, mut lods) = (Vec::new(), Vec::new());
     if full {
         for n in [100, 1000, 10000] {
             submit.push(submit::submit_cost(&ctx, n)?);
         }
         geometry = geometry::run(&ctx, &args, &steps()[2].1, frames)?;
+        lods = lod::sweep(&ctx, &args, &scene, &steps()[2].1, frames)?;
     }
     let info = ctx.info();
     let header = format!(
@@ -153,13 +157,15 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         table.push_str(&post_in_copies(&rows, copy_ms));
         table.push_str(&submit::table(&submit));
         table.push_str(&geometry::table(&geometry));
+        table.push_str(&lod::table(&lods));
     }
     if args.all_presets {
         table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
     }
     println!("{table}");
     if let Some(path) = &args.json {
-        let report = crate::bench_json::Report::new(&args, info, frames, &rows, &submit, &geometry, copy_ms);
+        let report =
+            crate::bench_json::Report::new(&args, info, frames, &rows, &submit, &geometry, copy_ms).with_lod(&lods);
         std::fs::write(path, report.to_json()?).with_context(|| format!("writing --json {}", path.display()))?;
         eprintln!("wrote {}", path.display());
     }

@@ -36,6 +36,15 @@ pub fn exposure(s: &str) -> Result<f32, UsageError> {
     Ok(v)
 }
 
+/// `--lod`: a screen-space error bound in pixels, 0 (full detail) to 16.
+pub fn lod(s: &str) -> Result<f32, UsageError> {
+    let v: f32 = number("--lod", s)?;
+    if !(0.0..=16.0).contains(&v) {
+        return Err(usage!("--lod '{s}': must be within 0..=16 pixels (0: full detail)"));
+    }
+    Ok(v)
+}
+
 /// `--gamma`: `srgb` or a number in [`GAMMA_RANGE`].
 pub fn gamma(s: &str) -> Result<Gamma, UsageError> {
     if s.trim().eq_ignore_ascii_case("srgb") {

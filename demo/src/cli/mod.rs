@@ -53,6 +53,8 @@ pub struct Args {
     pub effects: Vec<Effect>,
     pub tonemap: Option<ToneMapper>,
     pub exposure: f32,
+    /// `--lod`: the level-of-detail error bound in pixels (None: the preset's; 0: full detail).
+    pub lod: Option<f32>,
     pub gamma: Gamma,
     pub camera: Option<[f32; 5]>,
     pub headless: bool,
@@ -86,6 +88,7 @@ impl Default for Args {
             effects: all_effects(),
             tonemap: None,
             exposure: 1.0,
+            lod: None,
             gamma: Gamma::Srgb,
             camera: None,
             headless: false,
@@ -138,6 +141,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             }
             Long("tonemap") => a.tonemap = Some(check::named("--tonemap", &text(&mut p, "--tonemap")?)?),
             Long("exposure") => a.exposure = check::exposure(&text(&mut p, "--exposure")?)?,
+            Long("lod") => a.lod = Some(check::lod(&text(&mut p, "--lod")?)?),
             Long("gamma") => a.gamma = check::gamma(&text(&mut p, "--gamma")?)?,
             Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
             Long("headless") => a.headless = true,
@@ -187,6 +191,7 @@ OPTIONS:
         --effects <LIST>      comma list of {effects}; all; none
         --tonemap <OP>        {tonemaps}
         --exposure <X>        exposure multiplier (default 1)
+        --lod <PX>            level-of-detail error bound in pixels (0: full detail; default: the preset's)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
         --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)

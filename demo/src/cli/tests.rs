@@ -28,6 +28,7 @@ fn defaults_and_flags() {
     assert!(args("--dynamic-shadows --static-shadows").unwrap().static_shadows);
     assert!(!args("").unwrap().effects_given && args("--effects none").unwrap().effects_given);
     assert!(args("bench --only-selected").unwrap().only_selected);
+    assert_eq!((args("").unwrap().lod, args("--lod 0").unwrap().lod), (None, Some(0.0)));
 }
 
 #[test]
@@ -70,6 +71,8 @@ fn bad_values_name_the_input_and_the_cause() {
         ("-w -5", "--width '-5': not a number"),
         ("--exposure nan", "--exposure 'nan': must be a finite number > 0"),
         ("--exposure -1", "--exposure '-1': must be a finite number > 0"),
+        ("--lod 20", "--lod '20': must be within 0..=16 pixels (0: full detail)"),
+        ("--lod nan", "--lod 'nan': must be within 0..=16 pixels (0: full detail)"),
         ("--gamma 0", "--gamma '0': expected srgb or a number in 1..=3"),
         ("--gamma -2", "--gamma '-2': expected srgb or a number in 1..=3"),
         ("--camera 1,2,3", "--camera '1,2,3': expected 5 numbers x,y,z,yaw,pitch, got 3"),

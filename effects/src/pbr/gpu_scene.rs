@@ -11,6 +11,7 @@ use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, Ver
 use glam::Mat4;
 
 use super::depth_stream::{depth_order, multi_draw, DepthStream};
+use super::lod::{pool_meshes, LodTable};
 use super::material::{MaterialFeatures, TextureUsage};
 use crate::Result;
 
@@ -52,13 +53,6 @@ pub struct DrawGroup {
     pub count: usize,
 }
 
-#[derive(Clone, Copy)]
-struct MeshRange {
-    first_index: u32,
-    count: u32,
-    base_vertex: i32,
-}
-
 /// The scene's geometry, textures and per-object data on the GPU.
 pub struct GpuScene {
     ctx: Context,
@@ -82,8 +76,11 @@ pub struct GpuScene {
     textures: Vec<Texture2D>,
     bounds: Aabb,
     triangles: usize,
-    /// Changes on every transform update (shadow caching).
+    /// Changes on every transform update and level change (shadow caching).
     revision: u64,
+    lod: LodTable,
+    /// Each object's level of detail (0 = full).
+    levels: Vec<u8>,
 }
 
 impl GpuScene {
@@ -92,23 +89,11 @@ impl GpuScene {
     pub fn new(ctx: &Context, scene: &Scene) -> Result<GpuScene> {
         let _state = ctx.guard();
         scene.validate().map_err(|e| gfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
-        let (vertices, indices, ranges) = pool_meshes(scene);
+        let (vertices, indices, lod) = pool_meshes(scene);
         let textures = upload_textures(ctx, scene)?;
         let order = sorted_items(scene);
-        let commands: Vec<DrawCommand> = order
-            .iter()
-            .enumerate()
-            .map(|(object, &item)| {
-                let r = ranges[scene.items[item].mesh.0 as usize];
-                DrawCommand {
-                    count: r.count,
-                    instance_count: 1,
-                    first_index: r.first_index,
-                    base_vertex: r.base_vertex,
-                    base_instance: object as u32,
-                }
-            })
-            .collect();
+        let levels = vec![0u8; order.len()];
+        let commands = lod.commands(scene, &order, &levels);
         let groups = group_commands(scene, &order);
         let vao = VertexArray::new(ctx, "scene");
         let vb = Buffer::with_data(ctx, BufferTarget::Vertex, &vertices, BufferUsage::Static, "scene-vertices");
@@ -116,7 +101,13 @@ impl GpuScene {
         let ids: Vec<u32> = (0..order.len().max(1) as u32).collect();
         let idb = Buffer::with_data(ctx, BufferTarget::Vertex, &ids, BufferUsage::Static, "scene-object-ids");
         set_layout(&vao, &vb, &ib, &idb);
-        let closed_meshes: Vec<bool> = scene.meshes.iter().map(|m| m.is_closed()).collect();
+        // Closed at every level of detail.
+        let closed_meshes: Vec<bool> = (0..scene.meshes.len())
+            .map(|i| {
+                let coarser = scene.lods.iter().filter(|l| l.mesh.0 as usize == i).flat_map(|l| &l.coarser);
+                scene.meshes[i].is_closed() && coarser.into_iter().all(|c| c.mesh.is_closed())
+            })
+            .collect();
         let depth = DepthStream::new(ctx, &vertices, &ib, &idb, depth_order(scene, &order, &commands, &closed_meshes));
         let objects = Buffer::with_data(
             ctx,
@@ -126,7 +117,7 @@ impl GpuScene {
             "scene-objects",
         );
         let indirect =
-            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Static, "scene-commands");
+            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
         let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
         let group_bounds = group_bounds(scene, &order, &groups, &mesh_bounds);
@@ -149,6 +140,8 @@ impl GpuScene {
             bounds: scene.bounds(),
             triangles,
             revision: next_revision(),
+            lod,
+            levels,
         })
     }
 
@@ -160,6 +153,38 @@ impl GpuScene {
         self.bounds = scene.bounds();
         self.group_bounds = group_bounds(scene, &self.order, &self.groups, &self.mesh_bounds);
         self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
+    }
+
+    /// Chooses every object's level of detail for `camera` on a viewport `viewport_height`
+    /// pixels tall: the coarsest level whose geometric error, projected at the object's
+    /// nearest point, is at most `max_error_px` pixels (0: full detail). Meshes without levels
+    /// ([`Scene::lods`](gfx_core::Scene)) stay full. When a choice changes, the draw commands
+    /// are re-uploaded (20 bytes an object) and the revision moves, so a cached shadow map is
+    /// redrawn; returns whether one did.
+    pub fn select_lod(
+        &mut self,
+        scene: &Scene,
+        camera: &gfx_core::Camera,
+        viewport_height: u32,
+        max_error_px: f32,
+    ) -> bool {
+        let levels = self.lod.choose(scene, &self.order, &self.mesh_bounds, camera, viewport_height, max_error_px);
+        if levels == self.levels {
+            return false;
+        }
+        let _state = self.ctx.guard();
+        self.commands = self.lod.commands(scene, &self.order, &levels);
+        self.levels = levels;
+        self.indirect.update(0, &self.commands);
+        self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
+        self.triangles = self.commands.iter().map(|c| c.count as usize / 3).sum();
+        self.revision = next_revision();
+        true
+    }
+
+    /// Each object's current level of detail, in draw order (0 = full detail).
+    pub fn levels(&self) -> &[u8] {
+        &self.levels
     }
 
     /// Objects whose back faces a depth pass may cull: closed meshes with unmirrored transforms.
@@ -254,22 +279,6 @@ impl GpuScene {
             }
         }
     }
-}
-
-fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, Vec<MeshRange>) {
-    let mut vertices = Vec::new();
-    let mut indices = Vec::new();
-    let mut ranges = Vec::new();
-    for m in &scene.meshes {
-        ranges.push(MeshRange {
-            first_index: indices.len() as u32,
-            count: m.indices.len() as u32,
-            base_vertex: vertices.len() as i32,
-        });
-        vertices.extend(m.interleaved());
-        indices.extend_from_slice(&m.indices);
-    }
-    (vertices, indices, ranges)
 }
 
 fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer) {

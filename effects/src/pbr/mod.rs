@@ -28,6 +28,7 @@
 
 mod depth_stream;
 pub mod gpu_scene;
+mod lod;
 pub mod material;
 pub mod settings;
 

@@ -1,0 +1,148 @@
+//! The level-of-detail sweep: for each screen-space error bound, the frame time, the triangles
+//! drawn, and the image error against the full-detail frame (mean and max per-pixel difference
+//! in 8-bit codes, pixels off by more than 5 codes, PSNR).
+
+use std::time::Instant;
+
+use anyhow::Result;
+use gfx_core::Scene;
+use gfx_gl::{gl, timing::median, Context, PassTimer};
+
+use super::WARMUP;
+use crate::app::timing_mode;
+use crate::presets::Preset;
+use crate::renderer::{Features, Renderer};
+use demo::cli::Args;
+
+/// The bounds swept, in pixels (0 = full detail, the reference).
+pub const BOUNDS: [f32; 6] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0];
+
+/// One bound's figures.
+#[derive(Clone, Debug)]
+pub struct LodRow {
+    /// The bound in pixels.
+    pub max_error_px: f32,
+    /// Median frame ms.
+    pub frame_ms: f64,
+    /// Triangles drawn per pass.
+    pub triangles: usize,
+    /// The image error against full detail.
+    pub error: ImageError,
+}
+
+/// Per-pixel difference of two RGBA8 images (RGB channels).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ImageError {
+    /// Mean absolute difference, in codes.
+    pub mean: f64,
+    /// Largest difference, in codes.
+    pub max: u8,
+    /// Fraction of pixels with a channel off by more than 5 codes.
+    pub over5: f64,
+    /// Peak signal-to-noise ratio in dB (infinite for identical images).
+    pub psnr: f64,
+}
+
+/// Compares `a` with the reference `b` (same size, RGBA8).
+pub fn image_error(a: &[u8], b: &[u8]) -> ImageError {
+    let (mut sum, mut sq, mut max, mut over) = (0u64, 0u64, 0u8, 0usize);
+    for (pa, pb) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
+        let mut off = false;
+        for c in 0..3 {
+            let d = pa[c].abs_diff(pb[c]);
+            sum += d as u64;
+            sq += (d as u64) * (d as u64);
+            max = max.max(d);
+            off |= d > 5;
+        }
+        over += usize::from(off);
+    }
+    let n = (a.len() / 4).max(1) as f64;
+    let mse = sq as f64 / (3.0 * n);
+    let psnr = if mse > 0.0 { 10.0 * (255.0f64 * 255.0 / mse).log10() } else { f64::INFINITY };
+    ImageError { mean: sum as f64 / (3.0 * n), max, over5: over as f64 / n, psnr }
+}
+
+fn frame(
+    ctx: &Context,
+    args: &Args,
+    scene: &Scene,
+    features: &Features,
+    frames: usize,
+) -> Result<(f64, usize, Vec<u8>)> {
+    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features.clone(), Preset::from_args(args), timer)?;
+    let mut times = Vec::new();
+    for i in 0..WARMUP + frames {
+        unsafe { gl::Finish() };
+        let t = Instant::now();
+        r.render(scene, &scene.camera)?;
+        unsafe { gl::Finish() };
+        if i >= WARMUP {
+            times.push(t.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    let triangles = r.gpu_scene().triangle_count();
+    Ok((median(times.into_iter()), triangles, r.read_frame().2))
+}
+
+/// The sweep over [`BOUNDS`] with `features` at the chosen preset.
+pub fn sweep(ctx: &Context, args: &Args, scene: &Scene, features: &Features, frames: usize) -> Result<Vec<LodRow>> {
+    let mut rows = Vec::new();
+    let mut reference = Vec::new();
+    for b in BOUNDS {
+        let a = Args { lod: Some(b), ..args.clone() };
+        let (frame_ms, triangles, pixels) = frame(ctx, &a, scene, features, frames)?;
+        if b == 0.0 {
+            reference = pixels.clone();
+        }
+        let error = image_error(&pixels, &reference);
+        eprintln!("LOD {b} px: {frame_ms:.2} ms, {triangles} triangles, mean {:.3} codes", error.mean);
+        rows.push(LodRow { max_error_px: b, frame_ms, triangles, error });
+    }
+    Ok(rows)
+}
+
+/// The markdown table.
+pub fn table(rows: &[LodRow]) -> String {
+    use std::fmt::Write as _;
+    let mut s = String::from(
+        "\nLevel of detail (lit + shadows, no post; error against the full-detail frame, 8-bit codes):\n\n\
+         | bound (px) | frame ms | triangles | mean | max | pixels > 5 codes | PSNR dB |\n|---|---|---|---|---|---|---|\n",
+    );
+    for r in rows {
+        let e = &r.error;
+        let _ = writeln!(
+            s,
+            "| {} | {:.2} | {} | {:.3} | {} | {:.3}% | {:.1} |",
+            r.max_error_px,
+            r.frame_ms,
+            r.triangles,
+            e.mean,
+            e.max,
+            e.over5 * 100.0,
+            e.psnr
+        );
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::image_error;
+
+    #[test]
+    fn image_error_measures_mean_max_and_psnr() {
+        let a = [10u8, 20, 30, 255, 0, 0, 0, 255];
+        let same = image_error(&a, &a);
+        assert_eq!((same.mean, same.max, same.over5), (0.0, 0, 0.0));
+        assert!(same.psnr.is_infinite());
+        let b = [10u8, 26, 30, 255, 0, 0, 3, 255];
+        let e = image_error(&a, &b);
+        assert_eq!(e.max, 6);
+        assert!((e.mean - 9.0 / 6.0).abs() < 1e-12);
+        assert!((e.over5 - 0.5).abs() < 1e-12, "one of two pixels is off by more than 5");
+        let mse: f64 = (36.0 + 9.0) / 6.0;
+        assert!((e.psnr - 10.0 * (65025.0 / mse).log10()).abs() < 1e-9);
+    }
+}
