@@ -129,10 +129,11 @@ impl ShadowSettings {
     /// 2048² map, one cascade, 3×3 hardware taps.
     pub const MEDIUM: ShadowSettings =
         ShadowSettings { map_size: 2048, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
-    /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first, 16-tap rotated
-    /// Poisson disk.
+    /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first, the 3×3 grid (4
+    /// paired compares). The 16-tap Poisson disk it had cost twice the sampling and
+    /// misclassified more pixels (docs/effects/shadow.md).
     pub const HIGH: ShadowSettings =
-        ShadowSettings { map_size: 4096, cascades: 2, pcf: PcfKernel::Poisson16, ..ShadowSettings::LOW };
+        ShadowSettings { map_size: 4096, cascades: 2, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
     /// 4096² atlas, four 2048² cascades each blended into the next over 10% of its depth
     /// range, 5×5 hardware taps.
     pub const ULTRA: ShadowSettings =

@@ -8,12 +8,13 @@ mod cache;
 mod cost;
 mod culling;
 mod gpu;
+mod large;
 mod pcf;
 mod raycast;
 mod rotation;
 mod scene;
 
-use effects::shadow::{ShadowMap, ShadowSettings};
+use effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
 use gfx_core::glam::Vec3;
 use gfx_core::{Camera, Sun};
 use glfx_tests::with_gl;
@@ -44,6 +45,7 @@ fn accuracy_configs() -> Vec<(String, ShadowSettings)> {
     for (n, s) in [("LOW", ShadowSettings::LOW), ("MEDIUM", ShadowSettings::MEDIUM)] {
         configs.push((format!("{n}+no_cull"), ShadowSettings { cull_closed_back_faces: false, ..s }));
     }
+    configs.push(("HIGH+poisson16".into(), ShadowSettings { pcf: PcfKernel::Poisson16, ..ShadowSettings::HIGH }));
     // HIGH and ULTRA blend their cascades (0.1); also the widest band, and no blending.
     configs.push(("HIGH+blend_0".into(), ShadowSettings { cascade_blend: 0.0, ..ShadowSettings::HIGH }));
     configs.push(("ULTRA+blend_0.5".into(), ShadowSettings { cascade_blend: 0.5, ..ShadowSettings::ULTRA }));
@@ -311,6 +313,7 @@ fn measure_preset_cost() {
         let configs = ShadowSettings::PRESETS.iter().map(|(n, s)| (n.to_string(), s.clone())).chain([
             ("HIGH+blend_0".to_string(), unblended(&ShadowSettings::HIGH)),
             ("ULTRA+blend_0".to_string(), unblended(&ShadowSettings::ULTRA)),
+            ("HIGH+poisson16".to_string(), ShadowSettings { pcf: PcfKernel::Poisson16, ..ShadowSettings::HIGH }),
         ]);
         for (name, settings) in configs {
             let mut shadow = ShadowMap::new(ctx, settings).unwrap();

@@ -45,8 +45,8 @@ const MIN_ROTATION_SPREAD: f32 = 0.02;
 #[test]
 fn poisson_kernel_is_rotated_per_pixel() {
     glfx_tests::with_gl(|ctx| {
-        let poisson = spread_across_the_edge(ctx, &ShadowSettings { cascades: 1, ..ShadowSettings::HIGH });
-        assert_eq!(ShadowSettings::HIGH.pcf, PcfKernel::Poisson16);
+        let poisson_settings = ShadowSettings { cascades: 1, pcf: PcfKernel::Poisson16, ..ShadowSettings::HIGH };
+        let poisson = spread_across_the_edge(ctx, &poisson_settings);
         let grid = spread_across_the_edge(ctx, &ShadowSettings::MEDIUM);
         let widest = poisson.iter().map(|(lo, hi, _)| hi - lo).fold(0.0, f32::max);
         println!("poisson rotation: per-point (min, max, mean) over {PIXELS} pixels {poisson:.3?}");
