@@ -69,8 +69,8 @@ fn error(a: &[u8], b: &[u8]) -> (f64, f64, f64) {
 }
 
 /// The default preset's bound and its stated error against full detail at 256 × 144.
-/// Measured on llvmpipe: mean 0.290 codes, 0.914% of the pixels off by more than 5 codes,
-/// PSNR 36.0 dB, with 10,978 of 194,434 triangles. The bounds are about 2x (3 dB); a 2 px
+/// Measured on llvmpipe: mean 0.296 codes, 0.849% of the pixels off by more than 5 codes,
+/// PSNR 35.8 dB, with 10,978 of 194,434 triangles. The bounds are about 2x (3 dB); a 2 px
 /// bound (mean 1.31, 3.6%, 27.7 dB) fails them.
 const BOUND_PX: f32 = 0.5;
 const MAX_MEAN_CODES: f64 = 0.6;
