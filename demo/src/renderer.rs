@@ -137,6 +137,18 @@ impl Renderer {
         PbrSettings { normal_maps: self.features.normal_maps, shadows: self.features.shadows, ..PbrSettings::HIGH }
     }
 
+    /// The tone mapping for the lit and sky shaders when nothing runs between them and the
+    /// display (no post effect, no buffer or vertex debug view, no auto exposure); `None` keeps
+    /// the HDR target and the tone-mapping pass.
+    fn display_output(&mut self) -> Option<effects::tonemap::TonemapSettings> {
+        let f = self.features.post;
+        if f.bloom || f.scattering || f.flare || self.debug.buffers || self.debug.vertex.is_some() {
+            return None;
+        }
+        let t = self.post.tonemap().settings().clone();
+        effects::tonemap::display_defines(&t).map(|_| t)
+    }
+
     /// Runs the shadow pass when shadows are on and the sun is up; the map is created on first
     /// use, so a scene without shadows never allocates one.
     fn shadow_pass(&mut self, scene: &Scene, camera: &Camera) -> Result<bool> {
@@ -160,24 +172,35 @@ impl Renderer {
         }
         self.pbr.set_settings(self.pbr_settings())?;
         self.gpu.select_lod(scene, camera, self.size.1, self.preset.lod_error_px);
+        let display = self.display_output();
+        self.pbr.set_display_output(display.as_ref())?;
         let shadows = self.shadow_pass(scene, camera)?;
-        let hdr = &self.hdr;
-        self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));
         let shadow = self.shadow.as_ref().filter(|_| shadows).map(|s| s as &dyn ShadowSource);
         let frame = Frame { scene, camera, shadow };
-        let (pbr, gpu) = (&mut self.pbr, &self.gpu);
-        self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
-        let (sky, sun) = (&self.sky, scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting));
-        self.timer.time("sky", || sky.draw(hdr.framebuffer(), camera, sun));
-        self.post.set_features(self.features.post);
-        let input = PostInput {
-            color: self.hdr.color(),
-            depth: Some(self.hdr.depth()),
-            view_projection: camera.view_projection(),
-            eye: camera.position,
-            sun: scene.sun,
-        };
-        self.post.apply_timed(&input, &self.ldr, &mut self.timer)?;
+        let sun = scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting);
+        let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);
+        if let Some(t) = &display {
+            // Nothing between the lit pass and the display: the lit and sky shaders tone-map
+            // into the LDR target; no HDR target, no tone-mapping pass.
+            let ldr = &self.ldr;
+            self.timer.time("clear", || ldr.clear([0.0, 0.0, 0.0, 1.0]));
+            self.timer.time("lit", || pbr.render(gpu, &frame, ldr))?;
+            self.timer.time("sky", || sky.draw(ldr, camera, sun, Some(t)))?;
+        } else {
+            let hdr = &self.hdr;
+            self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));
+            self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
+            self.timer.time("sky", || sky.draw(hdr.framebuffer(), camera, sun, None))?;
+            self.post.set_features(self.features.post);
+            let input = PostInput {
+                color: self.hdr.color(),
+                depth: Some(self.hdr.depth()),
+                view_projection: camera.view_projection(),
+                eye: camera.position,
+                sun: scene.sun,
+            };
+            self.post.apply_timed(&input, &self.ldr, &mut self.timer)?;
+        }
         self.debug_pass(scene, camera, shadows)?;
         let (w, h) = self.size;
         let ldr = &self.ldr;

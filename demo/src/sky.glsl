@@ -1,5 +1,6 @@
 // The demo's sky: a horizon-to-zenith gradient and the sun's disc, drawn where the lit pass left
-// the far plane (depth test LEQUAL at depth 1). HDR, linear.
+// the far plane (depth test LEQUAL at depth 1). HDR, linear; with DISPLAY_OUTPUT tone-mapped and
+// encoded (a frame with no post effect).
 #VERTEX
 out vec2 v_ndc;
 void main() {
@@ -10,6 +11,9 @@ void main() {
 
 #FRAGMENT
 #include "common/color.glsl"
+#ifdef DISPLAY_OUTPUT
+#include "tonemap/display.glsl"
+#endif
 in vec2 v_ndc;
 out vec4 o_color;
 uniform mat4 u_inv_view_proj;
@@ -36,5 +40,9 @@ void main() {
     if (c > u_sun_cos) {
         color += u_sun_radiance * 40.0;
     }
+#ifdef DISPLAY_OUTPUT
+    o_color = vec4(display_output(sanitize_hdr(color)), 1.0);
+#else
     o_color = vec4(sanitize_hdr(color), 1.0);
+#endif
 }

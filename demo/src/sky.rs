@@ -2,6 +2,7 @@
 //! light-scattering and lens-flare passes see as the light source).
 
 use anyhow::Result;
+use effects::tonemap::TonemapSettings;
 use gfx_core::{Camera, Sun};
 use gfx_gl::{gl, Context, Framebuffer, Shader, VertexArray};
 
@@ -10,7 +11,10 @@ const SUN_RADIUS_DEG: f32 = 0.8;
 
 /// The sky pass.
 pub struct Sky {
+    ctx: Context,
     shader: Shader,
+    /// The display-output variant and the defines it was built with.
+    display: std::cell::RefCell<Option<(Vec<(String, String)>, Shader)>>,
     vao: VertexArray,
 }
 
@@ -24,14 +28,42 @@ impl Sky {
             lib.add_embedded(&[("sky.glsl", include_str!("sky.glsl"))]);
             lib.add_root(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src").as_path());
         }
-        Ok(Sky { shader: gfx_gl::Shader::load(ctx, "sky.glsl", &[])?, vao: VertexArray::new(ctx, "sky") })
+        let shader = gfx_gl::Shader::load(ctx, "sky.glsl", &[])?;
+        Ok(Sky { ctx: ctx.clone(), shader, display: Default::default(), vao: VertexArray::new(ctx, "sky") })
     }
 
-    /// Draws the sky where `target`'s depth is still 1 (after the lit pass).
-    pub fn draw(&self, target: &Framebuffer, camera: &Camera, sun: Option<Sun>) {
+    /// The program: linear HDR, or tone-mapped by `display` into an LDR target.
+    fn program(&self, display: Option<&TonemapSettings>) -> Result<Shader> {
+        let Some(t) = display else { return Ok(self.shader.clone()) };
+        let defines: Vec<(String, String)> = effects::tonemap::display_defines(t)
+            .ok_or_else(|| anyhow::anyhow!("the sky cannot tone-map with auto exposure or a debug view"))?
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), v))
+            .collect();
+        let mut cached = self.display.borrow_mut();
+        if cached.as_ref().map(|(d, _)| d) != Some(&defines) {
+            let shader = gfx_gl::Shader::load(&self.ctx, "sky.glsl", &defines)?;
+            *cached = Some((defines, shader));
+        }
+        Ok(cached.as_ref().expect("set above").1.clone())
+    }
+
+    /// Draws the sky where `target`'s depth is still 1 (after the lit pass): linear HDR, or
+    /// with `display` tone-mapped and encoded (a frame with no post effect).
+    pub fn draw(
+        &self,
+        target: &Framebuffer,
+        camera: &Camera,
+        sun: Option<Sun>,
+        display: Option<&TonemapSettings>,
+    ) -> Result<()> {
         let _g = gfx_gl::DebugGroup::new("sky");
+        let shader = self.program(display)?;
         target.bind();
-        let p = self.shader.bind();
+        let p = shader.bind();
+        if let Some(t) = display {
+            effects::tonemap::set_display_uniforms(&p, t);
+        }
         p.set_mat4("u_inv_view_proj", &camera.view_projection().inverse());
         let (to_sun, radiance) = match sun {
             Some(s) => (-s.direction, s.color * s.intensity),
@@ -49,5 +81,6 @@ impl Sky {
             gl::DepthMask(gl::TRUE);
             gl::DepthFunc(gl::LESS);
         }
+        Ok(())
     }
 }

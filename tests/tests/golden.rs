@@ -63,3 +63,45 @@ fn lit_shadowed_tonemapped_scene_matches_its_golden() {
         println!("golden lit_scene: max diff {:.4}, {} failing pixels", report.max_diff, report.failing);
     });
 }
+
+/// The lit pass writing display colour itself (`Pbr::set_display_output`, a frame with no post
+/// effect: no HDR target, no tone-mapping pass) gives the tone-mapping pass's image. Measured on
+/// llvmpipe: max 1 code, 3.6% of the pixels differ (the HDR target's fp16 rounding, which the
+/// direct path skips). Without the exposure uniform (exposure 0: black) it fails.
+#[test]
+fn display_output_matches_the_tone_mapping_pass() {
+    with_gl(|ctx| {
+        let s = scene();
+        let gpu = GpuScene::new(ctx, &s).unwrap();
+        let mut shadow = ShadowMap::new(ctx, ShadowSettings::MEDIUM).unwrap();
+        assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
+        let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+        let ldr = |label: &str| {
+            let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba8, label)).unwrap();
+            let d = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, effects::hdr::DEPTH_FORMAT, label)).unwrap();
+            Framebuffer::new(ctx, vec![c], Some(d), label).unwrap()
+        };
+        let settings = TonemapSettings::FILMIC;
+        // The pass: HDR target, then tone mapping.
+        let hdr = HdrTarget::new(ctx, (SIZE, SIZE), HdrFormat::Rgba16f).unwrap();
+        hdr.clear_to([0.0, 0.0, 0.0, 1.0]);
+        let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+        pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+        let via_pass = ldr("via-pass");
+        Tonemap::new(ctx, (SIZE, SIZE), settings.clone()).unwrap().apply(hdr.color(), &via_pass);
+        // Direct.
+        let direct = ldr("direct");
+        direct.clear([0.0, 0.0, 0.0, 1.0]);
+        pbr.set_display_output(Some(&settings)).unwrap();
+        pbr.render(&gpu, &frame, &direct).unwrap();
+        let (a, b) = (via_pass.read_rgba8(0), direct.read_rgba8(0));
+        let max = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+        let differ = a.chunks(4).zip(b.chunks(4)).filter(|(x, y)| x != y).count();
+        let lit = b.chunks(4).filter(|p| p[0] > 20).count();
+        println!("display output vs the tone-mapping pass: max {max} codes, {differ} of {} pixels differ", a.len() / 4);
+        assert!(lit > (SIZE * SIZE / 4) as usize, "the direct frame is lit ({lit} pixels)");
+        assert!(max <= 1, "display output differs from the pass by {max} codes");
+        let auto = TonemapSettings { auto_exposure: Some(Default::default()), ..settings };
+        assert!(pbr.set_display_output(Some(&auto)).is_err(), "auto exposure needs the pass");
+    });
+}

@@ -63,15 +63,18 @@ pub fn image_error(a: &[u8], b: &[u8]) -> ImageError {
     ImageError { mean: sum as f64 / (3.0 * n), max, over5: over as f64 / n, psnr }
 }
 
-fn frame(
+/// Renders `frames` frames after [`WARMUP`] with `preset`: the median frame ms, the triangles
+/// drawn and the last frame's pixels (RGBA8, top row first).
+pub fn frame_with(
     ctx: &Context,
     args: &Args,
+    preset: Preset,
     scene: &Scene,
     features: &Features,
     frames: usize,
 ) -> Result<(f64, usize, Vec<u8>)> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features.clone(), Preset::from_args(args), timer)?;
+    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features.clone(), preset, timer)?;
     let mut times = Vec::new();
     for i in 0..WARMUP + frames {
         unsafe { gl::Finish() };
@@ -92,7 +95,7 @@ pub fn sweep(ctx: &Context, args: &Args, scene: &Scene, features: &Features, fra
     let mut reference = Vec::new();
     for b in BOUNDS {
         let a = Args { lod: Some(b), ..args.clone() };
-        let (frame_ms, triangles, pixels) = frame(ctx, &a, scene, features, frames)?;
+        let (frame_ms, triangles, pixels) = frame_with(ctx, &a, Preset::from_args(&a), scene, features, frames)?;
         if b == 0.0 {
             reference = pixels.clone();
         }

@@ -24,6 +24,7 @@ use effects::post::PostFeatures;
 
 mod geometry;
 mod lod;
+mod pareto;
 mod submit;
 
 pub use geometry::GeometryRow;
@@ -161,6 +162,18 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     }
     if args.all_presets {
         table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
+        let points = pareto::measure(&ctx, &args, &scene, frames)?;
+        table.push_str(&pareto::table(&points, copy_ms));
+        let path = args.plot.clone().unwrap_or_else(|| "pareto.svg".into());
+        let title = format!(
+            "glfx: cost against error, scene {}, {}x{}, {}",
+            args.scene.name(),
+            args.width,
+            args.height,
+            info.renderer
+        );
+        pareto::write(&path, &pareto::svg(&points, copy_ms, &title))?;
+        eprintln!("wrote {}", path.display());
     }
     println!("{table}");
     if let Some(path) = &args.json {

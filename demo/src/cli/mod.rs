@@ -65,6 +65,8 @@ pub struct Args {
     pub json: Option<PathBuf>,
     pub debug: Vec<DebugView>,
     pub all_presets: bool,
+    /// (bench) Where `--all-presets` writes its SVG plot (default `pareto.svg`).
+    pub plot: Option<PathBuf>,
     /// Keep the shadow map while nothing it depends on changed (`ShadowSettings::cache`);
     /// `--dynamic-shadows` redraws it every frame, as a dynamic scene (and the peer by default) does.
     pub static_shadows: bool,
@@ -99,6 +101,7 @@ impl Default for Args {
             json: None,
             debug: Vec::new(),
             all_presets: false,
+            plot: None,
             static_shadows: true,
             effects_given: false,
             only_selected: false,
@@ -152,6 +155,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("json") => a.json = Some(check::path("--json", p.value())?),
             Long("debug") => a.debug = check::list("--debug", &text(&mut p, "--debug")?)?,
             Long("all-presets") => a.all_presets = true,
+            Long("plot") => a.plot = Some(check::path("--plot", p.value())?),
             Long("dynamic-shadows") => a.static_shadows = false,
             Long("static-shadows") => a.static_shadows = true,
             Long("only-selected") => a.only_selected = true,
@@ -201,7 +205,9 @@ OPTIONS:
         --timing <MODE>       {timings} (GPU pass timing)
         --debug <LIST>        start with debug views: {debug}
         --json <PATH>         (bench) also write the table as JSON
-        --all-presets         (bench) also time every pass under each preset
+        --all-presets         (bench) also time every pass under each preset, and plot cost
+                              against error for every effect's presets and the LOD bounds
+        --plot <PATH>         (bench) where --all-presets writes the SVG plot (default pareto.svg)
         --only-selected       (bench) time only the --effects configuration (the peer's run)
         --dynamic-shadows     redraw the shadow map every frame (default: keep it while the sun,
                               the casters and the cascade fit are unchanged; --static-shadows)

@@ -1,4 +1,5 @@
 // Colour helpers shared by the effects.
+#pragma once
 const float FP16_MAX = 65504.0;
 
 // Exact piecewise sRGB encode of a linear value in [0, 1].

@@ -88,6 +88,8 @@ struct SceneVariant {
     sun: bool,
     points: usize,
     shadow: Vec<(&'static str, String)>,
+    /// The tone mapper's defines when the pass writes display colour.
+    display: Vec<(&'static str, String)>,
 }
 
 /// The forward lit pass. Builds one program per variant actually used, on first use.
@@ -96,6 +98,8 @@ pub struct Pbr {
     settings: PbrSettings,
     /// Programs by scene variant, then by the material's features.
     programs: HashMap<SceneVariant, HashMap<MaterialFeatures, Shader>>,
+    /// Tone map in the shader and write display colour (see [`Pbr::set_display_output`]).
+    display: Option<(crate::tonemap::TonemapSettings, Vec<(&'static str, String)>)>,
 }
 
 impl Pbr {
@@ -104,7 +108,30 @@ impl Pbr {
         settings.validate()?;
         let _state = ctx.guard();
         crate::register_shaders(ctx);
-        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new() })
+        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new(), display: None })
+    }
+
+    /// With `Some(tonemap)`, the pass tone-maps and encodes in its own shader and writes display
+    /// colour into an LDR target (`tonemap/display.glsl`): a frame with no post effect then
+    /// needs no HDR target and no tone-mapping pass. The colour is the tone-mapping pass's
+    /// without the fp16 rounding of the HDR target in between. `None` (the default) writes
+    /// linear HDR. Settings that need the pass (auto exposure, a debug view) are an error.
+    pub fn set_display_output(&mut self, tonemap: Option<&crate::tonemap::TonemapSettings>) -> Result<()> {
+        self.display = match tonemap {
+            None => None,
+            Some(t) => match crate::tonemap::display_defines(t) {
+                Some(d) => Some((t.clone(), d)),
+                None => {
+                    return Err(crate::EffectError::Setting {
+                        effect: "pbr",
+                        field: "display output",
+                        value: "auto exposure or a debug view".into(),
+                        range: "tone mapping without auto exposure or a debug view",
+                    })
+                }
+            },
+        };
+        Ok(())
     }
 
     /// The settings.
@@ -138,7 +165,8 @@ impl Pbr {
             Some(s) if sun && self.settings.shadows && s.is_active() => s.defines(),
             _ => Vec::new(),
         };
-        SceneVariant { lit, sun, points, shadow }
+        let display = self.display.as_ref().map(|(_, d)| d.clone()).unwrap_or_default();
+        SceneVariant { lit, sun, points, shadow, display }
     }
 
     /// The maps a group samples under the current settings.
@@ -164,6 +192,7 @@ impl Pbr {
         }
         defines.push(("NUM_POINT_LIGHTS", scene.points.to_string()));
         defines.extend(scene.shadow.iter().cloned());
+        defines.extend(scene.display.iter().cloned());
         let shader = crate::shader(&self.ctx, "pbr/pbr.glsl", &defines)?;
         self.programs.entry(scene.clone()).or_default().insert(features, shader.clone());
         Ok(shader)
@@ -192,6 +221,9 @@ impl Pbr {
             let program = shader.bind();
             if current != Some(features) {
                 set_frame_uniforms(&program, frame, &scene);
+                if let Some((t, _)) = &self.display {
+                    crate::tonemap::set_display_uniforms(&program, t);
+                }
                 current = Some(features);
             }
             set_material(&program, gpu, frame.scene, group, &features);

@@ -5,6 +5,8 @@
 //   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
 //   UNLIT                                                                - albedo only (no lighting)
+//   DISPLAY_OUTPUT (+ the tone mapper's defines)                         - write display-encoded
+//                                         colour (tonemap/display.glsl) instead of linear HDR
 #include "../common/object.glsl"
 
 #ifndef NUM_POINT_LIGHTS
@@ -40,6 +42,9 @@ void main() {
 #FRAGMENT
 #include "../common/brdf.glsl"
 #include "../common/color.glsl"
+#ifdef DISPLAY_OUTPUT
+#include "../tonemap/display.glsl"
+#endif
 #ifdef HAS_SHADOWS
 #include "../shadow/shadow_sample.glsl"
 #endif
@@ -89,6 +94,15 @@ vec3 shading_normal(vec3 v) {
     return n;
 }
 
+// Linear HDR (finite, within fp16) for the HDR target, or display-encoded with DISPLAY_OUTPUT.
+vec3 output_color(vec3 hdr) {
+#ifdef DISPLAY_OUTPUT
+    return display_output(sanitize_hdr(hdr));
+#else
+    return sanitize_hdr(hdr);
+#endif
+}
+
 vec3 light_contribution(vec3 n, vec3 v, vec3 l, vec3 albedo, float rough, float metal) {
     vec3 h = safe_normalize(v + l, n);
     return brdf_eval(dot(n, v), dot(n, l), dot(n, h), clamp(dot(v, h), 0.0, 1.0), rough, metal, albedo);
@@ -111,7 +125,7 @@ void main() {
 #endif
     metal = clamp(metal, 0.0, 1.0);
 #ifdef UNLIT
-    o_color = vec4(sanitize_hdr(albedo + u_emissive), 1.0);
+    o_color = vec4(output_color(albedo + u_emissive), 1.0);
     return;
 #endif
     // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
@@ -133,5 +147,5 @@ void main() {
         color += falloff * u_point_radiance[i].rgb * light_contribution(n, v, l, albedo, rough, metal);
     }
 #endif
-    o_color = vec4(sanitize_hdr(color), 1.0);
+    o_color = vec4(output_color(color), 1.0);
 }

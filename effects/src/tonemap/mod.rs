@@ -46,7 +46,29 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("tonemap/luminance.glsl", include_str!("luminance.glsl")),
     ("tonemap/adapt.glsl", include_str!("adapt.glsl")),
     ("tonemap/copy.glsl", include_str!("copy.glsl")),
+    ("tonemap/display.glsl", include_str!("display.glsl")),
 ];
+
+/// The `#define`s for `tonemap/display.glsl` (tone mapping inside the lit and sky shaders, for
+/// a frame with no post effect: no HDR target, no pass): `DISPLAY_OUTPUT`, the operator's and
+/// the encode's. `None` when the settings need the pass: auto exposure (it measures the HDR
+/// frame) or a debug view.
+pub fn display_defines(s: &TonemapSettings) -> Option<Vec<(&'static str, String)>> {
+    if s.auto_exposure.is_some() || s.view != View::Tonemapped {
+        return None;
+    }
+    let mut d = vec![("DISPLAY_OUTPUT", String::new())];
+    d.extend(Variant::of(s).defines());
+    Some(d)
+}
+
+/// Sets `tonemap/display.glsl`'s uniforms on the bound `program`.
+pub fn set_display_uniforms(program: &gfx_gl::Program, s: &TonemapSettings) {
+    program.set_f32("u_exposure", s.exposure);
+    if let Encode::Gamma(g) = s.encode {
+        program.set_f32("u_inv_gamma", 1.0 / g);
+    }
+}
 
 /// Frame time assumed for adaptation until [`Tonemap::set_frame_time`] is called.
 pub const DEFAULT_FRAME_TIME: f32 = 1.0 / 60.0;

@@ -1,0 +1,168 @@
+//! The speed/accuracy picture (`--all-presets`): for each effect, every preset of that effect
+//! with every other effect at ULTRA, and the level-of-detail sweep. Each point is a whole frame:
+//! its cost in copy passes against its mean error (8-bit codes) from the all-ULTRA, full-detail
+//! frame of the same run. Written as an SVG scatter plot, one polyline per effect.
+
+use std::fmt::Write as _;
+
+use anyhow::{Context as _, Result};
+use gfx_core::Scene;
+use gfx_gl::Context;
+
+use super::lod::{frame_with, image_error, ImageError};
+use crate::presets::Preset;
+use crate::renderer::Features;
+use demo::cli::{Args, PresetName};
+
+/// One point: `(series, label, frame ms, error)`.
+pub type Point = (&'static str, String, f64, ImageError);
+
+const PRESETS: [(&str, PresetName); 4] = [
+    ("low", PresetName::Low),
+    ("medium", PresetName::Medium),
+    ("high", PresetName::High),
+    ("ultra", PresetName::Ultra),
+];
+
+/// `base` (ULTRA, shadows redrawn every frame so their cost shows) with `series`'s setting
+/// taken from `p`.
+fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
+    let mut out = base.clone();
+    match series {
+        "shadows" => out.shadow = effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
+        "bloom" => out.post.bloom = p.post.bloom.clone(),
+        "scattering" => out.post.scattering = p.post.scattering.clone(),
+        "flare" => out.post.flare = p.post.flare.clone(),
+        "hdr format" => out.hdr_format = p.hdr_format,
+        _ => {}
+    }
+    out
+}
+
+/// Measures every point.
+pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Vec<Point>> {
+    let features = Features::from_effects(&demo::cli::all_effects());
+    let ultra_args = Args { preset: PresetName::Ultra, static_shadows: false, lod: None, ..args.clone() };
+    let base = Preset::from_args(&ultra_args);
+    let (ms, _, reference) = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
+    let exact = ImageError { psnr: f64::INFINITY, ..ImageError::default() };
+    let mut points: Vec<Point> = vec![("reference", "ultra".into(), ms, exact)];
+    for series in ["shadows", "bloom", "scattering", "flare", "hdr format"] {
+        for (name, preset) in PRESETS {
+            let p = Preset::from_args(&Args { preset, ..ultra_args.clone() });
+            let (ms, _, px) = frame_with(ctx, args, with_one(&base, series, &p), scene, &features, frames)?;
+            let e = image_error(&px, &reference);
+            eprintln!("pareto {series} {name}: {ms:.2} ms, mean error {:.3} codes", e.mean);
+            points.push((series, name.to_string(), ms, e));
+        }
+    }
+    for b in super::lod::BOUNDS {
+        let p = Preset { lod_error_px: b, ..base.clone() };
+        let (ms, _, px) = frame_with(ctx, args, p, scene, &features, frames)?;
+        let e = image_error(&px, &reference);
+        eprintln!("pareto lod {b} px: {ms:.2} ms, mean error {:.3} codes", e.mean);
+        points.push(("lod", format!("{b} px"), ms, e));
+    }
+    Ok(points)
+}
+
+/// The markdown table of the points (cost in copy passes).
+pub fn table(points: &[Point], copy_ms: f64) -> String {
+    let mut s = String::from(
+        "\nSpeed against accuracy: one effect's preset varied, the rest at ultra (shadows redrawn every frame);\n\
+         error against the all-ultra frame:\n\n| effect | preset | frame ms | copies | mean codes | pixels > 5 codes | PSNR dB |\n|---|---|---|---|---|---|---|\n",
+    );
+    for (series, label, ms, e) in points {
+        let _ = writeln!(
+            s,
+            "| {series} | {label} | {ms:.1} | {:.1} | {:.3} | {:.2}% | {:.1} |",
+            ms / copy_ms.max(1e-9),
+            e.mean,
+            e.over5 * 100.0,
+            e.psnr
+        );
+    }
+    s
+}
+
+/// The SVG plot: x = frame cost in copy passes, y = mean error in codes.
+pub fn svg(points: &[Point], copy_ms: f64, title: &str) -> String {
+    let (w, h, m) = (900.0, 560.0, 70.0);
+    let xs: Vec<f64> = points.iter().map(|p| p.2 / copy_ms.max(1e-9)).collect();
+    let ys: Vec<f64> = points.iter().map(|p| p.3.mean).collect();
+    let (x0, x1) = (xs.iter().cloned().fold(f64::MAX, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
+    // Log scale from FLOOR codes (an exact frame is drawn on the floor) to the largest error.
+    const FLOOR: f64 = 1e-3;
+    let l1 = ys.iter().cloned().fold(0.1, f64::max).log10().ceil();
+    let l0 = FLOOR.log10();
+    let px = |x: f64| m + (x - x0) / (x1 - x0).max(1e-9) * (w - 2.0 * m);
+    let py = |y: f64| h - m - (y.max(FLOOR).log10() - l0) / (l1 - l0) * (h - 2.0 * m);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
+         <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{m}\" y=\"30\" font-size=\"15\">{}</text>\n\
+         <line x1=\"{m}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n<line x1=\"{m}\" y1=\"{m}\" x2=\"{m}\" y2=\"{}\" stroke=\"black\"/>\n\
+         <text x=\"{}\" y=\"{}\" text-anchor=\"middle\">frame cost (full-screen RGBA16F copy passes)</text>\n\
+         <text x=\"20\" y=\"{}\" transform=\"rotate(-90 20 {})\" text-anchor=\"middle\">mean error vs all-ultra frame (8-bit codes, log)</text>\n",
+        xml(title),
+        h - m,
+        w - m,
+        h - m,
+        h - m,
+        w / 2.0,
+        h - 25.0,
+        h / 2.0,
+        h / 2.0
+    );
+    for i in 0..=5 {
+        let x = x0 + (x1 - x0) * i as f64 / 5.0;
+        let _ = writeln!(s, "<text x=\"{:.1}\" y=\"{}\" text-anchor=\"middle\">{x:.1}</text>", px(x), h - m + 18.0);
+    }
+    for e in (l0 as i32)..=(l1 as i32) {
+        let y = 10f64.powi(e);
+        let label = if e == l0 as i32 { "≤0.001 (exact)".to_string() } else { format!("{y}") };
+        let _ = writeln!(s, "<text x=\"{}\" y=\"{:.1}\" text-anchor=\"end\">{label}</text>", m - 6.0, py(y) + 4.0);
+        let _ =
+            writeln!(s, "<line x1=\"{m}\" y1=\"{:.1}\" x2=\"{}\" y2=\"{:.1}\" stroke=\"#ddd\"/>", py(y), w - m, py(y));
+    }
+    let colours = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#000000"];
+    let mut series: Vec<&str> = points.iter().map(|p| p.0).collect();
+    series.dedup();
+    for (k, name) in series.iter().enumerate() {
+        let c = colours[k % colours.len()];
+        let pts: Vec<(f64, f64, &str)> = points
+            .iter()
+            .filter(|p| p.0 == *name)
+            .map(|p| (px(p.2 / copy_ms.max(1e-9)), py(p.3.mean), p.1.as_str()))
+            .collect();
+        let line: Vec<String> = pts.iter().map(|(x, y, _)| format!("{x:.1},{y:.1}")).collect();
+        let _ = writeln!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"{c}\"/>", line.join(" "));
+        for (x, y, label) in &pts {
+            let _ = writeln!(s, "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"4\" fill=\"{c}\"/>");
+            let _ = writeln!(
+                s,
+                "<text x=\"{:.1}\" y=\"{:.1}\" fill=\"{c}\" font-size=\"10\">{}</text>",
+                x + 5.0,
+                y - 5.0,
+                xml(label)
+            );
+        }
+        let _ = writeln!(
+            s,
+            "<text x=\"{}\" y=\"{}\" fill=\"{c}\">{}</text>",
+            w - m - 120.0,
+            m + 16.0 * k as f64,
+            xml(name)
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// Writes the plot.
+pub fn write(path: &std::path::Path, svg: &str) -> Result<()> {
+    std::fs::write(path, svg).with_context(|| format!("writing the plot {}", path.display()))
+}
