@@ -65,7 +65,9 @@ pub struct Renderer {
 /// The displayed frame: RGBA8 (the tone mapper encodes) with a depth buffer for debug lines.
 pub fn ldr_target(ctx: &Context, size: (u32, u32)) -> Result<Framebuffer> {
     let (w, h) = (size.0.max(1), size.1.max(1));
-    let color = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Rgba8, "ldr-color"))?;
+    // sRGB storage: the no-post path lets GL encode (GL_FRAMEBUFFER_SRGB on); every other writer
+    // encodes in its shader with it off, which stores the bytes as written.
+    let color = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Srgb8Alpha8, "ldr-color"))?;
     let depth = Texture2D::new(ctx, &TextureDesc::target(w, h, effects::hdr::DEPTH_FORMAT, "ldr-depth"))?;
     Ok(Framebuffer::new(ctx, vec![color], Some(depth), "ldr")?)
 }
@@ -146,7 +148,8 @@ impl Renderer {
             return None;
         }
         let t = self.post.tonemap().settings().clone();
-        effects::tonemap::display_defines(&t).map(|_| t)
+        effects::tonemap::display_defines(&t)?;
+        self.sky.supports_display(&t, &self.ldr).then_some(t)
     }
 
     /// Runs the shadow pass when shadows are on and the sun is up; the map is created on first

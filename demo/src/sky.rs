@@ -9,12 +9,15 @@ use gfx_gl::{gl, Context, Framebuffer, Shader, VertexArray};
 /// Angular radius of the drawn sun disc (the real sun's is 0.27°; larger reads better).
 const SUN_RADIUS_DEG: f32 = 0.8;
 
+/// A display-output program and the defines it was built with.
+type DisplayVariant = (Vec<(String, String)>, Shader);
+
 /// The sky pass.
 pub struct Sky {
     ctx: Context,
     shader: Shader,
     /// The display-output variant and the defines it was built with.
-    display: std::cell::RefCell<Option<(Vec<(String, String)>, Shader)>>,
+    display: std::cell::RefCell<Option<DisplayVariant>>,
     vao: VertexArray,
 }
 
@@ -32,14 +35,31 @@ impl Sky {
         Ok(Sky { ctx: ctx.clone(), shader, display: Default::default(), vao: VertexArray::new(ctx, "sky") })
     }
 
+    /// Whether the display-output variant for `display` into `target` can be built (a broken
+    /// `sky.glsl` under hot reload cannot build a new variant: the frame then takes the HDR
+    /// path, whose program keeps the last good build). Prints the error.
+    pub fn supports_display(&self, display: &TonemapSettings, target: &Framebuffer) -> bool {
+        let srgb = effects::tonemap::encodes_in_target(display, target);
+        match self.program(Some(display), srgb) {
+            Ok(_) => true,
+            Err(e) => {
+                eprintln!("sky: no display-output variant, drawing through the HDR target: {e:#}");
+                false
+            }
+        }
+    }
+
     /// The program: linear HDR, or tone-mapped by `display` into an LDR target.
-    fn program(&self, display: Option<&TonemapSettings>) -> Result<Shader> {
+    fn program(&self, display: Option<&TonemapSettings>, srgb_target: bool) -> Result<Shader> {
         let Some(t) = display else { return Ok(self.shader.clone()) };
-        let defines: Vec<(String, String)> = effects::tonemap::display_defines(t)
+        let mut defines: Vec<(String, String)> = effects::tonemap::display_defines(t)
             .ok_or_else(|| anyhow::anyhow!("the sky cannot tone-map with auto exposure or a debug view"))?
             .into_iter()
             .map(|(k, v)| (k.to_string(), v))
             .collect();
+        if srgb_target {
+            defines.push(("DISPLAY_SRGB_TARGET".into(), String::new()));
+        }
         let mut cached = self.display.borrow_mut();
         if cached.as_ref().map(|(d, _)| d) != Some(&defines) {
             let shader = gfx_gl::Shader::load(&self.ctx, "sky.glsl", &defines)?;
@@ -58,8 +78,12 @@ impl Sky {
         display: Option<&TonemapSettings>,
     ) -> Result<()> {
         let _g = gfx_gl::DebugGroup::new("sky");
-        let shader = self.program(display)?;
+        let srgb = display.is_some_and(|t| effects::tonemap::encodes_in_target(t, target));
+        let shader = self.program(display, srgb)?;
         target.bind();
+        if srgb {
+            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
+        }
         let p = shader.bind();
         if let Some(t) = display {
             effects::tonemap::set_display_uniforms(&p, t);
@@ -80,6 +104,7 @@ impl Sky {
             gl::DrawArrays(gl::TRIANGLES, 0, 3);
             gl::DepthMask(gl::TRUE);
             gl::DepthFunc(gl::LESS);
+            gl::Disable(gl::FRAMEBUFFER_SRGB);
         }
         Ok(())
     }

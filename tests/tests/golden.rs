@@ -68,6 +68,9 @@ fn lit_shadowed_tonemapped_scene_matches_its_golden() {
 /// effect: no HDR target, no tone-mapping pass) gives the tone-mapping pass's image. Measured on
 /// llvmpipe: max 1 code, 3.6% of the pixels differ (the HDR target's fp16 rounding, which the
 /// direct path skips). Without the exposure uniform (exposure 0: black) it fails.
+/// GL's own sRGB encode (llvmpipe's) against the shader's exact curve.
+const MAX_SRGB_TARGET_CODES: u8 = 1;
+
 #[test]
 fn display_output_matches_the_tone_mapping_pass() {
     with_gl(|ctx| {
@@ -101,6 +104,19 @@ fn display_output_matches_the_tone_mapping_pass() {
         println!("display output vs the tone-mapping pass: max {max} codes, {differ} of {} pixels differ", a.len() / 4);
         assert!(lit > (SIZE * SIZE / 4) as usize, "the direct frame is lit ({lit} pixels)");
         assert!(max <= 1, "display output differs from the pass by {max} codes");
+        // Into an sRGB target GL encodes (GL_FRAMEBUFFER_SRGB on, the shader skips its pow).
+        let srgb = {
+            let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Srgb8Alpha8, "srgb")).unwrap();
+            let d = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, effects::hdr::DEPTH_FORMAT, "srgb")).unwrap();
+            Framebuffer::new(ctx, vec![c], Some(d), "srgb").unwrap()
+        };
+        srgb.clear([0.0, 0.0, 0.0, 1.0]);
+        pbr.render(&gpu, &frame, &srgb).unwrap();
+        let c = srgb.read_rgba8(0);
+        let max = a.iter().zip(&c).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+        let differ = a.chunks(4).zip(c.chunks(4)).filter(|(x, y)| x != y).count();
+        println!("display output into an sRGB target vs the pass: max {max} codes, {differ} pixels differ");
+        assert!(max <= MAX_SRGB_TARGET_CODES, "GL's encode differs from the pass by {max} codes");
         let auto = TonemapSettings { auto_exposure: Some(Default::default()), ..settings };
         assert!(pbr.set_display_output(Some(&auto)).is_err(), "auto exposure needs the pass");
     });

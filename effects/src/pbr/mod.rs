@@ -114,7 +114,9 @@ impl Pbr {
     /// With `Some(tonemap)`, the pass tone-maps and encodes in its own shader and writes display
     /// colour into an LDR target (`tonemap/display.glsl`): a frame with no post effect then
     /// needs no HDR target and no tone-mapping pass. The colour is the tone-mapping pass's
-    /// without the fp16 rounding of the HDR target in between. `None` (the default) writes
+    /// without the fp16 rounding of the HDR target in between. Into an `SRGB8_ALPHA8` target
+    /// with the exact sRGB curve, GL does the encode ([`crate::tonemap::encodes_in_target`]).
+    /// `None` (the default) writes
     /// linear HDR. Settings that need the pass (auto exposure, a debug view) are an error.
     pub fn set_display_output(&mut self, tonemap: Option<&crate::tonemap::TonemapSettings>) -> Result<()> {
         self.display = match tonemap {
@@ -212,7 +214,11 @@ impl Pbr {
             gl::Disable(gl::BLEND);
         }
         gpu.bind();
-        let scene = self.scene_variant(frame);
+        let mut scene = self.scene_variant(frame);
+        if self.display.as_ref().is_some_and(|(t, _)| crate::tonemap::encodes_in_target(t, target)) {
+            scene.display.push(("DISPLAY_SRGB_TARGET", String::new()));
+            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
+        }
         let mut current: Option<MaterialFeatures> = None;
         for g in gpu.draw_order(frame.camera.position) {
             let group = &gpu.groups()[g];
@@ -229,7 +235,10 @@ impl Pbr {
             set_material(&program, gpu, frame.scene, group, &features);
             gpu.draw_group(group);
         }
-        unsafe { gl::Disable(gl::CULL_FACE) };
+        unsafe {
+            gl::Disable(gl::CULL_FACE);
+            gl::Disable(gl::FRAMEBUFFER_SRGB);
+        }
         Ok(())
     }
 }

@@ -62,6 +62,15 @@ pub fn display_defines(s: &TonemapSettings) -> Option<Vec<(&'static str, String)
     Some(d)
 }
 
+/// Whether display output into `target` can leave the sRGB encode to GL: the exact sRGB curve
+/// and an `SRGB8_ALPHA8` colour attachment, written with `GL_FRAMEBUFFER_SRGB` on. The shader
+/// then skips its three `pow`s per pixel (`DISPLAY_SRGB_TARGET`).
+pub fn encodes_in_target(s: &TonemapSettings, target: &gfx_gl::Framebuffer) -> bool {
+    matches!(s.encode, Encode::Srgb)
+        && target.color_count() > 0
+        && target.color(0).desc().format == gfx_gl::TextureFormat::Srgb8Alpha8
+}
+
 /// Sets `tonemap/display.glsl`'s uniforms on the bound `program`.
 pub fn set_display_uniforms(program: &gfx_gl::Program, s: &TonemapSettings) {
     program.set_f32("u_exposure", s.exposure);
