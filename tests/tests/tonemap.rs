@@ -382,3 +382,31 @@ fn tonemap_cost_at_1280x720() {
         }
     });
 }
+
+/// Into an `SRGB8_ALPHA8` target the pass leaves the exact sRGB curve to GL
+/// (`GL_FRAMEBUFFER_SRGB` on, no `pow` in the shader). Measured on llvmpipe: the same bytes as
+/// the shader's curve into RGBA8 within 1 code on a 0..4 HDR ramp (37 of 256 pixels differ).
+#[test]
+fn an_srgb_target_encodes_like_the_shader_within_one_code() {
+    with_gl(|ctx| {
+        let (w, h) = (256, 1);
+        let ramp: Vec<[f32; 3]> = (0..w)
+            .map(|i| {
+                let v = i as f32 / 64.0;
+                [v, v * 0.5, v * 0.25]
+            })
+            .collect();
+        let input = float_texture(ctx, w, h, TextureFormat::Rgba32f, &ramp);
+        let mut tm = Tonemap::new(ctx, (w, h), TonemapSettings::FILMIC).unwrap();
+        let (plain, srgb) = (target(ctx, w, h, TextureFormat::Rgba8), target(ctx, w, h, TextureFormat::Srgb8Alpha8));
+        tm.apply(&input, &plain);
+        tm.apply(&input, &srgb);
+        let (a, b) = (plain.read_rgba8(0), srgb.read_rgba8(0));
+        let max = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
+        let differ = a.chunks(4).zip(b.chunks(4)).filter(|(x, y)| x != y).count();
+        println!("sRGB target vs shader encode: max {max} codes, {differ} of {w} pixels differ");
+        assert!(max <= 1, "GL's encode differs by {max} codes");
+        assert!(a.chunks(4).any(|p| p[0] > 128 && p[0] < 250), "the ramp spans the curve");
+        assert_eq!(tm.compiled_variants(), 2, "the sRGB-target variant is built on first use");
+    });
+}

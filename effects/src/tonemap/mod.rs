@@ -33,7 +33,7 @@ pub use blit::Blit;
 pub use layers::{BloomBlend, Layers};
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 
-use gfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
 use crate::error::Result;
@@ -90,6 +90,8 @@ struct Variant {
     view: View,
     auto: bool,
     layers: layers::LayerKey,
+    /// The exact sRGB curve into an `SRGB8_ALPHA8` target: GL encodes (`ENCODE_BY_TARGET`).
+    target_encodes: bool,
 }
 
 impl Variant {
@@ -100,7 +102,13 @@ impl Variant {
             view: s.view,
             auto: s.auto_exposure.is_some(),
             layers: layers::LayerKey::default(),
+            target_encodes: false,
         }
+    }
+
+    /// This variant for drawing into `output`.
+    fn into(self, s: &TonemapSettings, output: &Framebuffer) -> Variant {
+        Variant { target_encodes: s.view == View::Tonemapped && encodes_in_target(s, output), ..self }
     }
 
     fn defines(self) -> Vec<(&'static str, String)> {
@@ -113,6 +121,9 @@ impl Variant {
         }
         if self.auto {
             d.push(("AUTO_EXPOSURE", "1".into()));
+        }
+        if self.target_encodes {
+            d.push(("ENCODE_BY_TARGET", "1".into()));
         }
         d.extend(self.layers.defines());
         d
@@ -233,7 +244,19 @@ impl Tonemap {
         let _group = DebugGroup::new("tonemap");
         self.update_exposure(input);
         output.bind();
-        self.draw(input, Variant::of(&self.settings), &Layers::NONE);
+        // Into an sRGB target, the variant that leaves the encode to GL, built on first use; if it
+        // cannot be built (a broken file under hot reload) the shader-encoding one draws.
+        let base = Variant::of(&self.settings);
+        let mut variant = base.into(&self.settings, output);
+        if !self.programs.contains_key(&variant) {
+            match crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines()) {
+                Ok(shader) => {
+                    self.programs.insert(variant, shader);
+                }
+                Err(_) => variant = base,
+            }
+        }
+        self.draw(input, variant, &Layers::NONE);
     }
 
     /// [`Tonemap::apply`] with `layers` (bloom, rays, flare sprites) composited onto `input` in
@@ -245,7 +268,8 @@ impl Tonemap {
         if self.size.0 == 0 || self.size.1 == 0 {
             return Ok(());
         }
-        let variant = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) };
+        let variant = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) }
+            .into(&self.settings, output);
         if !self.programs.contains_key(&variant) {
             let shader = crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines())?;
             self.programs.insert(variant, shader);
@@ -280,7 +304,14 @@ impl Tonemap {
             p.set_f32("u_key", a.key);
             pass.adapted().bind(1);
         }
-        // The state guard's baseline has `GL_FRAMEBUFFER_SRGB` off: the shader encodes.
+        // The state guard's baseline has `GL_FRAMEBUFFER_SRGB` off: the shader encodes, unless
+        // this variant leaves the encode to an sRGB target.
+        if variant.target_encodes {
+            unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
+        }
         self.tri.draw();
+        if variant.target_encodes {
+            unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
+        }
     }
 }

@@ -1,6 +1,6 @@
 // The final pass: linear HDR input -> exposure -> operator -> display encode, into an LDR
 // (UNORM) target. Defines: one OP_* (see operators.glsl); ENCODE_GAMMA (pow(x, 1/g)) or the exact
-// sRGB curve; AUTO_EXPOSURE (exposure from the adapted luminance); VIEW_NAN_INF (debug view).
+// sRGB curve (ENCODE_BY_TARGET: left to an SRGB8_ALPHA8 target, GL_FRAMEBUFFER_SRGB on); AUTO_EXPOSURE (exposure from the adapted luminance); VIEW_NAN_INF (debug view).
 // Folded composites of the post chain (each absent costs nothing): BLOOM_ADD or BLOOM_MIX (the
 // bloom texture, bilinear, `+ s*b` or `mix(c, b, s)`), RAYS (+ light-scattering rays, bilinear),
 // LENS (+ the lens flare's sprites drawn over black, texel for texel). Any layer first sanitises
@@ -48,7 +48,10 @@ float exposure() {
 }
 
 vec3 encode(vec3 c) {
-#ifdef ENCODE_GAMMA
+#if defined(ENCODE_BY_TARGET)
+    // An SRGB8_ALPHA8 target with GL_FRAMEBUFFER_SRGB on: GL applies the sRGB curve on write.
+    return clamp(c, 0.0, 1.0);
+#elif defined(ENCODE_GAMMA)
     return pow(clamp(c, 0.0, 1.0), vec3(u_inv_gamma));
 #else
     return linear_to_srgb(c);
