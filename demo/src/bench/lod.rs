@@ -63,8 +63,26 @@ pub fn image_error(a: &[u8], b: &[u8]) -> ImageError {
     ImageError { mean: sum as f64 / (3.0 * n), max, over5: over as f64 / n, psnr }
 }
 
-/// Renders `frames` frames after [`WARMUP`] with `preset`: the median frame ms, the triangles
-/// drawn and the last frame's pixels (RGBA8, top row first).
+/// One measured frame configuration.
+pub struct Measured {
+    /// Median frame ms.
+    pub frame_ms: f64,
+    /// Triangles drawn per pass.
+    pub triangles: usize,
+    /// The last frame (RGBA8, top row first).
+    pub pixels: Vec<u8>,
+    /// Each pass's median GPU ms.
+    pub passes: Vec<(String, f64)>,
+}
+
+impl Measured {
+    /// Summed median ms of the passes whose names start with one of `names`.
+    pub fn passes_ms(&self, names: &[&str]) -> f64 {
+        self.passes.iter().filter(|(n, _)| names.iter().any(|p| n.starts_with(p))).map(|(_, ms)| ms).sum()
+    }
+}
+
+/// Renders `frames` frames after [`WARMUP`] with `preset`.
 pub fn frame_with(
     ctx: &Context,
     args: &Args,
@@ -72,11 +90,14 @@ pub fn frame_with(
     scene: &Scene,
     features: &Features,
     frames: usize,
-) -> Result<(f64, usize, Vec<u8>)> {
+) -> Result<Measured> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
     let mut r = Renderer::new(ctx, scene, (args.width, args.height), features.clone(), preset, timer)?;
     let mut times = Vec::new();
     for i in 0..WARMUP + frames {
+        if i == WARMUP {
+            r.timer.reset();
+        }
         unsafe { gl::Finish() };
         let t = Instant::now();
         r.render(scene, &scene.camera)?;
@@ -85,8 +106,10 @@ pub fn frame_with(
             times.push(t.elapsed().as_secs_f64() * 1e3);
         }
     }
+    let passes =
+        r.timer.latest().iter().map(|p| (p.name.clone(), r.timer.median(&p.name).map_or(f64::NAN, |m| m.1))).collect();
     let triangles = r.gpu_scene().triangle_count();
-    Ok((median(times.into_iter()), triangles, r.read_frame().2))
+    Ok(Measured { frame_ms: median(times.into_iter()), triangles, pixels: r.read_frame().2, passes })
 }
 
 /// The sweep over [`BOUNDS`] with `features` at the chosen preset.
@@ -95,7 +118,8 @@ pub fn sweep(ctx: &Context, args: &Args, scene: &Scene, features: &Features, fra
     let mut reference = Vec::new();
     for b in BOUNDS {
         let a = Args { lod: Some(b), ..args.clone() };
-        let (frame_ms, triangles, pixels) = frame_with(ctx, &a, Preset::from_args(&a), scene, features, frames)?;
+        let Measured { frame_ms, triangles, pixels, .. } =
+            frame_with(ctx, &a, Preset::from_args(&a), scene, features, frames)?;
         if b == 0.0 {
             reference = pixels.clone();
         }

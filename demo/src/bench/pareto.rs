@@ -1,7 +1,8 @@
 //! The speed/accuracy picture (`--all-presets`): for each effect, every preset of that effect
-//! with every other effect at ULTRA, and the level-of-detail sweep. Each point is a whole frame:
-//! its cost in copy passes against its mean error (8-bit codes) from the all-ULTRA, full-detail
-//! frame of the same run. Written as an SVG scatter plot, one polyline per effect.
+//! with every other effect at ULTRA, and the level-of-detail sweep. Each point is one frame:
+//! the cost of the passes the effect changes (in copy passes; the whole frame moves too much
+//! with this machine's drift) against the frame's mean error (8-bit codes) from the all-ULTRA,
+//! full-detail frame of the same run. Written as an SVG scatter plot, one polyline per effect.
 
 use std::fmt::Write as _;
 
@@ -14,7 +15,7 @@ use crate::presets::Preset;
 use crate::renderer::Features;
 use demo::cli::{Args, PresetName};
 
-/// One point: `(series, label, frame ms, error)`.
+/// One point: `(series, label, ms of the passes the series changes, error)`.
 pub type Point = (&'static str, String, f64, ImageError);
 
 const PRESETS: [(&str, PresetName); 4] = [
@@ -39,27 +40,37 @@ fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
     out
 }
 
+/// The passes each series changes.
+fn series_passes(series: &str) -> &'static [&'static str] {
+    match series {
+        "shadows" | "lod" => &["shadow", "lit"],
+        "bloom" => &["bloom", "tonemap"],
+        "scattering" => &["scattering", "tonemap"],
+        "flare" => &["flare", "tonemap"],
+        _ => &["clear", "lit", "sky", "bloom", "scattering", "flare", "tonemap"],
+    }
+}
+
 /// Measures every point.
 pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Vec<Point>> {
     let features = Features::from_effects(&demo::cli::all_effects());
     let ultra_args = Args { preset: PresetName::Ultra, static_shadows: false, lod: None, ..args.clone() };
     let base = Preset::from_args(&ultra_args);
-    let (ms, _, reference) = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
-    let exact = ImageError { psnr: f64::INFINITY, ..ImageError::default() };
-    let mut points: Vec<Point> = vec![("reference", "ultra".into(), ms, exact)];
+    let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
+    let mut points: Vec<Point> = Vec::new();
     for series in ["shadows", "bloom", "scattering", "flare", "hdr format"] {
         for (name, preset) in PRESETS {
             let p = Preset::from_args(&Args { preset, ..ultra_args.clone() });
-            let (ms, _, px) = frame_with(ctx, args, with_one(&base, series, &p), scene, &features, frames)?;
-            let e = image_error(&px, &reference);
+            let m = frame_with(ctx, args, with_one(&base, series, &p), scene, &features, frames)?;
+            let (ms, e) = (m.passes_ms(series_passes(series)), image_error(&m.pixels, &reference.pixels));
             eprintln!("pareto {series} {name}: {ms:.2} ms, mean error {:.3} codes", e.mean);
             points.push((series, name.to_string(), ms, e));
         }
     }
     for b in super::lod::BOUNDS {
         let p = Preset { lod_error_px: b, ..base.clone() };
-        let (ms, _, px) = frame_with(ctx, args, p, scene, &features, frames)?;
-        let e = image_error(&px, &reference);
+        let m = frame_with(ctx, args, p, scene, &features, frames)?;
+        let (ms, e) = (m.passes_ms(series_passes("lod")), image_error(&m.pixels, &reference.pixels));
         eprintln!("pareto lod {b} px: {ms:.2} ms, mean error {:.3} codes", e.mean);
         points.push(("lod", format!("{b} px"), ms, e));
     }
@@ -70,7 +81,9 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Resu
 pub fn table(points: &[Point], copy_ms: f64) -> String {
     let mut s = String::from(
         "\nSpeed against accuracy: one effect's preset varied, the rest at ultra (shadows redrawn every frame);\n\
-         error against the all-ultra frame:\n\n| effect | preset | frame ms | copies | mean codes | pixels > 5 codes | PSNR dB |\n|---|---|---|---|---|---|---|\n",
+         cost = the passes the effect changes (shadows, lod: shadow + lit; bloom, scattering, flare: their passes +\n\
+         tonemap, where they composite; hdr format: every pass); error against the all-ultra frame:\n\n\
+         | effect | preset | passes ms | copies | mean codes | pixels > 5 codes | PSNR dB |\n|---|---|---|---|---|---|---|\n",
     );
     for (series, label, ms, e) in points {
         let _ = writeln!(
@@ -87,7 +100,7 @@ pub fn table(points: &[Point], copy_ms: f64) -> String {
 
 /// The SVG plot: x = frame cost in copy passes, y = mean error in codes.
 pub fn svg(points: &[Point], copy_ms: f64, title: &str) -> String {
-    let (w, h, m) = (900.0, 560.0, 70.0);
+    let (w, h, m) = (900.0, 560.0, 110.0);
     let xs: Vec<f64> = points.iter().map(|p| p.2 / copy_ms.max(1e-9)).collect();
     let ys: Vec<f64> = points.iter().map(|p| p.3.mean).collect();
     let (x0, x1) = (xs.iter().cloned().fold(f64::MAX, f64::min) * 0.95, xs.iter().cloned().fold(0.0, f64::max) * 1.05);
@@ -101,7 +114,7 @@ pub fn svg(points: &[Point], copy_ms: f64, title: &str) -> String {
         "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"12\">\n\
          <rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n<text x=\"{m}\" y=\"30\" font-size=\"15\">{}</text>\n\
          <line x1=\"{m}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n<line x1=\"{m}\" y1=\"{m}\" x2=\"{m}\" y2=\"{}\" stroke=\"black\"/>\n\
-         <text x=\"{}\" y=\"{}\" text-anchor=\"middle\">frame cost (full-screen RGBA16F copy passes)</text>\n\
+         <text x=\"{}\" y=\"{}\" text-anchor=\"middle\">cost of the passes the effect changes (full-screen RGBA16F copy passes)</text>\n\
          <text x=\"20\" y=\"{}\" transform=\"rotate(-90 20 {})\" text-anchor=\"middle\">mean error vs all-ultra frame (8-bit codes, log)</text>\n",
         xml(title),
         h - m,

@@ -66,7 +66,7 @@ pub struct ShadowSettings {
     /// Number of cascades. 1 fits the map to the casters' bounds (small and medium scenes);
     /// 2–4 split the camera frustum up to `max_distance` (large scenes). Default 2, range 1..=4.
     pub cascades: u32,
-    /// The PCF kernel. Default [`PcfKernel::Poisson16`].
+    /// The PCF kernel. Default [`PcfKernel::Grid3x3`].
     pub pcf: PcfKernel,
     /// `glPolygonOffset` units (the constant part of the depth bias, in the depth format's
     /// smallest steps). Default 1.0, range 0..=64.
