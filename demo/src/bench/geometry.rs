@@ -2,8 +2,8 @@
 //! slope relative to a depth-only pass of the same geometry.
 //!
 //! The points are the 11k and 48k dragons, and the 48k dragon drawn 2 and 4 times over itself
-//! (the same pixels, more triangles), so the fit separates the per-triangle cost from the
-//! per-pixel cost. Each point is the configuration of the bench's `+shadows` row (lit, sun
+//! (the same pixels, more triangles; each copy is rasterised again and rejected by the depth
+//! test, so the slope holds the rasteriser's share too). Each point is the configuration of the bench's `+shadows` row (lit, sun
 //! shadows, no post), at the chosen preset, and a depth-only pass from the camera.
 
 use std::time::Instant;
