@@ -2,10 +2,15 @@
 // the far plane (depth test LEQUAL at depth 1). HDR, linear; with DISPLAY_OUTPUT tone-mapped and
 // encoded (a frame with no post effect).
 #VERTEX
-out vec2 v_ndc;
+uniform mat4 u_inv_view_proj;
+// The view ray (far point - near point): on the near and far planes clip w is constant, so the
+// world points are affine in NDC and the ray interpolates exactly; the fragment normalises it.
+out vec3 v_ray;
 void main() {
     vec2 p = vec2((gl_VertexID << 1) & 2, gl_VertexID & 2) * 2.0 - 1.0;
-    v_ndc = p;
+    vec4 a = u_inv_view_proj * vec4(p, -1.0, 1.0);
+    vec4 b = u_inv_view_proj * vec4(p, 1.0, 1.0);
+    v_ray = b.xyz / b.w - a.xyz / a.w;
     gl_Position = vec4(p, 1.0, 1.0); // on the far plane
 }
 
@@ -14,19 +19,15 @@ void main() {
 #ifdef DISPLAY_OUTPUT
 #include "tonemap/display.glsl"
 #endif
-in vec2 v_ndc;
+in vec3 v_ray;
 out vec4 o_color;
-uniform mat4 u_inv_view_proj;
 uniform vec3 u_to_sun;        // unit vector toward the sun
 uniform vec3 u_sun_radiance;  // colour * intensity
 uniform float u_sun_cos;      // cos of the disc's angular radius
 
 void main() {
-    vec4 a = u_inv_view_proj * vec4(v_ndc, -1.0, 1.0);
-    vec4 b = u_inv_view_proj * vec4(v_ndc, 1.0, 1.0);
-    vec3 d = b.xyz / b.w - a.xyz / a.w;
-    float l = length(d);
-    vec3 dir = l > 0.0 ? d / l : vec3(0.0, 1.0, 0.0);
+    float l = length(v_ray);
+    vec3 dir = l > 0.0 ? v_ray / l : vec3(0.0, 1.0, 0.0);
     float up = clamp(dir.y, 0.0, 1.0);
     vec3 zenith = vec3(0.16, 0.3, 0.65);
     vec3 horizon = vec3(0.65, 0.72, 0.85);
@@ -35,7 +36,16 @@ void main() {
         sky = mix(horizon, vec3(0.2, 0.2, 0.22), clamp(-dir.y * 4.0, 0.0, 1.0));
     }
     float c = dot(dir, u_to_sun);
-    float glow = pow(clamp(c, 0.0, 1.0), 64.0) * 0.6 + pow(clamp(c, 0.0, 1.0), 1024.0) * 4.0;
+    // c^64 and c^1024 by squaring (no pow: two log2/exp2 pairs per pixel on a CPU rasteriser).
+    float c64 = clamp(c, 0.0, 1.0);
+    for (int i = 0; i < 6; ++i) {
+        c64 *= c64;
+    }
+    float c1024 = c64;
+    for (int i = 0; i < 4; ++i) {
+        c1024 *= c1024;
+    }
+    float glow = c64 * 0.6 + c1024 * 4.0;
     vec3 color = sky + u_sun_radiance * glow * 0.25;
     if (c > u_sun_cos) {
         color += u_sun_radiance * 40.0;
