@@ -107,6 +107,24 @@ impl Aabb {
         p.cmpge(self.min).all() && p.cmple(self.max).all()
     }
 
+    /// True when the box lies wholly outside the clip volume of `clip_from_world` on one side:
+    /// left, right, bottom, top or beyond the far plane; with `near`, also in front of the near
+    /// plane (a depth-clamped pass draws those, so it passes false). Conservative: a box that
+    /// straddles a corner of the volume may be reported inside. Empty boxes are outside.
+    pub fn outside_clip(&self, clip_from_world: &Mat4, near: bool) -> bool {
+        if self.is_empty() {
+            return true;
+        }
+        let c = self.corners().map(|p| *clip_from_world * p.extend(1.0));
+        let all = |f: &dyn Fn(&glam::Vec4) -> bool| c.iter().all(f);
+        all(&|v| v.x < -v.w)
+            || all(&|v| v.x > v.w)
+            || all(&|v| v.y < -v.w)
+            || all(&|v| v.y > v.w)
+            || all(&|v| v.z > v.w)
+            || (near && all(&|v| v.z < -v.w))
+    }
+
     /// The box holding this box's corners after an affine transform
     /// (`m` is applied with `transform_point3`, i.e. w is assumed to be 1).
     /// Empty stays empty.

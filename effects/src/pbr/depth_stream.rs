@@ -18,6 +18,10 @@ pub(crate) struct DepthStream {
     commands: Vec<DrawCommand>,
     /// The first `closed` commands may be drawn with back faces culled.
     closed: usize,
+    /// The commands that survived the last [`DepthStream::draw_kept`] (uploaded there).
+    kept: Buffer,
+    /// Objects drawn by the last draw (diagnostics and tests).
+    drawn: std::cell::Cell<usize>,
 }
 
 /// `commands` (in object order) with the cullable ones first, and their count.
@@ -56,7 +60,9 @@ impl DepthStream {
         vao.set_index_buffer(indices);
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-commands");
-        DepthStream { vao, _positions: positions, indirect, commands, closed }
+        let kept =
+            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-kept");
+        DepthStream { vao, _positions: positions, indirect, commands, closed, kept, drawn: Default::default() }
     }
 
     /// Replaces the command order (after transforms changed which objects are mirrored);
@@ -79,17 +85,45 @@ impl DepthStream {
     pub(crate) fn draw(&self, cull_closed: bool) {
         self.vao.bind();
         self.indirect.bind();
-        let split = if cull_closed { self.closed } else { 0 };
-        if split > 0 {
-            unsafe {
-                gl::Enable(gl::CULL_FACE);
-                gl::CullFace(gl::BACK);
-            }
-            multi_draw(0, split);
-            unsafe { gl::Disable(gl::CULL_FACE) };
-        }
-        multi_draw(split, self.commands.len() - split);
+        split_draw(if cull_closed { self.closed } else { 0 }, self.commands.len());
+        self.drawn.set(self.commands.len());
     }
+
+    /// [`DepthStream::draw`] of the objects `keep` accepts (by object index): the surviving
+    /// commands are uploaded (20 bytes each) unless every object survives.
+    pub(crate) fn draw_kept(&self, cull_closed: bool, keep: impl Fn(usize) -> bool) {
+        let kept: Vec<DrawCommand> = self.commands.iter().copied().filter(|c| keep(c.base_instance as usize)).collect();
+        if kept.len() == self.commands.len() {
+            return self.draw(cull_closed);
+        }
+        let closed = self.commands[..self.closed].iter().filter(|c| keep(c.base_instance as usize)).count();
+        self.vao.bind();
+        if !kept.is_empty() {
+            self.kept.update(0, &kept);
+            self.kept.bind();
+            split_draw(if cull_closed { closed } else { 0 }, kept.len());
+        }
+        self.drawn.set(kept.len());
+    }
+
+    /// Objects the last draw drew.
+    pub(crate) fn drawn(&self) -> usize {
+        self.drawn.get()
+    }
+}
+
+/// The bound indirect buffer's first `split` commands with back faces culled, then the rest up to
+/// `count` unculled.
+fn split_draw(split: usize, count: usize) {
+    if split > 0 {
+        unsafe {
+            gl::Enable(gl::CULL_FACE);
+            gl::CullFace(gl::BACK);
+        }
+        multi_draw(0, split);
+        unsafe { gl::Disable(gl::CULL_FACE) };
+    }
+    multi_draw(split, count - split);
 }
 
 pub(crate) fn multi_draw(first: usize, count: usize) {

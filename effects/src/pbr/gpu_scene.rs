@@ -68,6 +68,8 @@ pub struct GpuScene {
     groups: Vec<DrawGroup>,
     /// World bounds of each group's objects (front-to-back order).
     group_bounds: Vec<Aabb>,
+    /// World bounds of each object, by object index (shadow caster culling).
+    object_bounds: Vec<Aabb>,
     /// Object-space bounds of each mesh.
     mesh_bounds: Vec<Aabb>,
     /// Whether each mesh is closed (its back faces may be culled in depth passes).
@@ -121,6 +123,7 @@ impl GpuScene {
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
         let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
         let group_bounds = group_bounds(scene, &order, &groups, &mesh_bounds);
+        let object_bounds = object_bounds(scene, &order, &mesh_bounds);
         Ok(GpuScene {
             ctx: ctx.clone(),
             vao,
@@ -133,6 +136,7 @@ impl GpuScene {
             order,
             groups,
             group_bounds,
+            object_bounds,
             mesh_bounds,
             closed_meshes,
             depth,
@@ -152,6 +156,7 @@ impl GpuScene {
         self.objects.update(0, &object_data(scene, &self.order));
         self.bounds = scene.bounds();
         self.group_bounds = group_bounds(scene, &self.order, &self.groups, &self.mesh_bounds);
+        self.object_bounds = object_bounds(scene, &self.order, &self.mesh_bounds);
         self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
     }
 
@@ -198,6 +203,21 @@ impl GpuScene {
     pub fn draw_depth(&self, cull_closed: bool) {
         self.objects.bind_base(0);
         self.depth.draw(cull_closed);
+    }
+
+    /// [`GpuScene::draw_depth`] of the objects whose bounds reach the clip volume of
+    /// `clip_from_world` (a shadow cascade's light box): objects wholly to one side of it or
+    /// beyond its far plane are skipped, those in front of its near plane kept (the pass clamps
+    /// their depth). The surviving commands are uploaded (20 bytes each) when any was skipped.
+    pub fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &glam::Mat4) {
+        self.objects.bind_base(0);
+        let bounds = &self.object_bounds;
+        self.depth.draw_kept(cull_closed, |object| !bounds[object].outside_clip(clip_from_world, false));
+    }
+
+    /// Objects the last depth draw drew (all of them after [`GpuScene::draw_depth`]).
+    pub fn depth_objects_drawn(&self) -> usize {
+        self.depth.drawn()
     }
 
     /// The groups' indices in draw order for a camera at `eye`: by features (one program per
@@ -318,6 +338,16 @@ fn group_commands(scene: &Scene, order: &[usize]) -> Vec<DrawGroup> {
     groups
 }
 
+fn object_bounds(scene: &Scene, order: &[usize], meshes: &[Aabb]) -> Vec<Aabb> {
+    order
+        .iter()
+        .map(|&i| {
+            let it = &scene.items[i];
+            meshes[it.mesh.0 as usize].transformed(&it.transform)
+        })
+        .collect()
+}
+
 fn group_bounds(scene: &Scene, order: &[usize], groups: &[DrawGroup], meshes: &[Aabb]) -> Vec<Aabb> {
     groups
         .iter()
@@ -385,6 +415,10 @@ impl crate::shadow::ShadowCaster for GpuScene {
 
     fn draw_depth(&self, cull_closed: bool) {
         GpuScene::draw_depth(self, cull_closed);
+    }
+
+    fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &glam::Mat4) {
+        GpuScene::draw_depth_in(self, cull_closed, clip_from_world);
     }
 
     fn bounds(&self) -> Aabb {

@@ -78,6 +78,14 @@ pub trait ShadowCaster {
         let _ = cull_closed;
         self.draw_geometry();
     }
+    /// [`draw_depth`](Self::draw_depth) for one cascade whose light box is the clip volume of
+    /// `clip_from_world`: a caster may skip objects wholly outside the box's sides or beyond
+    /// its far plane, but must draw those in front of its near plane (the pass clamps their
+    /// depth). The default draws everything.
+    fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &Mat4) {
+        let _ = clip_from_world;
+        self.draw_depth(cull_closed);
+    }
     /// World bounds of every caster.
     fn bounds(&self) -> gfx_core::Aabb;
     /// A value that changes whenever the casters' geometry or transforms change, unique across
@@ -212,7 +220,12 @@ impl ShadowMap {
             let [x, y, w, h] = self.layout.viewport(i as u32);
             unsafe { gl::Viewport(x as i32, y as i32, w as i32, h as i32) };
             program.set_mat4("u_light_view_projection", &c.matrices.view_projection);
-            caster.draw_depth(self.settings.cull_closed_back_faces && !self.settings.cull_front_faces);
+            let cull = self.settings.cull_closed_back_faces && !self.settings.cull_front_faces;
+            if self.settings.cull_casters {
+                caster.draw_depth_in(cull, &c.matrices.view_projection);
+            } else {
+                caster.draw_depth(cull);
+            }
         }
         self.passes += 1;
         true

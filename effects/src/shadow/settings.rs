@@ -86,6 +86,9 @@ pub struct ShadowSettings {
     /// with half the triangles rasterised (open meshes are drawn double-sided as before).
     /// Ignored with `cull_front_faces`. Default true.
     pub cull_closed_back_faces: bool,
+    /// Skip, per cascade, the casters wholly outside its light box ([`ShadowCaster::draw_depth_in`](super::ShadowCaster)):
+    /// the map is the same (a skipped caster covers no texel of it). Default true.
+    pub cull_casters: bool,
     /// Snap the light's box to whole texels so the map does not swim when the camera moves.
     /// With cascades this also fits each slice's bounding sphere instead of its tight box, so
     /// the texel size stays fixed under rotation too. Default true.
@@ -120,6 +123,7 @@ impl ShadowSettings {
         normal_offset_texels: 1.0,
         cull_front_faces: false,
         cull_closed_back_faces: true,
+        cull_casters: true,
         snap_to_texels: true,
         cascade_lambda: 0.75,
         max_distance: 100.0,

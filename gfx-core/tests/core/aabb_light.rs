@@ -191,3 +191,23 @@ fn cascade_splits_practical_scheme() {
     assert_eq!(odd.len(), 2);
     assert!(odd.iter().all(|v| v.is_finite() && *v > 0.0));
 }
+
+#[test]
+fn boxes_outside_a_light_box_are_culled_and_nearer_ones_kept_for_depth_clamp() {
+    // Orthographic: x, y in [-1, 1]; view z 0 (near) .. -10 (far) to clip z -1 .. 1.
+    let m = Mat4::from_cols(
+        Vec3::X.extend(0.0),
+        Vec3::Y.extend(0.0),
+        Vec3::new(0.0, 0.0, -0.2).extend(0.0),
+        Vec3::new(0.0, 0.0, -1.0).extend(1.0),
+    );
+    let b = |c: Vec3| Aabb::new(c - Vec3::splat(0.1), c + Vec3::splat(0.1));
+    assert!(!b(Vec3::new(0.0, 0.0, -5.0)).outside_clip(&m, false), "inside");
+    assert!(!b(Vec3::new(1.05, 0.0, -5.0)).outside_clip(&m, false), "straddles the right side");
+    assert!(b(Vec3::new(1.2, 0.0, -5.0)).outside_clip(&m, false), "right of it");
+    assert!(b(Vec3::new(0.0, -1.2, -5.0)).outside_clip(&m, false), "below it");
+    assert!(b(Vec3::new(0.0, 0.0, -11.0)).outside_clip(&m, false), "beyond the far plane");
+    assert!(!b(Vec3::new(0.0, 0.0, 3.0)).outside_clip(&m, false), "in front of the near plane: kept for clamping");
+    assert!(b(Vec3::new(0.0, 0.0, 3.0)).outside_clip(&m, true), "... unless the near plane culls");
+    assert!(Aabb::empty().outside_clip(&m, false));
+}

@@ -67,3 +67,55 @@ fn culling_closed_back_faces_changes_only_silhouette_texels() {
         }
     });
 }
+
+/// A 60 m field of cubes seen from one corner.
+fn field() -> Scene {
+    let mut s = Scene::new(Camera::looking_at(
+        Vec3::new(-28.0, 3.0, -28.0),
+        Vec3::new(-20.0, 0.0, -20.0),
+        1.0,
+        1.0,
+        0.1,
+        200.0,
+    ));
+    let cube = s.add_mesh(primitives::cube(1.0));
+    let ground = s.add_mesh(primitives::plane(60.0, 60.0, 1, 1.0));
+    let m = s.add_material(Material::default());
+    for i in 0..144 {
+        let p = Vec3::new((i % 12) as f32 * 5.0 - 27.5, 0.5, (i / 12) as f32 * 5.0 - 27.5);
+        s.add_draw(cube, m, Mat4::from_translation(p));
+    }
+    s.add_draw(ground, m, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.4, -1.0, -0.2), Vec3::ONE, 3.0));
+    s
+}
+
+/// Per-cascade caster culling (`cull_casters`) skips the objects outside a cascade's light box
+/// and draws the same map: bit-identical with it off (measured: identical; the near cascade
+/// draws 5 of 145 objects). Culling the left half of each box by mistake (x < 0 instead of
+/// x < -w) changes the map and fails.
+#[test]
+fn culling_casters_per_cascade_draws_the_same_map_with_fewer_objects() {
+    with_gl(|ctx| {
+        let s = field();
+        let gpu = GpuScene::new(ctx, &s).unwrap();
+        let sun = s.sun.unwrap();
+        let maps: Vec<Vec<f32>> = [true, false]
+            .into_iter()
+            .map(|cull_casters| {
+                let mut map = ShadowMap::new(ctx, ShadowSettings { cull_casters, ..ShadowSettings::ULTRA }).unwrap();
+                assert!(map.render(&gpu, &sun, &s.camera));
+                map.depth_texture().read_rgba_f32(0)
+            })
+            .collect();
+        assert!(maps[0] == maps[1], "culled casters changed the map");
+        let mut map = ShadowMap::new(ctx, ShadowSettings::ULTRA).unwrap();
+        assert!(map.render(&gpu, &sun, &s.camera));
+        let near = map.cascades()[0].matrices.view_projection;
+        gpu.draw_depth_in(true, &near);
+        let drawn = gpu.depth_objects_drawn();
+        println!("near cascade draws {drawn} of {} objects", gpu.object_count());
+        assert!(drawn >= 1 && drawn * 4 < gpu.object_count(), "the near cascade skips most casters ({drawn})");
+        unsafe { glfx_tests::quad::gl::BindFramebuffer(glfx_tests::quad::gl::FRAMEBUFFER, 0) };
+    });
+}
