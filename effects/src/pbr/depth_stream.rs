@@ -18,8 +18,6 @@ pub(crate) struct DepthStream {
     commands: Vec<DrawCommand>,
     /// The first `closed` commands may be drawn with back faces culled.
     closed: usize,
-    /// The commands that survived the last [`DepthStream::draw_kept`] (uploaded there).
-    kept: Buffer,
     /// Objects drawn by the last draw (diagnostics and tests).
     drawn: std::cell::Cell<usize>,
 }
@@ -60,9 +58,7 @@ impl DepthStream {
         vao.set_index_buffer(indices);
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-commands");
-        let kept =
-            Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-kept");
-        DepthStream { vao, _positions: positions, indirect, commands, closed, kept, drawn: Default::default() }
+        DepthStream { vao, _positions: positions, indirect, commands, closed, drawn: Default::default() }
     }
 
     /// Replaces the command order (after transforms changed which objects are mirrored);
@@ -89,26 +85,48 @@ impl DepthStream {
         self.drawn.set(self.commands.len());
     }
 
-    /// [`DepthStream::draw`] of the objects `keep` accepts (by object index): the surviving
-    /// commands are uploaded (20 bytes each) unless every object survives.
+    /// [`DepthStream::draw`] of the objects `keep` accepts (by object index), as one multi-draw
+    /// per run of consecutive kept commands of the stored list: nothing is uploaded, so the
+    /// driver never waits for a buffer the previous cascade's draws still read.
     pub(crate) fn draw_kept(&self, cull_closed: bool, keep: impl Fn(usize) -> bool) {
-        let kept: Vec<DrawCommand> = self.commands.iter().copied().filter(|c| keep(c.base_instance as usize)).collect();
-        if kept.len() == self.commands.len() {
+        let kept: Vec<bool> = self.commands.iter().map(|c| keep(c.base_instance as usize)).collect();
+        if kept.iter().all(|&k| k) {
             return self.draw(cull_closed);
         }
-        let closed = self.commands[..self.closed].iter().filter(|c| keep(c.base_instance as usize)).count();
         self.vao.bind();
-        if !kept.is_empty() {
-            self.kept.update(0, &kept);
-            self.kept.bind();
-            split_draw(if cull_closed { closed } else { 0 }, kept.len());
+        self.indirect.bind();
+        let split = if cull_closed { self.closed } else { 0 };
+        if split > 0 {
+            unsafe {
+                gl::Enable(gl::CULL_FACE);
+                gl::CullFace(gl::BACK);
+            }
+            draw_runs(&kept[..split], 0);
+            unsafe { gl::Disable(gl::CULL_FACE) };
         }
-        self.drawn.set(kept.len());
+        draw_runs(&kept[split..], split);
+        self.drawn.set(kept.iter().filter(|&&k| k).count());
     }
 
     /// Objects the last draw drew.
     pub(crate) fn drawn(&self) -> usize {
         self.drawn.get()
+    }
+}
+
+/// One multi-draw per run of `true` in `kept`, whose first entry is command `first`.
+fn draw_runs(kept: &[bool], first: usize) {
+    let mut i = 0;
+    while i < kept.len() {
+        if !kept[i] {
+            i += 1;
+            continue;
+        }
+        let start = i;
+        while i < kept.len() && kept[i] {
+            i += 1;
+        }
+        multi_draw(first + start, i - start);
     }
 }
 

@@ -208,7 +208,7 @@ impl GpuScene {
     /// [`GpuScene::draw_depth`] of the objects whose bounds reach the clip volume of
     /// `clip_from_world` (a shadow cascade's light box): objects wholly to one side of it or
     /// beyond its far plane are skipped, those in front of its near plane kept (the pass clamps
-    /// their depth). The surviving commands are uploaded (20 bytes each) when any was skipped.
+    /// their depth). One multi-draw per run of kept commands; nothing is uploaded.
     pub fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &glam::Mat4) {
         self.objects.bind_base(0);
         let bounds = &self.object_bounds;
