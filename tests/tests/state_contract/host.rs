@@ -71,20 +71,7 @@ impl Host {
             gl::BindFramebuffer(gl::READ_FRAMEBUFFER, self.fbos[1]);
             gl::Viewport(3, 5, 7, 9);
             gl::Scissor(1, 2, 3, 4);
-            for cap in [
-                gl::SCISSOR_TEST,
-                gl::BLEND,
-                gl::DEPTH_TEST,
-                gl::CULL_FACE,
-                gl::STENCIL_TEST,
-                gl::FRAMEBUFFER_SRGB,
-                gl::POLYGON_OFFSET_FILL,
-                gl::DEPTH_CLAMP,
-                gl::RASTERIZER_DISCARD,
-                gl::PRIMITIVE_RESTART,
-                gl::SAMPLE_ALPHA_TO_COVERAGE,
-                gl::CLIP_DISTANCE0,
-            ] {
+            for cap in HOST_CAPS {
                 gl::Enable(cap);
             }
             gl::ColorMask(gl::TRUE, gl::FALSE, gl::TRUE, gl::FALSE);
@@ -125,20 +112,7 @@ impl Host {
     pub fn reset() {
         unsafe {
             gl::BindFramebuffer(gl::FRAMEBUFFER, 0);
-            for cap in [
-                gl::SCISSOR_TEST,
-                gl::BLEND,
-                gl::DEPTH_TEST,
-                gl::CULL_FACE,
-                gl::STENCIL_TEST,
-                gl::FRAMEBUFFER_SRGB,
-                gl::POLYGON_OFFSET_FILL,
-                gl::DEPTH_CLAMP,
-                gl::RASTERIZER_DISCARD,
-                gl::PRIMITIVE_RESTART,
-                gl::SAMPLE_ALPHA_TO_COVERAGE,
-                gl::CLIP_DISTANCE0,
-            ] {
+            for cap in HOST_CAPS {
                 gl::Disable(cap);
             }
             gl::ColorMask(gl::TRUE, gl::TRUE, gl::TRUE, gl::TRUE);
@@ -156,6 +130,22 @@ impl Host {
         }
     }
 }
+
+/// The capabilities the host turns on (and `Host::reset` off).
+const HOST_CAPS: [GLenum; 12] = [
+    gl::SCISSOR_TEST,
+    gl::BLEND,
+    gl::DEPTH_TEST,
+    gl::CULL_FACE,
+    gl::STENCIL_TEST,
+    gl::FRAMEBUFFER_SRGB,
+    gl::POLYGON_OFFSET_FILL,
+    gl::DEPTH_CLAMP,
+    gl::RASTERIZER_DISCARD,
+    gl::PRIMITIVE_RESTART,
+    gl::SAMPLE_ALPHA_TO_COVERAGE,
+    gl::CLIP_DISTANCE0,
+];
 
 impl Drop for Host {
     fn drop(&mut self) {
