@@ -58,7 +58,7 @@ impl Sky {
             .map(|(k, v)| (k.to_string(), v))
             .collect();
         if srgb_target {
-            defines.push(("DISPLAY_SRGB_TARGET".into(), String::new()));
+            defines.push(("ENCODE_BY_TARGET".into(), String::new()));
         }
         let mut cached = self.display.borrow_mut();
         if cached.as_ref().map(|(d, _)| d) != Some(&defines) {

@@ -216,7 +216,7 @@ impl Pbr {
         gpu.bind();
         let mut scene = self.scene_variant(frame);
         if self.display.as_ref().is_some_and(|(t, _)| crate::tonemap::encodes_in_target(t, target)) {
-            scene.display.push(("DISPLAY_SRGB_TARGET", String::new()));
+            scene.display.push(("ENCODE_BY_TARGET", String::new()));
             unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
         }
         let mut current: Option<MaterialFeatures> = None;

@@ -64,7 +64,7 @@ pub fn display_defines(s: &TonemapSettings) -> Option<Vec<(&'static str, String)
 
 /// Whether display output into `target` can leave the sRGB encode to GL: the exact sRGB curve
 /// and an `SRGB8_ALPHA8` colour attachment, written with `GL_FRAMEBUFFER_SRGB` on. The shader
-/// then skips its three `pow`s per pixel (`DISPLAY_SRGB_TARGET`).
+/// then skips its three `pow`s per pixel (`ENCODE_BY_TARGET`).
 pub fn encodes_in_target(s: &TonemapSettings, target: &gfx_gl::Framebuffer) -> bool {
     matches!(s.encode, Encode::Srgb)
         && target.color_count() > 0
@@ -107,7 +107,7 @@ impl Variant {
     }
 
     /// This variant for drawing into `output`.
-    fn into(self, s: &TonemapSettings, output: &Framebuffer) -> Variant {
+    fn for_target(self, s: &TonemapSettings, output: &Framebuffer) -> Variant {
         Variant { target_encodes: s.view == View::Tonemapped && encodes_in_target(s, output), ..self }
     }
 
@@ -247,7 +247,7 @@ impl Tonemap {
         // Into an sRGB target, the variant that leaves the encode to GL, built on first use; if it
         // cannot be built (a broken file under hot reload) the shader-encoding one draws.
         let base = Variant::of(&self.settings);
-        let mut variant = base.into(&self.settings, output);
+        let mut variant = base.for_target(&self.settings, output);
         if !self.programs.contains_key(&variant) {
             match crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines()) {
                 Ok(shader) => {
@@ -269,7 +269,7 @@ impl Tonemap {
             return Ok(());
         }
         let variant = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) }
-            .into(&self.settings, output);
+            .for_target(&self.settings, output);
         if !self.programs.contains_key(&variant) {
             let shader = crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines())?;
             self.programs.insert(variant, shader);

@@ -1,6 +1,7 @@
 // The final pass: linear HDR input -> exposure -> operator -> display encode, into an LDR
-// (UNORM) target. Defines: one OP_* (see operators.glsl); ENCODE_GAMMA (pow(x, 1/g)) or the exact
-// sRGB curve (ENCODE_BY_TARGET: left to an SRGB8_ALPHA8 target, GL_FRAMEBUFFER_SRGB on); AUTO_EXPOSURE (exposure from the adapted luminance); VIEW_NAN_INF (debug view).
+// (UNORM or sRGB) target. Defines: one OP_* (see operators.glsl); the encode's (ENCODE_GAMMA,
+// ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance);
+// VIEW_NAN_INF (debug view).
 // Folded composites of the post chain (each absent costs nothing): BLOOM_ADD or BLOOM_MIX (the
 // bloom texture, bilinear, `+ s*b` or `mix(c, b, s)`), RAYS (+ light-scattering rays, bilinear),
 // LENS (+ the lens flare's sprites drawn over black, texel for texel). Any layer first sanitises
@@ -8,12 +9,10 @@
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
-#include "operators.glsl"
+#include "display.glsl"
 in vec2 v_uv;
 out vec4 o_color;
 uniform sampler2D u_input;
-uniform float u_exposure;   // the exposure multiplier
-uniform float u_inv_gamma;  // 1/g for ENCODE_GAMMA
 #ifdef AUTO_EXPOSURE
 uniform sampler2D u_adapted; // 1x1 R32F: log2 of the adapted luminance
 uniform float u_key;
@@ -47,17 +46,6 @@ float exposure() {
 #endif
 }
 
-vec3 encode(vec3 c) {
-#if defined(ENCODE_BY_TARGET)
-    // An SRGB8_ALPHA8 target with GL_FRAMEBUFFER_SRGB on: GL applies the sRGB curve on write.
-    return clamp(c, 0.0, 1.0);
-#elif defined(ENCODE_GAMMA)
-    return pow(clamp(c, 0.0, 1.0), vec3(u_inv_gamma));
-#else
-    return linear_to_srgb(c);
-#endif
-}
-
 #ifdef VIEW_NAN_INF
 vec3 nan_inf_view(vec3 hdr, float e) {
     if (any(isnan(hdr))) {
@@ -69,7 +57,7 @@ vec3 nan_inf_view(vec3 hdr, float e) {
     if (any(greaterThan(hdr, vec3(FP16_MAX)))) {
         return vec3(1.0, 1.0, 0.0);
     }
-    return encode(vec3(luminance(tonemap(hdr, e))));
+    return display_encode(vec3(luminance(tonemap(hdr, e))));
 }
 #endif
 
@@ -105,6 +93,6 @@ void main() {
 #ifdef VIEW_NAN_INF
     o_color = vec4(nan_inf_view(hdr, exposure()), 1.0);
 #else
-    o_color = vec4(encode(tonemap(hdr, exposure())), 1.0);
+    o_color = vec4(display_encode(tonemap(hdr, exposure())), 1.0);
 #endif
 }
