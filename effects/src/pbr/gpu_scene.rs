@@ -122,8 +122,8 @@ impl GpuScene {
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
         let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
-        let group_bounds = group_bounds(scene, &order, &groups, &mesh_bounds);
         let object_bounds = object_bounds(scene, &order, &mesh_bounds);
+        let group_bounds = group_bounds(&groups, &object_bounds);
         Ok(GpuScene {
             ctx: ctx.clone(),
             vao,
@@ -155,8 +155,8 @@ impl GpuScene {
         self.revision = next_revision();
         self.objects.update(0, &object_data(scene, &self.order));
         self.bounds = scene.bounds();
-        self.group_bounds = group_bounds(scene, &self.order, &self.groups, &self.mesh_bounds);
         self.object_bounds = object_bounds(scene, &self.order, &self.mesh_bounds);
+        self.group_bounds = group_bounds(&self.groups, &self.object_bounds);
         self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
     }
 
@@ -173,7 +173,7 @@ impl GpuScene {
         viewport_height: u32,
         max_error_px: f32,
     ) -> bool {
-        let levels = self.lod.choose(scene, &self.order, &self.mesh_bounds, camera, viewport_height, max_error_px);
+        let levels = self.lod.choose(scene, &self.order, &self.object_bounds, camera, viewport_height, max_error_px);
         if levels == self.levels {
             return false;
         }
@@ -348,15 +348,11 @@ fn object_bounds(scene: &Scene, order: &[usize], meshes: &[Aabb]) -> Vec<Aabb> {
         .collect()
 }
 
-fn group_bounds(scene: &Scene, order: &[usize], groups: &[DrawGroup], meshes: &[Aabb]) -> Vec<Aabb> {
+/// Each group's bounds: the union of its objects'.
+fn group_bounds(groups: &[DrawGroup], objects: &[Aabb]) -> Vec<Aabb> {
     groups
         .iter()
-        .map(|g| {
-            order[g.first..g.first + g.count].iter().fold(Aabb::empty(), |acc, &i| {
-                let it = &scene.items[i];
-                acc.union(&meshes[it.mesh.0 as usize].transformed(&it.transform))
-            })
-        })
+        .map(|g| objects[g.first..g.first + g.count].iter().fold(Aabb::empty(), |acc, b| acc.union(b)))
         .collect()
 }
 

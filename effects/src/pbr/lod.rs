@@ -67,26 +67,27 @@ impl LodTable {
     }
 
     /// Each object's level for `camera` on a viewport `viewport_height` pixels tall: the
-    /// coarsest whose error, projected at the nearest point of the object's bounding sphere,
-    /// is at most `max_error_px` (0: full detail everywhere).
+    /// coarsest whose error, projected at the nearest point of the object's bounding sphere
+    /// (from `object_bounds`, the world bounds by object index), is at most `max_error_px`
+    /// (0: full detail everywhere).
     pub(crate) fn choose(
         &self,
         scene: &Scene,
         order: &[usize],
-        mesh_bounds: &[Aabb],
+        object_bounds: &[Aabb],
         camera: &Camera,
         viewport_height: u32,
         max_error_px: f32,
     ) -> Vec<u8> {
         order
             .iter()
-            .map(|&item| {
+            .zip(object_bounds)
+            .map(|(&item, b)| {
                 let it = &scene.items[item];
                 let errors = &self.errors[it.mesh.0 as usize];
                 if errors.len() < 2 || max_error_px.is_nan() || max_error_px <= 0.0 {
                     return 0;
                 }
-                let b = mesh_bounds[it.mesh.0 as usize].transformed(&it.transform);
                 let distance = b.center().distance(camera.position) - b.half_extent().length();
                 let m = Mat3::from_mat4(it.transform);
                 let scale = m.x_axis.length().max(m.y_axis.length()).max(m.z_axis.length());
