@@ -2,16 +2,13 @@
 //! drawn, and the image error against the full-detail frame (mean and max per-pixel difference
 //! in 8-bit codes, pixels off by more than 5 codes, PSNR).
 
-use std::time::Instant;
-
 use anyhow::Result;
 use gfx_core::Scene;
-use gfx_gl::{gl, timing::median, Context, PassTimer};
+use gfx_gl::Context;
 
-use super::WARMUP;
-use crate::app::timing_mode;
+use super::run_frames;
 use crate::presets::Preset;
-use crate::renderer::{Features, Renderer};
+use crate::renderer::Features;
 use demo::cli::Args;
 
 /// The bounds swept, in pixels (0 = full detail, the reference).
@@ -82,7 +79,7 @@ impl Measured {
     }
 }
 
-/// Renders `frames` frames after [`WARMUP`] with `preset`.
+/// [`run_frames`] with `preset`, keeping the triangles and the last frame's pixels.
 pub fn frame_with(
     ctx: &Context,
     args: &Args,
@@ -91,25 +88,10 @@ pub fn frame_with(
     features: &Features,
     frames: usize,
 ) -> Result<Measured> {
-    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features.clone(), preset, timer)?;
-    let mut times = Vec::new();
-    for i in 0..WARMUP + frames {
-        if i == WARMUP {
-            r.timer.reset();
-        }
-        unsafe { gl::Finish() };
-        let t = Instant::now();
-        r.render(scene, &scene.camera)?;
-        unsafe { gl::Finish() };
-        if i >= WARMUP {
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-        }
-    }
-    let passes =
-        r.timer.latest().iter().map(|p| (p.name.clone(), r.timer.median(&p.name).map_or(f64::NAN, |m| m.1))).collect();
-    let triangles = r.gpu_scene().triangle_count();
-    Ok(Measured { frame_ms: median(times.into_iter()), triangles, pixels: r.read_frame().2, passes })
+    let mut run = run_frames(ctx, args, preset, scene, features.clone(), frames)?;
+    let passes = run.passes().into_iter().map(|(name, _, gpu)| (name, gpu)).collect();
+    let r = &mut run.renderer;
+    Ok(Measured { frame_ms: run.frame_ms, triangles: r.gpu_scene().triangle_count(), pixels: r.read_frame().2, passes })
 }
 
 /// The sweep over [`BOUNDS`] with `features` at the chosen preset.

@@ -56,11 +56,40 @@ fn steps() -> Vec<(&'static str, Features)> {
     vec![("no effects", base), ("+PBR", pbr), ("+shadows", shadows), ("+post", post)]
 }
 
-/// Renders `frames` frames after [`WARMUP`], each between two `glFinish`es: the median frame
-/// ms, every pass's medians, and the last frame's GL counts.
-pub(crate) fn measure(ctx: &Context, args: &Args, scene: &Scene, features: Features, frames: usize) -> Result<Step> {
+/// A renderer after [`run_frames`].
+pub(crate) struct Run {
+    pub renderer: Renderer,
+    /// Median frame ms.
+    pub frame_ms: f64,
+    /// GL calls and bytes of the last frame.
+    pub counts: GlCounters,
+}
+
+impl Run {
+    /// Every pass's `(name, median CPU ms, median GPU ms)`.
+    pub fn passes(&self) -> Vec<PassRow> {
+        let t = &self.renderer.timer;
+        t.latest()
+            .iter()
+            .map(|p| {
+                let (cpu, gpu) = t.median(&p.name).unwrap_or((f64::NAN, f64::NAN));
+                (p.name.clone(), cpu, gpu)
+            })
+            .collect()
+    }
+}
+
+/// Renders `frames` frames with `preset` after [`WARMUP`], each between two `glFinish`es.
+pub(crate) fn run_frames(
+    ctx: &Context,
+    args: &Args,
+    preset: Preset,
+    scene: &Scene,
+    features: Features,
+    frames: usize,
+) -> Result<Run> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
+    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, preset, timer)?;
     let mut times = Vec::new();
     let mut counts = GlCounters::default();
     for i in 0..WARMUP + frames {
@@ -77,16 +106,14 @@ pub(crate) fn measure(ctx: &Context, args: &Args, scene: &Scene, features: Featu
             counts = counters::get().unwrap_or_default();
         }
     }
-    let passes = r
-        .timer
-        .latest()
-        .iter()
-        .map(|p| {
-            let (cpu, gpu) = r.timer.median(&p.name).unwrap_or((f64::NAN, f64::NAN));
-            (p.name.clone(), cpu, gpu)
-        })
-        .collect();
-    Ok(Step { name: String::new(), frame_ms: median(times.into_iter()), passes, counts })
+    Ok(Run { renderer: r, frame_ms: median(times.into_iter()), counts })
+}
+
+/// [`run_frames`] with the preset of `args`: the median frame ms, every pass's medians, and the
+/// last frame's GL counts.
+pub(crate) fn measure(ctx: &Context, args: &Args, scene: &Scene, features: Features, frames: usize) -> Result<Step> {
+    let run = run_frames(ctx, args, Preset::from_args(args), scene, features, frames)?;
+    Ok(Step { name: String::new(), frame_ms: run.frame_ms, passes: run.passes(), counts: run.counts })
 }
 
 fn named(name: impl Into<String>, step: Step) -> Step {
