@@ -79,8 +79,8 @@ fn display_output_matches_the_tone_mapping_pass() {
         let mut shadow = ShadowMap::new(ctx, ShadowSettings::MEDIUM).unwrap();
         assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
         let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
-        let ldr = |label: &str| {
-            let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba8, label)).unwrap();
+        let ldr = |format, label: &str| {
+            let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, format, label)).unwrap();
             let d = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, effects::hdr::DEPTH_FORMAT, label)).unwrap();
             Framebuffer::new(ctx, vec![c], Some(d), label).unwrap()
         };
@@ -90,10 +90,10 @@ fn display_output_matches_the_tone_mapping_pass() {
         hdr.clear_to([0.0, 0.0, 0.0, 1.0]);
         let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
         pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
-        let via_pass = ldr("via-pass");
+        let via_pass = ldr(TextureFormat::Rgba8, "via-pass");
         Tonemap::new(ctx, (SIZE, SIZE), settings.clone()).unwrap().apply(hdr.color(), &via_pass);
         // Direct.
-        let direct = ldr("direct");
+        let direct = ldr(TextureFormat::Rgba8, "direct");
         direct.clear([0.0, 0.0, 0.0, 1.0]);
         pbr.set_display_output(Some(&settings)).unwrap();
         pbr.render(&gpu, &frame, &direct).unwrap();
@@ -105,11 +105,7 @@ fn display_output_matches_the_tone_mapping_pass() {
         assert!(lit > (SIZE * SIZE / 4) as usize, "the direct frame is lit ({lit} pixels)");
         assert!(max <= 1, "display output differs from the pass by {max} codes");
         // Into an sRGB target GL encodes (GL_FRAMEBUFFER_SRGB on, the shader skips its pow).
-        let srgb = {
-            let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Srgb8Alpha8, "srgb")).unwrap();
-            let d = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, effects::hdr::DEPTH_FORMAT, "srgb")).unwrap();
-            Framebuffer::new(ctx, vec![c], Some(d), "srgb").unwrap()
-        };
+        let srgb = ldr(TextureFormat::Srgb8Alpha8, "srgb");
         srgb.clear([0.0, 0.0, 0.0, 1.0]);
         pbr.render(&gpu, &frame, &srgb).unwrap();
         let c = srgb.read_rgba8(0);
