@@ -1,5 +1,6 @@
 //! The glfx showcase demo. `demo --help` lists the options and keys.
 
+mod allocator;
 mod app;
 mod bench;
 mod bench_json;
@@ -17,6 +18,7 @@ use demo::cli::{self, Mode};
 const USAGE: i32 = 2;
 
 fn main() {
+    allocator::keep_freed_memory();
     let args = match cli::parse(std::env::args_os().skip(1)) {
         Ok(a) => a,
         Err(e) => usage_error(&e),
