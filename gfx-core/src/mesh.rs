@@ -128,6 +128,26 @@ impl MeshData {
         faces > 0 && balance.values().all(|&d| d == 0)
     }
 
+    /// The plane of a flat mesh: `Some((n, d))` with unit `n` (the front side of its largest
+    /// triangle) and `n·p = d` for every vertex a triangle uses, to 1e-5 of the mesh's size;
+    /// `None` when a vertex leaves that plane or no triangle has an area. Whatever its winding,
+    /// a flat mesh can shadow only what lies behind its plane as the light sees it: the shadow
+    /// pass skips it when nothing does (`GpuScene`'s receiver planes).
+    pub fn plane(&self) -> Option<(Vec3, f32)> {
+        let tri = |[a, b, c]: [usize; 3]| {
+            let p = |i: usize| self.positions.get(i).copied();
+            Some((p(a)?, (p(b)? - p(a)?).cross(p(c)? - p(a)?)))
+        };
+        let (origin, largest) =
+            self.triangles().filter_map(tri).max_by(|x, y| x.1.length_squared().total_cmp(&y.1.length_squared()))?;
+        let n = largest.try_normalize()?;
+        let d = n.dot(origin);
+        let tol = self.aabb().extent().max_element() * 1e-5;
+        let flat =
+            self.triangles().flatten().all(|i| self.positions.get(i).is_some_and(|p| (n.dot(*p) - d).abs() <= tol));
+        flat.then_some((n, d))
+    }
+
     /// Recomputes `normals` as area-weighted averages of the face normals.
     /// Vertices with no usable face (unreferenced, or only zero-area faces)
     /// get +Y.
@@ -209,5 +229,23 @@ mod tests {
         flipped.indices.swap(0, 1);
         assert!(!flipped.is_closed(), "one triangle wound the other way");
         assert!(!crate::mesh::MeshData::default().is_closed());
+    }
+
+    #[test]
+    fn flat_meshes_have_a_plane_and_others_do_not() {
+        use glam::{Mat4, Vec3};
+        let (n, d) = primitives::plane(20.0, 20.0, 4, 1.0).plane().expect("the ground is flat");
+        assert!((n - Vec3::Y).length() < 1e-6 && d.abs() < 1e-6, "{n} {d}");
+        let mut tilted = primitives::plane(2.0, 2.0, 3, 1.0);
+        tilted.transform(&(Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)) * Mat4::from_rotation_x(0.3)));
+        let (n, d) = tilted.plane().expect("a moved plane is flat");
+        assert!((n - Vec3::new(0.0, 0.3f32.cos(), 0.3f32.sin())).length() < 1e-5, "{n}");
+        assert!((d - 0.3f32.cos()).abs() < 1e-5, "{d}");
+        assert!(primitives::cube(1.0).plane().is_none());
+        assert!(primitives::uv_sphere(0.5, 16, 8).plane().is_none());
+        let mut bent = primitives::plane(2.0, 2.0, 2, 1.0);
+        bent.positions[4].y += 1e-3; // the centre vertex of the 3x3 grid
+        assert!(bent.plane().is_none(), "one vertex 1e-3 off a 2 m plane");
+        assert!(crate::mesh::MeshData::default().plane().is_none());
     }
 }

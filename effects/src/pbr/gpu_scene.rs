@@ -13,6 +13,8 @@ use glam::Mat4;
 use super::depth_stream::{depth_order, multi_draw, DepthStream};
 use super::lod::{pool_meshes, LodTable};
 use super::material::{MaterialFeatures, TextureUsage};
+use super::receiver_planes::{receiver_planes, skippable, to_light};
+use crate::shadow::DepthCulling;
 use crate::Result;
 
 /// `DrawElementsIndirectCommand` of GL 4.3.
@@ -70,6 +72,8 @@ pub struct GpuScene {
     group_bounds: Vec<Aabb>,
     /// World bounds of each object, by object index (shadow caster culling).
     object_bounds: Vec<Aabb>,
+    /// Each object's receiver plane (flat, everything else on one side), by object index.
+    receiver_planes: Vec<Option<glam::Vec3>>,
     /// Object-space bounds of each mesh.
     mesh_bounds: Vec<Aabb>,
     /// Whether each mesh is closed (its back faces may be culled in depth passes).
@@ -124,6 +128,7 @@ impl GpuScene {
         let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
         let object_bounds = object_bounds(scene, &order, &mesh_bounds);
         let group_bounds = group_bounds(&groups, &object_bounds);
+        let receiver_planes = receiver_planes(scene, &order, &object_bounds);
         Ok(GpuScene {
             ctx: ctx.clone(),
             vao,
@@ -137,6 +142,7 @@ impl GpuScene {
             groups,
             group_bounds,
             object_bounds,
+            receiver_planes,
             mesh_bounds,
             closed_meshes,
             depth,
@@ -157,6 +163,7 @@ impl GpuScene {
         self.bounds = scene.bounds();
         self.object_bounds = object_bounds(scene, &self.order, &self.mesh_bounds);
         self.group_bounds = group_bounds(&self.groups, &self.object_bounds);
+        self.receiver_planes = receiver_planes(scene, &self.order, &self.object_bounds);
         self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
     }
 
@@ -197,22 +204,23 @@ impl GpuScene {
         self.depth.closed_count()
     }
 
-    /// Draws every object for a depth-only pass with the bound program, from the position-only
-    /// stream (the program may read only `a_position` and the object index); with
-    /// `cull_closed`, closed objects with their back faces culled. Leaves face culling disabled.
-    pub fn draw_depth(&self, cull_closed: bool) {
+    /// Draws the objects for a depth-only pass into the clip volume of `clip_from_world` (a
+    /// shadow cascade's orthographic light box) with the bound program, from the
+    /// position-only stream (the program may read only `a_position` and the object index).
+    /// `cull` may leave out back faces of closed objects, objects wholly to one side of the
+    /// box or beyond its far plane (those in front of its near plane are kept: the pass clamps
+    /// their depth) and receiver planes (`pbr/receiver_planes.rs`). One multi-draw per run of
+    /// kept commands; nothing is uploaded. Leaves face culling disabled.
+    pub fn draw_depth(&self, cull: DepthCulling, clip_from_world: &glam::Mat4) {
         self.objects.bind_base(0);
-        self.depth.draw(cull_closed);
-    }
-
-    /// [`GpuScene::draw_depth`] of the objects whose bounds reach the clip volume of
-    /// `clip_from_world` (a shadow cascade's light box): objects wholly to one side of it or
-    /// beyond its far plane are skipped, those in front of its near plane kept (the pass clamps
-    /// their depth). One multi-draw per run of kept commands; nothing is uploaded.
-    pub fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &glam::Mat4) {
-        self.objects.bind_base(0);
-        let bounds = &self.object_bounds;
-        self.depth.draw_kept(cull_closed, |object| !bounds[object].outside_clip(clip_from_world, false));
+        let (bounds, planes) = (&self.object_bounds, &self.receiver_planes);
+        let light = to_light(clip_from_world);
+        let keep = |object: usize| {
+            let outside = cull.outside_box && bounds[object].outside_clip(clip_from_world, false);
+            let plane = cull.receiver_planes && skippable(planes[object], light);
+            !(outside || plane)
+        };
+        self.depth.draw_kept(cull.closed_back_faces, keep);
     }
 
     /// Objects the last depth draw drew (all of them after [`GpuScene::draw_depth`]).
@@ -409,12 +417,8 @@ impl crate::shadow::ShadowCaster for GpuScene {
         self.draw_all();
     }
 
-    fn draw_depth(&self, cull_closed: bool) {
-        GpuScene::draw_depth(self, cull_closed);
-    }
-
-    fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &glam::Mat4) {
-        GpuScene::draw_depth_in(self, cull_closed, clip_from_world);
+    fn draw_depth(&self, cull: DepthCulling, clip_from_world: &glam::Mat4) {
+        GpuScene::draw_depth(self, cull, clip_from_world);
     }
 
     fn bounds(&self) -> Aabb {

@@ -30,6 +30,7 @@ mod depth_stream;
 pub mod gpu_scene;
 mod lod;
 pub mod material;
+mod receiver_planes;
 pub mod settings;
 
 use std::collections::HashMap;

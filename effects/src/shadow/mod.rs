@@ -65,26 +65,45 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("shadow/shadow_sample.glsl", include_str!("shadow_sample.glsl")),
 ];
 
+/// What a depth pass may leave out: work that changes no shadow ([`ShadowSettings`]'s `cull_*`
+/// fields decide).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DepthCulling {
+    /// Cull the back faces of closed meshes: seen from the light, a closed mesh's nearest
+    /// surface faces it, so the depth is the same.
+    pub closed_back_faces: bool,
+    /// Skip objects wholly outside the light box's sides or beyond its far plane; those in
+    /// front of its near plane must still be drawn (the pass clamps their depth).
+    pub outside_box: bool,
+    /// Skip flat casters that every other caster lies in front of, as the light sees them:
+    /// they can shadow nothing, and their own surface faces the light, so it compares lit
+    /// against the cleared far depth as it did against its own.
+    pub receiver_planes: bool,
+}
+
+impl DepthCulling {
+    /// The culling `settings` allow.
+    pub fn of(settings: &ShadowSettings) -> DepthCulling {
+        DepthCulling {
+            closed_back_faces: settings.cull_closed_back_faces && !settings.cull_front_faces,
+            outside_box: settings.cull_casters,
+            receiver_planes: settings.cull_receiver_planes,
+        }
+    }
+}
+
 /// Something that can draw shadow-casting geometry with the currently bound program (it binds
 /// its own VAO/SSBO at binding 0 and issues the draws).
 pub trait ShadowCaster {
     /// Draws every caster with the bound program (`common/object.glsl` inputs).
     fn draw_geometry(&self);
-    /// Draws every caster for the depth pass; the program reads only `a_position` and the
-    /// object index. With `cull_closed`, a caster may cull the back faces of its closed meshes
-    /// (the depth is the same) and must leave face culling disabled. The default draws
-    /// [`draw_geometry`](Self::draw_geometry) unculled.
-    fn draw_depth(&self, cull_closed: bool) {
-        let _ = cull_closed;
+    /// Draws the casters for the depth pass of one cascade whose light box is the clip volume
+    /// of `clip_from_world`; the program reads only `a_position` and the object index. `cull`
+    /// says what the caster may leave out (each leaves the shadows as they were); it must leave
+    /// face culling disabled. The default draws [`draw_geometry`](Self::draw_geometry) whole.
+    fn draw_depth(&self, cull: DepthCulling, clip_from_world: &Mat4) {
+        let _ = (cull, clip_from_world);
         self.draw_geometry();
-    }
-    /// [`draw_depth`](Self::draw_depth) for one cascade whose light box is the clip volume of
-    /// `clip_from_world`: a caster may skip objects wholly outside the box's sides or beyond
-    /// its far plane, but must draw those in front of its near plane (the pass clamps their
-    /// depth). The default draws everything.
-    fn draw_depth_in(&self, cull_closed: bool, clip_from_world: &Mat4) {
-        let _ = clip_from_world;
-        self.draw_depth(cull_closed);
     }
     /// World bounds of every caster.
     fn bounds(&self) -> gfx_core::Aabb;
@@ -220,12 +239,7 @@ impl ShadowMap {
             let [x, y, w, h] = self.layout.viewport(i as u32);
             unsafe { gl::Viewport(x as i32, y as i32, w as i32, h as i32) };
             program.set_mat4("u_light_view_projection", &c.matrices.view_projection);
-            let cull = self.settings.cull_closed_back_faces && !self.settings.cull_front_faces;
-            if self.settings.cull_casters {
-                caster.draw_depth_in(cull, &c.matrices.view_projection);
-            } else {
-                caster.draw_depth(cull);
-            }
+            caster.draw_depth(DepthCulling::of(&self.settings), &c.matrices.view_projection);
         }
         self.passes += 1;
         true

@@ -81,14 +81,19 @@ pub struct ShadowSettings {
     /// Render back faces only into the map (closed meshes stop self-shadowing; single-sided
     /// geometry such as a ground plane then casts nothing). Default false.
     pub cull_front_faces: bool,
-    /// Cull the back faces of closed meshes in the pass ([`ShadowCaster::draw_depth`](super::ShadowCaster)):
+    /// Cull the back faces of closed meshes in the pass ([`DepthCulling`](super::DepthCulling)):
     /// seen from the sun, a closed mesh's nearest surface faces it, so the map is the same
     /// with half the triangles rasterised (open meshes are drawn double-sided as before).
     /// Ignored with `cull_front_faces`. Default true.
     pub cull_closed_back_faces: bool,
-    /// Skip, per cascade, the casters wholly outside its light box ([`ShadowCaster::draw_depth_in`](super::ShadowCaster)):
+    /// Skip, per cascade, the casters wholly outside its light box ([`DepthCulling`](super::DepthCulling)):
     /// the map is the same (a skipped caster covers no texel of it). Default true.
     pub cull_casters: bool,
+    /// Skip flat casters (a ground) that every other caster stands in front of, as the sun
+    /// sees them ([`DepthCulling`](super::DepthCulling)): they shadow nothing, so the shadows
+    /// are the same while the map loses the plane's texels (on the spheres scene, the pass
+    /// stops filling the whole 2048² map). Default true.
+    pub cull_receiver_planes: bool,
     /// Snap the light's box to whole texels so the map does not swim when the camera moves.
     /// With cascades this also fits each slice's bounding sphere instead of its tight box, so
     /// the texel size stays fixed under rotation too. Default true.
@@ -124,6 +129,7 @@ impl ShadowSettings {
         cull_front_faces: false,
         cull_closed_back_faces: true,
         cull_casters: true,
+        cull_receiver_planes: true,
         snap_to_texels: true,
         cascade_lambda: 0.75,
         max_distance: 100.0,

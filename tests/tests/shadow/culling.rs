@@ -6,10 +6,12 @@
 //! accuracy test (`LOW` against `LOW+no_cull`, `MEDIUM` against `MEDIUM+no_cull`).
 
 use effects::pbr::GpuScene;
-use effects::shadow::{ShadowMap, ShadowSettings};
+use effects::shadow::{DepthCulling, ShadowMap, ShadowSettings};
 use gfx_core::glam::{Mat4, Vec3};
 use gfx_core::{primitives, Camera, Material, Scene, Sun};
 use glfx_tests::with_gl;
+
+use crate::gpu::{camera_target, render_visibility};
 
 /// Spheres, cubes and a cylinder (closed), one mirrored cube, on a single-sided ground.
 fn scene() -> Scene {
@@ -92,7 +94,7 @@ fn field() -> Scene {
 
 /// Per-cascade caster culling (`cull_casters`) skips the objects outside a cascade's light box
 /// and draws the same map: bit-identical with it off (measured: identical; the near cascade
-/// draws 5 of 145 objects). Culling the left half of each box by mistake (x < 0 instead of
+/// draws 4 of 145 objects: 4 cubes, the ground being a receiver plane). Culling the left half of each box by mistake (x < 0 instead of
 /// x < -w) changes the map and fails.
 #[test]
 fn culling_casters_per_cascade_draws_the_same_map_with_fewer_objects() {
@@ -112,10 +114,56 @@ fn culling_casters_per_cascade_draws_the_same_map_with_fewer_objects() {
         let mut map = ShadowMap::new(ctx, ShadowSettings::ULTRA).unwrap();
         assert!(map.render(&gpu, &sun, &s.camera));
         let near = map.cascades()[0].matrices.view_projection;
-        gpu.draw_depth_in(true, &near);
+        gpu.draw_depth(DepthCulling::of(&ShadowSettings::ULTRA), &near);
         let drawn = gpu.depth_objects_drawn();
         println!("near cascade draws {drawn} of {} objects", gpu.object_count());
         assert!(drawn >= 1 && drawn * 4 < gpu.object_count(), "the near cascade skips most casters ({drawn})");
         unsafe { glfx_tests::quad::gl::BindFramebuffer(glfx_tests::quad::gl::FRAMEBUFFER, 0) };
+    });
+}
+
+/// Skipping receiver planes (`cull_receiver_planes`): the ground, which every solid stands on,
+/// is left out of the map (not while the cylinders sink into it: the plane could shadow them
+/// there), while a roof floating over some of them is drawn (it shadows them),
+/// and every pixel's visibility stays the same. Measured on llvmpipe: 0 of 65,536 pixels
+/// differ; 91.5% of MEDIUM's map stays at the far depth instead of 22.3%. Skipping the roof
+/// too (any flat mesh the sun is not edge-on to) changes 522 pixels (0.8%) and fails.
+#[test]
+fn receiver_planes_are_left_out_of_the_map_and_the_shadows_stay() {
+    with_gl(|ctx| {
+        let mut s = scene();
+        // Stand the cylinders (1.2 tall, centred at y = 0.4) on the ground instead of in it.
+        for item in s.items.iter_mut().skip(2).step_by(3).take(3) {
+            item.transform = Mat4::from_translation(Vec3::Y * 0.2) * item.transform;
+        }
+        let roof = s.add_mesh(primitives::plane(2.0, 2.0, 1, 1.0));
+        let m = s.add_material(Material::default());
+        s.add_draw(roof, m, Mat4::from_translation(Vec3::new(-1.3, 2.0, -1.3)));
+        let gpu = GpuScene::new(ctx, &s).unwrap();
+        let sun = s.sun.unwrap();
+        let to_sun = -sun.direction.normalize();
+        let fb = camera_target(ctx, 256, 256);
+        let runs: Vec<(Vec<f32>, usize)> = [true, false]
+            .into_iter()
+            .map(|skip| {
+                let settings = ShadowSettings { cull_receiver_planes: skip, ..ShadowSettings::MEDIUM };
+                let mut map = ShadowMap::new(ctx, settings).unwrap();
+                assert!(map.render(&gpu, &sun, &s.camera));
+                let far = map.depth_texture().read_rgba_f32(0).chunks(4).filter(|t| t[0] >= 1.0).count();
+                (render_visibility(ctx, &map, map.defines(), &gpu, &s.camera, to_sun, &fb), far)
+            })
+            .collect();
+        let texels = (ShadowSettings::MEDIUM.map_size as usize).pow(2);
+        let differ = runs[0].0.chunks(4).zip(runs[1].0.chunks(4)).filter(|(a, b)| a[0] != b[0]).count();
+        let covered = runs[0].0.chunks(4).filter(|p| p[1] > 0.0).count();
+        println!(
+            "receiver planes: {differ} of {} pixels differ; far texels {:.1}% skipped, {:.1}% drawn",
+            runs[0].0.len() / 4,
+            runs[0].1 as f64 * 100.0 / texels as f64,
+            runs[1].1 as f64 * 100.0 / texels as f64
+        );
+        assert!(covered > 20000, "the scene covers the view ({covered})");
+        assert!(runs[0].1 > runs[1].1 + texels / 10, "the ground left the map");
+        assert_eq!(differ, 0, "skipping receiver planes changed the shadows");
     });
 }

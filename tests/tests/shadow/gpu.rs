@@ -1,7 +1,7 @@
 //! The GPU side: a ShadowCaster following the geometry contract of common/object.glsl, the
 //! visibility and probe shaders, and the helpers that render and check their images.
 
-use effects::shadow::{ShadowCaster, ShadowMap, ShadowSettings};
+use effects::shadow::{DepthCulling, ShadowCaster, ShadowMap, ShadowSettings};
 use gfx_core::glam::Vec3;
 use gfx_core::primitives::{cube, plane, uv_sphere};
 use gfx_core::{Aabb, Camera, MeshData, Sun};
@@ -101,8 +101,8 @@ impl ShadowCaster for TestCaster {
         self.draw(false);
     }
 
-    fn draw_depth(&self, cull_closed: bool) {
-        self.draw(cull_closed);
+    fn draw_depth(&self, cull: DepthCulling, _clip_from_world: &gfx_core::glam::Mat4) {
+        self.draw(cull.closed_back_faces);
     }
 
     fn bounds(&self) -> Aabb {
@@ -184,7 +184,7 @@ pub(crate) fn render_visibility(
     ctx: &Context,
     shadow: &ShadowMap,
     defines: Vec<(&'static str, String)>,
-    caster: &TestCaster,
+    caster: &dyn ShadowCaster,
     camera: &Camera,
     to_sun: Vec3,
     fb: &Framebuffer,
@@ -197,7 +197,7 @@ pub(crate) fn render_visibility(
 pub(crate) fn draw_visibility(
     shader: &Shader,
     shadow: &ShadowMap,
-    caster: &TestCaster,
+    caster: &dyn ShadowCaster,
     camera: &Camera,
     to_sun: Vec3,
     fb: &Framebuffer,
