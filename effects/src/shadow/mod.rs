@@ -284,7 +284,8 @@ impl ShadowMap {
     }
 
     /// The `#define`s `shadow/shadow_sample.glsl` needs: `HAS_SHADOWS`, `SHADOW_CASCADES N`,
-    /// `SHADOW_CASCADE_BLEND` when [`ShadowSettings::blends_cascades`], the kernel's
+    /// `SHADOW_CASCADE_BLEND` when [`ShadowSettings::blends_cascades`] (and
+    /// `SHADOW_CASCADE_DITHER` with [`ShadowSettings::dither_cascade_blend`]), the kernel's
     /// `SHADOW_PCF_*` (and the Poisson taps).
     pub fn defines(&self) -> Vec<(&'static str, String)> {
         let mut d = vec![
@@ -294,6 +295,9 @@ impl ShadowMap {
         ];
         if self.settings.blends_cascades() {
             d.push(("SHADOW_CASCADE_BLEND", String::new()));
+            if self.settings.dither_cascade_blend {
+                d.push(("SHADOW_CASCADE_DITHER", String::new()));
+            }
         }
         if self.settings.pcf == PcfKernel::Poisson16 {
             d.push(("SHADOW_POISSON_TAPS", poisson::glsl_list(&poisson::kernel16())));

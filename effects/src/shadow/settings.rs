@@ -109,6 +109,14 @@ pub struct ShadowSettings {
     /// is fitted to start at the band, so it covers it). 0 turns blending off (and the shader
     /// has no blend code). Only used with `cascades > 1`. Default 0.1, range 0..=0.5.
     pub cascade_blend: f32,
+    /// Blend by dithering: in the band a pixel looks up one cascade, the next with the blend
+    /// weight as its probability (against interleaved gradient noise of the pixel, Jimenez
+    /// 2014), instead of looking up both and mixing them. Every pixel then pays one lookup:
+    /// a CPU rasteriser (llvmpipe) runs both sides of a branch for all lanes of its SIMD
+    /// group, so the mix's second lookup cost every pixel of the frame, not only the band's
+    /// (HIGH's lit pass 37 → 27 ms on the spheres scene). The band shows the mix as an ordered
+    /// dither; outside it the result is the same. Default true (HIGH); ULTRA mixes.
+    pub dither_cascade_blend: bool,
     /// Keep the map while the sun, the casters ([`ShadowCaster::revision`](super::ShadowCaster))
     /// and every cascade's fitted matrices are unchanged: the pass is skipped and the map is the
     /// one it would draw, texel for texel. With `snap_to_texels`, a moving camera refits in whole
@@ -134,20 +142,26 @@ impl ShadowSettings {
         cascade_lambda: 0.75,
         max_distance: 100.0,
         cascade_blend: 0.1,
+        dither_cascade_blend: true,
         cache: true,
     };
     /// 2048² map, one cascade, 3×3 hardware taps.
     pub const MEDIUM: ShadowSettings =
         ShadowSettings { map_size: 2048, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
-    /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first, the 3×3 grid (4
-    /// paired compares). The 16-tap Poisson disk it had cost twice the sampling and
+    /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first by dithering, the 3×3
+    /// grid (4 paired compares). The 16-tap Poisson disk it had cost twice the sampling and
     /// misclassified more pixels (docs/effects/shadow.md).
     pub const HIGH: ShadowSettings =
         ShadowSettings { map_size: 4096, cascades: 2, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
-    /// 4096² atlas, four 2048² cascades each blended into the next over 10% of its depth
-    /// range, 5×5 hardware taps.
-    pub const ULTRA: ShadowSettings =
-        ShadowSettings { map_size: 4096, cascades: 4, pcf: PcfKernel::Grid5x5, ..ShadowSettings::LOW };
+    /// 4096² atlas, four 2048² cascades each mixed into the next over 10% of its depth range
+    /// (both looked up: no dither), 5×5 hardware taps.
+    pub const ULTRA: ShadowSettings = ShadowSettings {
+        map_size: 4096,
+        cascades: 4,
+        pcf: PcfKernel::Grid5x5,
+        dither_cascade_blend: false,
+        ..ShadowSettings::LOW
+    };
 
     /// The named presets, lowest first, with their names.
     pub const PRESETS: [(&'static str, ShadowSettings); 4] = [

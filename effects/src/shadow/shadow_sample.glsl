@@ -9,7 +9,8 @@
 // HAS_SHADOWS it returns 1.
 //
 // Defines: HAS_SHADOWS, SHADOW_CASCADES (1..4), SHADOW_CASCADE_BLEND (only with cascades > 1:
-// blend each cascade into the next over u_shadow_blend_start[i] .. u_shadow_split[i]), one of
+// blend each cascade into the next over u_shadow_blend_start[i] .. u_shadow_split[i];
+// + SHADOW_CASCADE_DITHER: by looking up one of the two, dithered), one of
 // SHADOW_PCF_HARDWARE, SHADOW_PCF_GRID3, SHADOW_PCF_GRID5 (drawn as 4 / 9 compares between
 // texel pairs; SHADOW_PCF_GRID_NAIVE draws the full 9 / 25), SHADOW_PCF_POISSON16 (+
 // SHADOW_POISSON_TAPS, SHADOW_POISSON_RADIUS; the disk is rotated per pixel by interleaved
@@ -45,15 +46,19 @@ uniform float u_shadow_active;
 #define SHADOW_GRID_RADIUS 2
 #endif
 
+// Interleaved gradient noise (Jimenez 2014) of the pixel centre in [0, 1): a cheap
+// deterministic hash whose neighbouring values are well spread. Mirrored by
+// effects::shadow::poisson::interleaved_gradient_noise.
+float shadow_pixel_noise() {
+    return fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+}
+
 #ifdef SHADOW_PCF_POISSON16
 const vec2 SHADOW_POISSON[16] = vec2[16](SHADOW_POISSON_TAPS);
 
-// The disk's per-pixel rotation: interleaved gradient noise (Jimenez 2014) of the pixel
-// centre, a cheap deterministic hash whose neighbouring values are well spread, as a rotation
-// by 2*pi*noise. Mirrored by effects::shadow::poisson::interleaved_gradient_noise.
+// The disk's per-pixel rotation: a rotation by 2*pi*noise.
 mat2 shadow_poisson_rotation() {
-    float noise = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
-    float a = 6.28318531 * noise;
+    float a = 6.28318531 * shadow_pixel_noise();
     float c = cos(a), s = sin(a);
     return mat2(c, s, -s, c);
 }
@@ -143,14 +148,27 @@ float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
         return u_shadow_active; // beyond the last cascade: no shadow
     }
 #endif
-    float vis = shadow_cascade_visibility(c, world_pos, n);
 #ifdef SHADOW_CASCADE_BLEND
-    // In the band at the far end of cascade c, mix in cascade c + 1 (fitted to cover the band).
+    // In the band at the far end of cascade c (t in 0..1), mix in cascade c + 1 (fitted to
+    // cover the band).
     float start = u_shadow_blend_start[c];
     float t = (view_depth - start) / max(u_shadow_split[c] - start, 1e-20);
-    if (c < SHADOW_CASCADES - 1 && t > 0.0) {
+    bool band = c < SHADOW_CASCADES - 1 && t > 0.0;
+#ifdef SHADOW_CASCADE_DITHER
+    // One lookup: the next cascade with probability t. (A branch costs both sides for every
+    // lane of a CPU rasteriser's SIMD group, so the mix below is paid by every pixel there.)
+    if (band && t > shadow_pixel_noise()) {
+        c += 1;
+    }
+    float vis = shadow_cascade_visibility(c, world_pos, n);
+#else
+    float vis = shadow_cascade_visibility(c, world_pos, n);
+    if (band) {
         vis = mix(vis, shadow_cascade_visibility(c + 1, world_pos, n), min(t, 1.0));
     }
+#endif
+#else
+    float vis = shadow_cascade_visibility(c, world_pos, n);
 #endif
     return vis * u_shadow_active;
 }
