@@ -15,6 +15,9 @@
 #   P1b glfx default     the default preset (high) with everything it does by default:
 #                        LOD 0.5 px, cached shadows, normal maps, bloom, scattering, flare
 #   glfx medium default  --preset medium with its defaults (LOD 1 px, all effects)
+#   three-d, glfx's allocator   the peer with the allocator setting the demo makes for itself
+#                        (MALLOC_TRIM_THRESHOLD_, demo/src/allocator.rs), so that the ratio
+#                        does not rest on it: on this machine it does not speed three-d up
 set -euo pipefail
 rounds=${1:-3}
 frames=${2:-30}
@@ -43,6 +46,7 @@ for r in $(seq 1 "$rounds"); do
     glfx p1-static --preset medium --lod 0 --effects shadows
     glfx p1b --preset high
     glfx medium --preset medium
+    MALLOC_TRIM_THRESHOLD_=268435456 "$peer" --frames "$frames" 2>/dev/null | tail -1 >"$out/three-d-trim-$r.json"
 done
 
 python3 - "$out" "$rounds" <<'PY'
@@ -62,6 +66,10 @@ def row(name, frames, shadow, main, ref, refname):
     print(f"| {name} | {per} | {med(frames):.1f} | {shadow} | {main} | {med(frames) / ref:.2f} ({refname}) |")
 row("three-d", [p["median_ms"] for p in peer], f"{med([p['shadow_median_ms'] for p in peer]):.1f}",
     f"{med([p['main_median_ms'] for p in peer]):.1f}", p_frame, "itself")
+peer_trim = load("three-d-trim")
+row("three-d, glfx's allocator setting", [p["median_ms"] for p in peer_trim],
+    f"{med([p['shadow_median_ms'] for p in peer_trim]):.1f}", f"{med([p['main_median_ms'] for p in peer_trim]):.1f}",
+    p_frame, "three-d")
 row("three-d --static-shadows", [p["median_ms"] for p in peer_static], "–",
     f"{med([p['main_median_ms'] for p in peer_static]):.1f}", p_static, "itself")
 def pass_ms(reports, name):

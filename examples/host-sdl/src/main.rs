@@ -51,7 +51,23 @@ fn parse_args() -> Result<Args, String> {
     Ok(a)
 }
 
+/// On Mesa's llvmpipe with glibc: keep freed heap memory, or llvmpipe's per-pass scene bins
+/// fault back in every frame (docs/HOST.md, "Software GL and the allocator").
+fn keep_freed_memory() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    {
+        extern "C" {
+            fn mallopt(param: i32, value: i32) -> i32;
+        }
+        // SAFETY: sets one allocator parameter, before any other thread exists.
+        unsafe {
+            mallopt(-1 /* M_TRIM_THRESHOLD */, 256 << 20)
+        };
+    }
+}
+
 fn main() {
+    keep_freed_memory();
     let args = match parse_args() {
         Ok(a) => a,
         Err(e) => {
