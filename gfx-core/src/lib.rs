@@ -19,6 +19,7 @@
 //!   items, sun, point lights, camera) addressed by typed handles.
 //! - [`texture_file`]: PNG/JPEG decoding to RGBA8 with decoder limits; [`viewer`]: the
 //!   auto-framed scene of one OBJ model.
+//! - [`vertex_cache`]: triangle and vertex order for the post-transform cache (Forsyth).
 //! - [`brdf`]: a plain-Rust reference of the Cook-Torrance GGX BRDF the GLSL
 //!   shaders implement, used to check them.
 //!
@@ -43,6 +44,7 @@ mod scene_ops;
 pub mod tangents;
 pub mod texgen;
 pub mod texture_file;
+pub mod vertex_cache;
 pub mod viewer;
 
 pub use aabb::Aabb;

@@ -23,7 +23,8 @@ pub(crate) struct LodTable {
     errors: Vec<Vec<f32>>,
 }
 
-/// Pools every level of every mesh: `(vertices, indices, table)`.
+/// Pools every level of every mesh, each reordered for the vertex cache: `(vertices, indices,
+/// table)`.
 pub(crate) fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, LodTable) {
     let (mut vertices, mut indices) = (Vec::new(), Vec::new());
     let mut table = LodTable { ranges: Vec::new(), errors: Vec::new() };
@@ -37,8 +38,10 @@ pub(crate) fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, LodTable) {
                 count: mesh.indices.len() as u32,
                 base_vertex: vertices.len() as i32,
             });
-            vertices.extend(mesh.interleaved());
-            indices.extend_from_slice(&mesh.indices);
+            // The GPU copy in vertex-cache order (gfx_core::vertex_cache): the same triangles.
+            let (v, i) = gfx_core::vertex_cache::optimize(&mesh.interleaved(), &mesh.indices);
+            vertices.extend(v);
+            indices.extend(i);
         }
         table.ranges.push(ranges);
         table.errors.push(scene.lod_errors(id));
