@@ -24,6 +24,8 @@ pub(super) struct MipChain {
     last_up: Shader,
     vao: VertexArray,
     mip_count: u32,
+    /// Mip k is the input's size >> (k + first_shift): 1 (half) or 2 (quarter resolution).
+    first_shift: u32,
     format: TextureFormat,
     radius: f32,
     threshold: [f32; 4],
@@ -33,7 +35,8 @@ pub(super) struct MipChain {
 
 impl MipChain {
     pub(super) fn new(ctx: &Context, s: &BloomSettings) -> Result<MipChain> {
-        let mut first_defines = vec![("FIRST", String::new())];
+        let stride = s.resolution.factor();
+        let mut first_defines = vec![("FIRST", String::new()), ("FIRST_STRIDE", stride.to_string())];
         if s.karis_average {
             first_defines.push(("KARIS", String::new()));
         }
@@ -47,6 +50,7 @@ impl MipChain {
             last_up: crate::shader(ctx, "bloom/upsample.glsl", &[("FINAL", String::new())])?,
             vao: VertexArray::new(ctx, "bloom-upsample-triangle"),
             mip_count: s.mip_count,
+            first_shift: stride.trailing_zeros(),
             format: s.format.texture_format(),
             radius: s.upsample_radius,
             threshold: threshold_params(s.threshold, s.soft_knee),
@@ -65,7 +69,8 @@ impl MipChain {
         };
         let mut mips = Vec::new();
         for k in 0..self.mip_count {
-            let (w, h) = ((size.0 >> (k + 1)).max(1), (size.1 >> (k + 1)).max(1));
+            let shift = k + self.first_shift;
+            let (w, h) = ((size.0 >> shift).max(1), (size.1 >> shift).max(1));
             mips.push(fb(w, h, format!("bloom-mip{k}"))?);
         }
         let (w, h) = mips[0].size();

@@ -1,7 +1,8 @@
 // Mip-chain mode: the 13-tap downsample (Jimenez 2014). Target pixel centres lie on source texel
 // corners; taps a b c / d e f / g h i sit at ±2 texels, j k / l m at ±1, each a 2x2 average.
 // Boxes: j k l m weighs 0.5, (a b d e) (b c e f) (d e g h) (e f h i) 0.125 each.
-// FIRST (input -> mip 0): the 6x6 texels are fetched one by one, sanitized and thresholded
+// FIRST (input -> mip 0, FIRST_STRIDE 2 or 4 input texels per mip texel): the 6x6 texels are
+// fetched one by one, sanitized and thresholded
 // before any averaging, so a NaN or Inf texel cannot reach a filter; KARIS weights each box by
 // 1 / (1 + luma) and renormalises. Later mips use bilinear taps.
 #VERTEX
@@ -17,7 +18,8 @@ vec3 g_texels[36];
 
 void load_texels() {
     ivec2 size = textureSize(u_source, 0);
-    ivec2 base = ivec2(gl_FragCoord.xy) * 2 + 1;
+    // The target texel's centre: the source corner FIRST_STRIDE * x + FIRST_STRIDE / 2.
+    ivec2 base = ivec2(gl_FragCoord.xy) * FIRST_STRIDE + FIRST_STRIDE / 2;
     // Clamp-to-edge per row and column (12 clamps, not 36: measurably cheaper on llvmpipe).
     int xs[6];
     int ys[6];

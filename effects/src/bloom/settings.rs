@@ -73,7 +73,9 @@ pub struct BloomSettings {
     pub highlight_clamp: f32,
     /// Intermediate texture format. Default (HIGH): [`BloomFormat::R11g11b10f`].
     pub format: BloomFormat,
-    /// Gaussian mode: resolution of the bright pass and blur. Default: Half.
+    /// Gaussian mode: resolution of the bright pass and blur. Mip-chain mode: resolution of
+    /// the first mip (Quarter: the first downsample reads the input at a stride of 4 and the
+    /// half-resolution level is skipped). Default: Half.
     pub resolution: BloomResolution,
     /// Gaussian mode: σ in full-resolution pixels, range [0.5, 32]. The blur runs with
     /// `σ / factor` texels and radius `ceil(3σ / factor)`. Default: 8.
@@ -81,7 +83,7 @@ pub struct BloomSettings {
     /// Gaussian mode: share each pair of texels in one bilinear tap (`linear_taps`), halving
     /// the taps. Default: true.
     pub tap_sharing: bool,
-    /// Mip-chain mode: number of mips, the first at half resolution, range [2, 8]. Default: 6.
+    /// Mip-chain mode: number of mips, the first at `resolution`, range [2, 8]. Default: 6.
     pub mip_count: u32,
     /// Mip-chain mode: Karis average (`1/(1+luma)` per box) on the first downsample, against
     /// fireflies. It does not conserve the energy of isolated bright pixels. Default: true.
@@ -107,20 +109,26 @@ impl BloomSettings {
         upsample_radius: 1.0,
     };
 
-    /// Gaussian at half resolution, σ = 8 px (25 texels read by 13 shared taps).
-    pub const MEDIUM: BloomSettings =
+    /// The thesis' bloom at its own resolution: Gaussian at half resolution, σ = 8 px (25
+    /// texels read by 13 shared taps). Not a preset: it is no more accurate than LOW against
+    /// the mip chain's look (whose half-resolution Gaussian it does not share) and costs 3×.
+    pub const THESIS: BloomSettings =
         BloomSettings { resolution: BloomResolution::Half, sigma: 8.0, tap_sharing: true, ..BloomSettings::LOW };
-
-    /// Mip chain of 6 R11G11B10F mips (LearnOpenGL's), Karis average, no threshold.
+    /// Mip chain of 5 R11G11B10F mips from a quarter of the resolution: HIGH without its
+    /// finest level. The first downsample reads the input at a stride of 4 (the same 13 taps,
+    /// 2 texels apart, so each reads 6×6 texels of a 4×4 block and its ring).
+    pub const MEDIUM: BloomSettings =
+        BloomSettings { resolution: BloomResolution::Quarter, mip_count: 5, ..BloomSettings::HIGH };
+    /// Mip chain of 6 R11G11B10F mips (LearnOpenGL's) from half resolution, Karis average, no
+    /// threshold.
     pub const HIGH: BloomSettings = BloomSettings {
         mode: BloomMode::MipChain,
         strength: 0.15,
         threshold: 0.0,
         format: BloomFormat::R11g11b10f,
         mip_count: 6,
-        ..BloomSettings::MEDIUM
+        ..BloomSettings::THESIS
     };
-
     /// Mip chain of 7 RGBA16F mips.
     pub const ULTRA: BloomSettings =
         BloomSettings { format: BloomFormat::Rgba16f, mip_count: 7, ..BloomSettings::HIGH };
@@ -159,7 +167,13 @@ mod tests {
 
     #[test]
     fn presets_are_valid_and_default_is_high() {
-        for s in [BloomSettings::LOW, BloomSettings::MEDIUM, BloomSettings::HIGH, BloomSettings::ULTRA] {
+        for s in [
+            BloomSettings::LOW,
+            BloomSettings::THESIS,
+            BloomSettings::MEDIUM,
+            BloomSettings::HIGH,
+            BloomSettings::ULTRA,
+        ] {
             s.validate().unwrap();
         }
         assert_eq!(BloomSettings::default(), BloomSettings::HIGH);
@@ -173,7 +187,7 @@ mod tests {
             BloomSettings { threshold: f32::NAN, ..BloomSettings::LOW },
             BloomSettings { soft_knee: 2.0, ..BloomSettings::LOW },
             BloomSettings { highlight_clamp: 1e5, ..BloomSettings::HIGH },
-            BloomSettings { sigma: 0.0, ..BloomSettings::MEDIUM },
+            BloomSettings { sigma: 0.0, ..BloomSettings::THESIS },
             BloomSettings { mip_count: 1, ..BloomSettings::HIGH },
             BloomSettings { mip_count: 9, ..BloomSettings::HIGH },
             BloomSettings { upsample_radius: f32::INFINITY, ..BloomSettings::HIGH },

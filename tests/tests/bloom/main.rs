@@ -29,7 +29,7 @@ fn gaussian_bright_pass_is_the_box_average_of_the_soft_threshold() {
         let input_px = scene(w, h);
         let input = upload(ctx, w, h, TextureFormat::Rgba32f, &input_px);
         let out = target(ctx, w, h, TextureFormat::Rgba32f);
-        for (name, s) in [("low", BloomSettings::LOW), ("medium", BloomSettings::MEDIUM)] {
+        for (name, s) in [("low", BloomSettings::LOW), ("thesis", BloomSettings::THESIS)] {
             let f = s.resolution.factor();
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
             bloom.apply(&input, &out);
@@ -67,8 +67,8 @@ fn separable_gaussian_matches_a_direct_2d_convolution() {
         let cases = [
             ("low", BloomSettings::LOW),
             ("low-shared", BloomSettings { tap_sharing: true, ..BloomSettings::LOW }),
-            ("medium", BloomSettings::MEDIUM),
-            ("medium-unshared", BloomSettings { tap_sharing: false, ..BloomSettings::MEDIUM }),
+            ("thesis", BloomSettings::THESIS),
+            ("thesis-unshared", BloomSettings { tap_sharing: false, ..BloomSettings::THESIS }),
             ("wide-quarter", BloomSettings { sigma: 24.0, ..BloomSettings::LOW }),
         ];
         for (name, s) in cases {
@@ -102,7 +102,7 @@ fn gaussian_composite_adds_strength_times_the_upsampled_bloom() {
         let input_px = scene(w, h);
         let input = upload(ctx, w, h, TextureFormat::Rgba32f, &input_px);
         let out = target(ctx, w, h, TextureFormat::Rgba32f);
-        let s = BloomSettings { strength: 1.3, ..BloomSettings::MEDIUM };
+        let s = BloomSettings { strength: 1.3, ..BloomSettings::THESIS };
         let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
         bloom.apply(&input, &out);
         let b = bloom.bloom_texture().unwrap().read_rgba_f32(0);
@@ -127,6 +127,7 @@ fn mip_chain_matches_an_f64_reference_of_its_filters() {
         // Relative-to-peak tolerances: R11G11B10F keeps 6/6/5 mantissa bits (half an ulp is
         // 0.8% / 1.6%), rounded at every one of ~2n stores; fp16 keeps 11.
         let cases = [
+            ("medium", BloomSettings::MEDIUM, 4e-2),
             ("high", BloomSettings::HIGH, 4e-2),
             ("ultra", BloomSettings::ULTRA, 2e-3),
             (
@@ -234,6 +235,7 @@ fn one_nan_and_one_inf_pixel_do_not_spread() {
         let out_dirty = target(ctx, w, h, TextureFormat::Rgba32f);
         let presets = [
             ("low", BloomSettings::LOW),
+            ("thesis", BloomSettings::THESIS),
             ("medium", BloomSettings::MEDIUM),
             ("high", BloomSettings::HIGH),
             ("ultra", BloomSettings::ULTRA),
@@ -268,7 +270,7 @@ fn one_nan_and_one_inf_pixel_do_not_spread() {
 #[test]
 fn zero_size_does_nothing_until_resized() {
     with_gl(|ctx| {
-        for s in [BloomSettings::MEDIUM, BloomSettings::HIGH] {
+        for s in [BloomSettings::THESIS, BloomSettings::MEDIUM, BloomSettings::HIGH] {
             let input = upload(ctx, 32, 32, TextureFormat::Rgba32f, &scene(32, 32));
             let out = target(ctx, 32, 32, TextureFormat::Rgba32f);
             out.clear([0.25, 0.5, 0.75, 1.0]);
@@ -334,6 +336,7 @@ fn cost_at_1280x720() {
         eprintln!("renderer: {}", ctx.info().renderer);
         for (name, s) in [
             ("LOW", BloomSettings::LOW),
+            ("THESIS", BloomSettings::THESIS),
             ("MEDIUM", BloomSettings::MEDIUM),
             ("HIGH", BloomSettings::HIGH),
             ("ULTRA", BloomSettings::ULTRA),

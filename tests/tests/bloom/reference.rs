@@ -123,19 +123,23 @@ fn combine(tap: impl Fn(i64, i64) -> Rgb, karis: bool) -> Rgb {
     sum.map(|v| v / wsum)
 }
 
-/// The first downsample: every input texel prefiltered, then the 13 taps as 2x2 averages.
+/// The first downsample: every input texel prefiltered, then the 13 taps as 2x2 averages,
+/// centred on the input corner f·x + f/2 of mip texel x (f = 2, or 4 from quarter resolution).
 fn reference_first_mip(input: &[f32], w: u32, h: u32, s: &BloomSettings) -> Mip {
     let texel: Vec<Rgb> =
         (0..(w * h) as i64).map(|i| prefilter_texel(rgb_at(input, w, i % w as i64, i / w as i64, h), s)).collect();
     let at = |x: i64, y: i64| texel[(y.clamp(0, h as i64 - 1) * w as i64 + x.clamp(0, w as i64 - 1)) as usize];
-    let (mw, mh) = ((w / 2) as usize, (h / 2) as usize);
+    let f = s.resolution.factor() as i64;
+    let (mw, mh) = ((w as i64 / f) as usize, (h as i64 / f) as usize);
     let mut m0 = Mip { w: mw, h: mh, px: Vec::new() };
     for y in 0..mh as i64 {
         for x in 0..mw as i64 {
-            // Tap at the corner (2x+1+ox, 2y+1+oy): texels 2x+ox .. 2x+ox+1.
+            // Tap at the corner (cx + ox, cy + oy): texels corner - 1 .. corner.
+            let (cx, cy) = (f * x + f / 2, f * y + f / 2);
             let tap = |ox: i64, oy: i64| {
-                let (a, b) = (at(2 * x + ox, 2 * y + oy), at(2 * x + ox + 1, 2 * y + oy));
-                let (c, d) = (at(2 * x + ox, 2 * y + oy + 1), at(2 * x + ox + 1, 2 * y + oy + 1));
+                let (x0, y0) = (cx + ox - 1, cy + oy - 1);
+                let (a, b) = (at(x0, y0), at(x0 + 1, y0));
+                let (c, d) = (at(x0, y0 + 1), at(x0 + 1, y0 + 1));
                 std::array::from_fn(|k| (a[k] + b[k] + c[k] + d[k]) / 4.0)
             };
             m0.px.push(combine(tap, s.karis_average));
