@@ -2,7 +2,8 @@
 //! with every other effect at ULTRA, and the level-of-detail sweep. Each point is one frame:
 //! the cost of the passes the effect changes (in copy passes; the whole frame moves too much
 //! with this machine's drift) against the frame's mean error (8-bit codes) from the all-ULTRA,
-//! full-detail frame of the same run. Written as an SVG scatter plot, one polyline per effect.
+//! full-detail frame of the same run. Each series runs its points in 3 interleaved rounds and
+//! takes the median cost. Written as an SVG scatter plot, one polyline per effect.
 
 use std::fmt::Write as _;
 
@@ -51,30 +52,63 @@ fn series_passes(series: &str) -> &'static [&'static str] {
     }
 }
 
+/// Interleaved rounds per series: each point's cost is the median of its rounds, so a drift
+/// of the machine's speed during one series hits all of its points alike.
+const ROUNDS: usize = 3;
+
 /// Measures every point.
 pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Vec<Point>> {
     let features = Features::from_effects(&demo::cli::all_effects());
     let ultra_args = Args { preset: PresetName::Ultra, static_shadows: false, lod: None, ..args.clone() };
     let base = Preset::from_args(&ultra_args);
     let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
+    let run = Run { ctx, args, scene, features: &features, frames, reference: &reference.pixels };
     let mut points: Vec<Point> = Vec::new();
     for series in ["shadows", "bloom", "scattering", "flare", "hdr format"] {
-        for (name, preset) in PRESETS {
-            let p = Preset::from_args(&Args { preset, ..ultra_args.clone() });
-            let m = frame_with(ctx, args, with_one(&base, series, &p), scene, &features, frames)?;
-            let (ms, e) = (m.passes_ms(series_passes(series)), image_error(&m.pixels, &reference.pixels));
-            eprintln!("pareto {series} {name}: {ms:.2} ms, mean error {:.3} codes", e.mean);
-            points.push((series, name.to_string(), ms, e));
-        }
+        let configs = PRESETS
+            .iter()
+            .map(|&(name, preset)| {
+                let p = Preset::from_args(&Args { preset, ..ultra_args.clone() });
+                (name.to_string(), with_one(&base, series, &p))
+            })
+            .collect();
+        points.extend(run.series(series, configs)?);
     }
-    for b in super::lod::BOUNDS {
-        let p = Preset { lod_error_px: b, ..base.clone() };
-        let m = frame_with(ctx, args, p, scene, &features, frames)?;
-        let (ms, e) = (m.passes_ms(series_passes("lod")), image_error(&m.pixels, &reference.pixels));
-        eprintln!("pareto lod {b} px: {ms:.2} ms, mean error {:.3} codes", e.mean);
-        points.push(("lod", format!("{b} px"), ms, e));
-    }
+    let lods = super::lod::BOUNDS.iter().map(|&b| (format!("{b} px"), Preset { lod_error_px: b, ..base.clone() }));
+    points.extend(run.series("lod", lods.collect())?);
     Ok(points)
+}
+
+/// What every point of a run shares.
+struct Run<'a> {
+    ctx: &'a Context,
+    args: &'a Args,
+    scene: &'a Scene,
+    features: &'a Features,
+    frames: usize,
+    reference: &'a [u8],
+}
+
+impl Run<'_> {
+    /// One series' points: `ROUNDS` interleaved rounds of every configuration.
+    fn series(&self, series: &'static str, configs: Vec<(String, Preset)>) -> Result<Vec<Point>> {
+        let mut costs = vec![Vec::new(); configs.len()];
+        let mut errors = vec![None; configs.len()];
+        for _ in 0..ROUNDS {
+            for (i, (_, preset)) in configs.iter().enumerate() {
+                let m = frame_with(self.ctx, self.args, preset.clone(), self.scene, self.features, self.frames)?;
+                costs[i].push(m.passes_ms(series_passes(series)));
+                errors[i].get_or_insert_with(|| image_error(&m.pixels, self.reference));
+            }
+        }
+        let points = configs.into_iter().zip(costs).zip(errors).map(|(((label, _), mut ms), e)| {
+            ms.sort_by(f64::total_cmp);
+            let (ms, e) = (ms[ms.len() / 2], e.unwrap_or_default());
+            eprintln!("pareto {series} {label}: {ms:.2} ms, mean error {:.3} codes", e.mean);
+            (series, label, ms, e)
+        });
+        Ok(points.collect())
+    }
 }
 
 /// The markdown table of the points (cost in copy passes).
