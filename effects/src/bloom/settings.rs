@@ -120,7 +120,7 @@ impl BloomSettings {
     pub const MEDIUM: BloomSettings =
         BloomSettings { resolution: BloomResolution::Quarter, mip_count: 5, ..BloomSettings::HIGH };
     /// Mip chain of 6 R11G11B10F mips (LearnOpenGL's) from half resolution, Karis average, no
-    /// threshold.
+    /// threshold: ULTRA's levels in half the memory.
     pub const HIGH: BloomSettings = BloomSettings {
         mode: BloomMode::MipChain,
         strength: 0.15,
@@ -129,9 +129,9 @@ impl BloomSettings {
         mip_count: 6,
         ..BloomSettings::THESIS
     };
-    /// Mip chain of 7 RGBA16F mips.
-    pub const ULTRA: BloomSettings =
-        BloomSettings { format: BloomFormat::Rgba16f, mip_count: 7, ..BloomSettings::HIGH };
+    /// HIGH at fp16 precision (RGBA16F mips). It had a 7th mip, which made HIGH and MEDIUM
+    /// differ from it by their mip count more than by what they leave out.
+    pub const ULTRA: BloomSettings = BloomSettings { format: BloomFormat::Rgba16f, ..BloomSettings::HIGH };
 
     /// Checks every field against its documented range.
     pub fn validate(&self) -> Result<()> {

@@ -308,10 +308,12 @@ fn measure_preset_cost() {
         println!("renderer: {}", ctx.info().renderer);
         let plain = ShadowMap::new(ctx, ShadowSettings::LOW).unwrap();
         let base_shader = test_shader(ctx, "shadowtest/visibility.glsl", VISIBILITY_GLSL, Vec::new());
-        // The presets, and the blended ones without blending (what the blend band costs).
+        // The presets, the blended ones without blending (what the blend band costs), and HIGH
+        // mixing its cascades instead of dithering (what the second lookup costs).
         let unblended = |s: &ShadowSettings| ShadowSettings { cascade_blend: 0.0, ..s.clone() };
         let configs = ShadowSettings::PRESETS.iter().map(|(n, s)| (n.to_string(), s.clone())).chain([
             ("HIGH+blend_0".to_string(), unblended(&ShadowSettings::HIGH)),
+            ("HIGH+mixed".to_string(), ShadowSettings { dither_cascade_blend: false, ..ShadowSettings::HIGH }),
             ("ULTRA+blend_0".to_string(), unblended(&ShadowSettings::ULTRA)),
             ("HIGH+poisson16".to_string(), ShadowSettings { pcf: PcfKernel::Poisson16, ..ShadowSettings::HIGH }),
         ]);
