@@ -191,6 +191,11 @@ fn reset_video_driver_hint() {
 /// A headless window is hidden. On failure everything made so far is dropped (SDL quit).
 fn open_on(config: &ContextConfig, driver: Option<&str>) -> std::result::Result<SdlWindow, Failed> {
     let default_driver = || driver.unwrap_or("the platform default").to_owned();
+    if config.headless {
+        // SDL turns SIGINT and SIGTERM into a quit event, which a headless run (a bench, a
+        // soak, a test) never polls: Ctrl-C would not stop it. Keep the default actions.
+        sdl2::hint::set("SDL_NO_SIGNAL_HANDLERS", "1");
+    }
     if let Some(d) = driver {
         sdl2::hint::set(VIDEODRIVER_HINT, d);
     }

@@ -93,7 +93,8 @@ pub struct BloomSettings {
 }
 
 impl BloomSettings {
-    /// Gaussian at quarter resolution, σ = 6 px (11 taps of 1.5-texel σ), no tap sharing.
+    /// Gaussian at quarter resolution, σ = 6 px (11 texels of 1.5-texel σ read by 7 shared
+    /// taps): the thesis' look, cheapest.
     pub const LOW: BloomSettings = BloomSettings {
         mode: BloomMode::Gaussian,
         strength: 0.85,
@@ -103,7 +104,7 @@ impl BloomSettings {
         format: BloomFormat::Rgba16f,
         resolution: BloomResolution::Quarter,
         sigma: 6.0,
-        tap_sharing: false,
+        tap_sharing: true,
         mip_count: 6,
         karis_average: true,
         upsample_radius: 1.0,

@@ -66,7 +66,7 @@ fn separable_gaussian_matches_a_direct_2d_convolution() {
         let out = target(ctx, w, h, TextureFormat::Rgba32f);
         let cases = [
             ("low", BloomSettings::LOW),
-            ("low-shared", BloomSettings { tap_sharing: true, ..BloomSettings::LOW }),
+            ("low-unshared", BloomSettings { tap_sharing: false, ..BloomSettings::LOW }),
             ("thesis", BloomSettings::THESIS),
             ("thesis-unshared", BloomSettings { tap_sharing: false, ..BloomSettings::THESIS }),
             ("wide-quarter", BloomSettings { sigma: 24.0, ..BloomSettings::LOW }),
@@ -212,6 +212,55 @@ fn mip_chain_conserves_the_energy_of_a_single_bright_pixel() {
             eprintln!("energy {name} with Karis: {e_karis:.5}");
             assert!(e_karis < 0.5, "Karis must damp a firefly: {e_karis}");
         }
+    });
+}
+
+/// What the half-resolution level buys where it matters: the glow of one small bright feature.
+/// A 3x3 block of 50s in a black 512² image through each mip-chain preset (Karis off, so the
+/// block's energy goes through whole); the bloom added to the output (output − (1 − s)·input)
+/// compared with ULTRA's within 32 px of the block, as mean |difference| over ULTRA's mean
+/// there. Measured on llvmpipe: HIGH 2.7% (its R11G11B10F storage), MEDIUM 21.7% (it starts at
+/// quarter resolution), LOW 1513% (the thesis' thresholded additive look, not the chain's).
+/// MEDIUM must differ at least 3x more than HIGH.
+#[test]
+fn the_half_resolution_level_shapes_a_small_highlight() {
+    with_gl(|ctx| {
+        let (w, h) = (512u32, 512u32);
+        let (cx, cy) = (250i64, 260i64);
+        let mut px = vec![0.0f32; (w * h * 4) as usize];
+        for y in cy - 1..=cy + 1 {
+            for x in cx - 1..=cx + 1 {
+                let i = ((y as u32 * w + x as u32) * 4) as usize;
+                px[i..i + 4].copy_from_slice(&[50.0, 50.0, 50.0, 1.0]);
+            }
+        }
+        let input = upload(ctx, w, h, TextureFormat::Rgba32f, &px);
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        let glow = |s: &BloomSettings| -> Vec<f32> {
+            let s = BloomSettings { karis_average: false, ..s.clone() };
+            let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
+            bloom.apply(&input, &out);
+            let o = out.read_rgba_f32(0);
+            (0..(w * h) as usize)
+                .filter(|i| ((*i as i64 % w as i64) - cx).abs() <= 32 && ((*i as i64 / w as i64) - cy).abs() <= 32)
+                .map(|i| o[i * 4] - (1.0 - s.strength) * px[i * 4])
+                .collect()
+        };
+        let reference = glow(&BloomSettings::ULTRA);
+        let mean = reference.iter().map(|v| v.abs() as f64).sum::<f64>() / reference.len() as f64;
+        let error = |s: &BloomSettings| {
+            let g = glow(s);
+            g.iter().zip(&reference).map(|(a, b)| (a - b).abs() as f64).sum::<f64>() / g.len() as f64 / mean
+        };
+        let (high, medium) = (error(&BloomSettings::HIGH), error(&BloomSettings::MEDIUM));
+        let low = error(&BloomSettings::LOW);
+        eprintln!(
+            "small highlight vs ULTRA: HIGH {:.2}%, MEDIUM {:.2}%, LOW {:.2}%",
+            high * 100.0,
+            medium * 100.0,
+            low * 100.0
+        );
+        assert!(medium >= 3.0 * high, "HIGH's half-resolution level buys nothing here: {high} vs {medium}");
     });
 }
 
