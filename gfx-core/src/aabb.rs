@@ -135,3 +135,41 @@ impl Aabb {
         Aabb::from_points(self.corners().map(|c| m.transform_point3(c)))
     }
 }
+/// The Morton (Z-order) code of `p` in `bounds`: 10 bits an axis, interleaved x, y, z from the
+/// lowest bit, so points near each other mostly get codes near each other. Points outside the
+/// box (or a NaN) clamp to its faces; an empty or flat box maps its axis to 0.
+pub fn morton_code(bounds: &Aabb, p: Vec3) -> u32 {
+    let extent = bounds.extent();
+    let cell = |a: usize| -> u32 {
+        let t = if extent[a] > 0.0 { (p[a] - bounds.min[a]) / extent[a] } else { 0.0 };
+        // NaN fails both comparisons of clamp's contract, so map it to 0 first.
+        let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+        ((t * 1023.0) as u32).min(1023)
+    };
+    let spread = |mut v: u32| {
+        v = (v | (v << 16)) & 0x0300_00ff;
+        v = (v | (v << 8)) & 0x0300_f00f;
+        v = (v | (v << 4)) & 0x030c_30c3;
+        (v | (v << 2)) & 0x0924_9249
+    };
+    spread(cell(0)) | (spread(cell(1)) << 1) | (spread(cell(2)) << 2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn morton_codes_interleave_the_axes_and_clamp() {
+        let b = Aabb::new(Vec3::ZERO, Vec3::splat(1023.0));
+        assert_eq!(morton_code(&b, Vec3::ZERO), 0);
+        assert_eq!(morton_code(&b, Vec3::new(1.0, 0.0, 0.0)), 0b001);
+        assert_eq!(morton_code(&b, Vec3::new(0.0, 1.0, 0.0)), 0b010);
+        assert_eq!(morton_code(&b, Vec3::new(0.0, 0.0, 1.0)), 0b100);
+        assert_eq!(morton_code(&b, Vec3::new(3.0, 0.0, 0.0)), 0b1001);
+        assert_eq!(morton_code(&b, Vec3::splat(1023.0)), (1 << 30) - 1);
+        assert_eq!(morton_code(&b, Vec3::splat(5000.0)), (1 << 30) - 1, "outside clamps");
+        assert_eq!(morton_code(&b, Vec3::splat(f32::NAN)), 0);
+        assert_eq!(morton_code(&Aabb::empty(), Vec3::ONE), 0);
+    }
+}

@@ -84,3 +84,36 @@ fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
         assert!(g.calls > 150 && g.calls < 400 && g.upload_bytes == 0, "{g:?}");
     });
 }
+
+/// View culling (`PbrSettings::cull_objects`): a camera low over a 10,000-cube grid sees a
+/// wedge of it; the lit pass draws those (as at most 32 runs per group, objects in Morton
+/// order) and the frame is the same, pixel for pixel. Measured on llvmpipe: 2,149 of 10,000
+/// objects drawn, 2,073 of them reaching the frustum (the rest lie in merged gaps). Culling
+/// also every object with x > 0 by mistake changes 4,172 pixels and fails.
+#[test]
+fn view_culling_draws_fewer_objects_and_the_same_frame() {
+    with_gl(|ctx| {
+        let mut scene = grid(10_000);
+        scene.camera = Camera::looking_at(Vec3::new(0.0, 6.0, 12.0), Vec3::new(0.0, 0.0, 2.0), 1.0, 1.0, 0.1, 500.0);
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let hdr = HdrTarget::new(ctx, (128, 128), HdrFormat::Rgba16f).unwrap();
+        let frame = Frame { scene: &scene, camera: &scene.camera, shadow: None };
+        let render = |cull_objects: bool| {
+            let mut pbr = Pbr::new(ctx, PbrSettings { shadows: false, cull_objects, ..PbrSettings::HIGH }).unwrap();
+            hdr.clear_to([0.0, 0.0, 0.0, 1.0]);
+            pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+            (hdr.color().read_rgba_f32(0), pbr.objects_drawn())
+        };
+        let (culled, drawn) = render(true);
+        let (full, all) = render(false);
+        let vp = scene.camera.view_projection();
+        let bounds = |it: &gfx_core::DrawItem| scene.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform);
+        let visible = scene.items.iter().filter(|it| !bounds(it).outside_clip(&vp, true)).count();
+        println!("view culling: {drawn} of {all} objects drawn, {visible} reach the frustum");
+        let differ = culled.chunks(4).zip(full.chunks(4)).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "culling changed {differ} pixels");
+        assert_eq!(all, 10_000);
+        assert!(drawn >= visible && drawn * 4 < all, "the close camera sees a small part of the grid ({drawn})");
+        assert!(full.chunks(4).any(|p| p[0] > 0.0), "the frame shows the grid");
+    });
+}

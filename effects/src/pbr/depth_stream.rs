@@ -116,17 +116,8 @@ impl DepthStream {
 
 /// One multi-draw per run of `true` in `kept`, whose first entry is command `first`.
 fn draw_runs(kept: &[bool], first: usize) {
-    let mut i = 0;
-    while i < kept.len() {
-        if !kept[i] {
-            i += 1;
-            continue;
-        }
-        let start = i;
-        while i < kept.len() && kept[i] {
-            i += 1;
-        }
-        multi_draw(first + start, i - start);
+    for (start, count) in super::culling::runs(kept) {
+        multi_draw(first + start, count);
     }
 }
 

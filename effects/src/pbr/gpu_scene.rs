@@ -277,6 +277,13 @@ impl GpuScene {
         self.draw_commands(group.first, group.count);
     }
 
+    /// [`GpuScene::draw_group`] of the group's objects whose bounds reach the clip volume of
+    /// `clip_from_world` (the camera's view-projection; `pbr/culling.rs`). Returns how many
+    /// objects it drew.
+    pub fn draw_group_in(&self, group: &DrawGroup, clip_from_world: &Mat4) -> usize {
+        super::culling::draw_group_in(group, &self.object_bounds, clip_from_world)
+    }
+
     /// Draws every object with the bound program in one call (depth and debug passes).
     pub fn draw_all(&self) {
         self.bind();
@@ -319,12 +326,17 @@ fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer) {
     vao.set_index_buffer(ib);
 }
 
+/// Items by features, material and mesh (one program and one multi-draw per run), and within
+/// those in Morton order of their centres, so the objects a view keeps lie in few runs of
+/// consecutive commands (`pbr/culling.rs`).
 fn sorted_items(scene: &Scene) -> Vec<usize> {
+    let bounds = scene.bounds();
     let mut order: Vec<usize> = (0..scene.items.len()).collect();
-    order.sort_by_key(|&i| {
+    order.sort_by_cached_key(|&i| {
         let it = &scene.items[i];
         let f = MaterialFeatures::of(&scene.materials[it.material.0 as usize]);
-        (f.bits(), it.material, it.mesh)
+        let centre = scene.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform).center();
+        (f.bits(), it.material, it.mesh, gfx_core::aabb::morton_code(&bounds, centre))
     });
     order
 }

@@ -26,6 +26,7 @@
 //! Batching: see [`gpu_scene`]. Program variants come from `#define`s: a material without a
 //! normal map runs no TBN code, a scene without point lights has no light loop.
 
+mod culling;
 mod depth_stream;
 pub mod gpu_scene;
 mod lod;
@@ -101,6 +102,8 @@ pub struct Pbr {
     programs: HashMap<SceneVariant, HashMap<MaterialFeatures, Shader>>,
     /// Tone map in the shader and write display colour (see [`Pbr::set_display_output`]).
     display: Option<(crate::tonemap::TonemapSettings, Vec<(&'static str, String)>)>,
+    /// Objects the last [`Pbr::render`] drew (after view culling).
+    drawn: usize,
 }
 
 impl Pbr {
@@ -109,7 +112,7 @@ impl Pbr {
         settings.validate()?;
         let _state = ctx.guard();
         crate::register_shaders(ctx);
-        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new(), display: None })
+        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new(), display: None, drawn: 0 })
     }
 
     /// With `Some(tonemap)`, the pass tone-maps and encodes in its own shader and writes display
@@ -201,6 +204,12 @@ impl Pbr {
         Ok(shader)
     }
 
+    /// Objects the last [`Pbr::render`] drew: all of them, or with
+    /// [`PbrSettings::cull_objects`] those that reach the view frustum.
+    pub fn objects_drawn(&self) -> usize {
+        self.drawn
+    }
+
     /// Draws every group of `gpu` into `target` (which must have a depth attachment).
     pub fn render(&mut self, gpu: &GpuScene, frame: &Frame, target: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
@@ -221,6 +230,8 @@ impl Pbr {
             unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
         }
         let mut current: Option<MaterialFeatures> = None;
+        let view_projection = frame.camera.view_projection();
+        self.drawn = 0;
         for g in gpu.draw_order(frame.camera.position) {
             let group = &gpu.groups()[g];
             let features = self.features(group);
@@ -234,7 +245,12 @@ impl Pbr {
                 current = Some(features);
             }
             set_material(&program, gpu, frame.scene, group, &features);
-            gpu.draw_group(group);
+            self.drawn += if self.settings.cull_objects {
+                gpu.draw_group_in(group, &view_projection)
+            } else {
+                gpu.draw_group(group);
+                group.count
+            };
         }
         unsafe {
             gl::Disable(gl::CULL_FACE);

@@ -13,15 +13,32 @@ pub struct PbrSettings {
     pub max_point_lights: usize,
     /// Sample the shadow map when one is given. Default true.
     pub shadows: bool,
+    /// Skip the objects whose world bounds lie wholly outside the camera's view frustum
+    /// (`pbr/culling.rs`): the image is the same. Per material group the kept objects are
+    /// drawn as at most 8 runs of the stored commands (more gaps: the group is drawn whole), so
+    /// the GL calls stay bounded and nothing is uploaded. Default true.
+    pub cull_objects: bool,
 }
 
 impl PbrSettings {
     /// Every feature on.
-    pub const HIGH: PbrSettings =
-        PbrSettings { lighting: true, normal_maps: true, point_lights: true, max_point_lights: 16, shadows: true };
+    pub const HIGH: PbrSettings = PbrSettings {
+        lighting: true,
+        normal_maps: true,
+        point_lights: true,
+        max_point_lights: 16,
+        shadows: true,
+        cull_objects: true,
+    };
     /// Albedo only: the benchmark's "no effects" row.
-    pub const UNLIT: PbrSettings =
-        PbrSettings { lighting: false, normal_maps: false, point_lights: false, max_point_lights: 0, shadows: false };
+    pub const UNLIT: PbrSettings = PbrSettings {
+        lighting: false,
+        normal_maps: false,
+        point_lights: false,
+        shadows: false,
+        max_point_lights: 0,
+        ..Self::HIGH
+    };
 }
 
 impl PbrSettings {
