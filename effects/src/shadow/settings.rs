@@ -114,7 +114,7 @@ pub struct ShadowSettings {
     /// 2014), instead of looking up both and mixing them. Every pixel then pays one lookup:
     /// a CPU rasteriser (llvmpipe) runs both sides of a branch for all lanes of its SIMD
     /// group, so the mix's second lookup cost every pixel of the frame, not only the band's
-    /// (HIGH's lit pass 37 → 27 ms on the spheres scene). The band shows the mix as an ordered
+    /// (HIGH's lit pass 37.5 → 27.8 ms on the spheres scene). The band shows the mix as an ordered
     /// dither; outside it the result is the same. Default true (HIGH); ULTRA mixes.
     pub dither_cascade_blend: bool,
     /// Keep the map while the sun, the casters ([`ShadowCaster::revision`](super::ShadowCaster))
