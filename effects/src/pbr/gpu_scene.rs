@@ -13,7 +13,7 @@ use glam::Mat4;
 use super::depth_stream::{depth_order, multi_draw, DepthStream};
 use super::lod::{pool_meshes, LodTable};
 use super::material::{MaterialFeatures, TextureUsage};
-use super::receiver_planes::{receiver_planes, skippable, to_light};
+use super::receiver_planes::{mesh_planes, receiver_planes, skippable, to_light, MeshPlane};
 use crate::shadow::DepthCulling;
 use crate::Result;
 
@@ -74,6 +74,8 @@ pub struct GpuScene {
     object_bounds: Vec<Aabb>,
     /// Each object's receiver plane (flat, everything else on one side), by object index.
     receiver_planes: Vec<Option<glam::Vec3>>,
+    /// The plane of each flat mesh without levels of detail (found once: it reads every vertex).
+    mesh_planes: Vec<MeshPlane>,
     /// Object-space bounds of each mesh.
     mesh_bounds: Vec<Aabb>,
     /// Whether each mesh is closed (its back faces may be culled in depth passes).
@@ -97,7 +99,9 @@ impl GpuScene {
         scene.validate().map_err(|e| gfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
         let (vertices, indices, lod) = pool_meshes(scene);
         let textures = upload_textures(ctx, scene)?;
-        let order = sorted_items(scene);
+        let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
+        let item_bounds = object_bounds(scene, &(0..scene.items.len()).collect::<Vec<_>>(), &mesh_bounds);
+        let order = sorted_items(scene, &item_bounds);
         let levels = vec![0u8; order.len()];
         let commands = lod.commands(scene, &order, &levels);
         let groups = group_commands(scene, &order);
@@ -125,10 +129,11 @@ impl GpuScene {
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
-        let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
-        let object_bounds = object_bounds(scene, &order, &mesh_bounds);
+        let object_bounds: Vec<Aabb> = order.iter().map(|&i| item_bounds[i]).collect();
         let group_bounds = group_bounds(&groups, &object_bounds);
-        let receiver_planes = receiver_planes(scene, &order, &object_bounds);
+        let mesh_planes = mesh_planes(scene);
+        let receiver_planes = receiver_planes(scene, &order, &object_bounds, &mesh_planes);
+        let bounds = union(&object_bounds);
         Ok(GpuScene {
             ctx: ctx.clone(),
             vao,
@@ -143,11 +148,12 @@ impl GpuScene {
             group_bounds,
             object_bounds,
             receiver_planes,
+            mesh_planes,
             mesh_bounds,
             closed_meshes,
             depth,
             textures,
-            bounds: scene.bounds(),
+            bounds,
             triangles,
             revision: next_revision(),
             lod,
@@ -160,10 +166,10 @@ impl GpuScene {
         let _state = self.ctx.guard();
         self.revision = next_revision();
         self.objects.update(0, &object_data(scene, &self.order));
-        self.bounds = scene.bounds();
         self.object_bounds = object_bounds(scene, &self.order, &self.mesh_bounds);
+        self.bounds = union(&self.object_bounds);
         self.group_bounds = group_bounds(&self.groups, &self.object_bounds);
-        self.receiver_planes = receiver_planes(scene, &self.order, &self.object_bounds);
+        self.receiver_planes = receiver_planes(scene, &self.order, &self.object_bounds, &self.mesh_planes);
         self.depth.set_order(depth_order(scene, &self.order, &self.commands, &self.closed_meshes));
     }
 
@@ -329,14 +335,14 @@ fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer) {
 /// Items by features, material and mesh (one program and one multi-draw per run), and within
 /// those in Morton order of their centres, so the objects a view keeps lie in few runs of
 /// consecutive commands (`pbr/culling.rs`).
-fn sorted_items(scene: &Scene) -> Vec<usize> {
-    let bounds = scene.bounds();
+/// `item_bounds` are the items' world bounds, by item index.
+fn sorted_items(scene: &Scene, item_bounds: &[Aabb]) -> Vec<usize> {
+    let bounds = union(item_bounds);
     let mut order: Vec<usize> = (0..scene.items.len()).collect();
     order.sort_by_cached_key(|&i| {
         let it = &scene.items[i];
         let f = MaterialFeatures::of(&scene.materials[it.material.0 as usize]);
-        let centre = scene.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform).center();
-        (f.bits(), it.material, it.mesh, gfx_core::aabb::morton_code(&bounds, centre))
+        (f.bits(), it.material, it.mesh, gfx_core::aabb::morton_code(&bounds, item_bounds[i].center()))
     });
     order
 }
@@ -368,12 +374,14 @@ fn object_bounds(scene: &Scene, order: &[usize], meshes: &[Aabb]) -> Vec<Aabb> {
         .collect()
 }
 
+/// The box holding every box of `bounds` (empty for none).
+fn union(bounds: &[Aabb]) -> Aabb {
+    bounds.iter().fold(Aabb::empty(), |acc, b| acc.union(b))
+}
+
 /// Each group's bounds: the union of its objects'.
 fn group_bounds(groups: &[DrawGroup], objects: &[Aabb]) -> Vec<Aabb> {
-    groups
-        .iter()
-        .map(|g| objects[g.first..g.first + g.count].iter().fold(Aabb::empty(), |acc, b| acc.union(b)))
-        .collect()
+    groups.iter().map(|g| union(&objects[g.first..g.first + g.count])).collect()
 }
 
 /// Group indices sorted by features, then by the distance from `eye` to the far side of each

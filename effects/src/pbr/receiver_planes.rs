@@ -10,10 +10,12 @@
 use gfx_core::{Aabb, Scene};
 use glam::{Mat3, Mat4, Vec3};
 
-/// Per object (in draw order), the unit world normal of its plane pointing to the side every
-/// other object lies on, or `None` (not flat, mixed sides, or alone).
-pub(crate) fn receiver_planes(scene: &Scene, order: &[usize], bounds: &[Aabb]) -> Vec<Option<Vec3>> {
-    let planes: Vec<Option<(Vec3, f32)>> = (0..scene.meshes.len())
+/// A mesh's plane `(n, d)` in object space, if it is flat.
+pub(crate) type MeshPlane = Option<(Vec3, f32)>;
+
+/// The plane of each mesh of `scene` that is flat and has no levels of detail.
+pub(crate) fn mesh_planes(scene: &Scene) -> Vec<MeshPlane> {
+    (0..scene.meshes.len())
         .map(|i| {
             let has_levels = scene.lods.iter().any(|l| l.mesh.0 as usize == i);
             if has_levels {
@@ -22,7 +24,18 @@ pub(crate) fn receiver_planes(scene: &Scene, order: &[usize], bounds: &[Aabb]) -
                 scene.meshes[i].plane()
             }
         })
-        .collect();
+        .collect()
+}
+
+/// Per object (in draw order; `bounds` by object), the unit world normal of its plane pointing
+/// to the side every other object lies on, or `None` (not flat, mixed sides, or alone).
+/// `planes` are [`mesh_planes`].
+pub(crate) fn receiver_planes(
+    scene: &Scene,
+    order: &[usize],
+    bounds: &[Aabb],
+    planes: &[MeshPlane],
+) -> Vec<Option<Vec3>> {
     // The union of every box but object i's: prefix and suffix unions.
     let mut before = vec![Aabb::empty(); bounds.len() + 1];
     let mut after = vec![Aabb::empty(); bounds.len() + 1];
@@ -31,7 +44,7 @@ pub(crate) fn receiver_planes(scene: &Scene, order: &[usize], bounds: &[Aabb]) -
         let j = bounds.len() - 1 - i;
         after[j] = after[j + 1].union(&bounds[j]);
     }
-    let tol = scene.bounds().extent().max_element() * 1e-5;
+    let tol = before[bounds.len()].extent().max_element() * 1e-5;
     order
         .iter()
         .enumerate()
@@ -100,7 +113,7 @@ mod tests {
         let order: Vec<usize> = (0..s.items.len()).collect();
         let bounds: Vec<Aabb> =
             s.items.iter().map(|it| s.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform)).collect();
-        receiver_planes(s, &order, &bounds)
+        receiver_planes(s, &order, &bounds, &mesh_planes(s))
     }
 
     #[test]
