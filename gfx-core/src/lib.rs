@@ -19,6 +19,7 @@
 //!   items, sun, point lights, camera) addressed by typed handles.
 //! - [`texture_file`]: PNG/JPEG decoding to RGBA8 with decoder limits; [`viewer`]: the
 //!   auto-framed scene of one OBJ model.
+//! - [`image_diff`]: mean / max / over-5-codes / PSNR difference of two RGBA8 images.
 //! - [`vertex_cache`]: triangle and vertex order for the post-transform cache (Forsyth).
 //! - [`brdf`]: a plain-Rust reference of the Cook-Torrance GGX BRDF the GLSL
 //!   shaders implement, used to check them.
@@ -33,6 +34,7 @@ pub mod aabb;
 pub mod brdf;
 pub mod camera;
 pub mod error;
+pub mod image_diff;
 pub mod light;
 pub mod lod;
 pub mod mesh;

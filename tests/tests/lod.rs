@@ -5,6 +5,7 @@ use effects::hdr::{HdrFormat, HdrTarget};
 use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use effects::shadow::{ShadowMap, ShadowSettings};
 use effects::tonemap::{Tonemap, TonemapSettings};
+use gfx_core::image_diff::{image_error, ImageError};
 use gfx_core::{lod, primitives, Camera, Material, Scene, Sun};
 use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
@@ -54,20 +55,6 @@ fn frame(ctx: &Context, s: &Scene, max_error_px: f32) -> (Vec<u8>, usize) {
     (out.read_rgba8(0), gpu.triangle_count())
 }
 
-/// (mean abs difference in codes, fraction of pixels off by more than 5 codes, PSNR dB).
-fn error(a: &[u8], b: &[u8]) -> (f64, f64, f64) {
-    let (mut sum, mut sq, mut over) = (0f64, 0f64, 0usize);
-    for (pa, pb) in a.chunks_exact(4).zip(b.chunks_exact(4)) {
-        let d: Vec<f64> = (0..3).map(|c| pa[c].abs_diff(pb[c]) as f64).collect();
-        sum += d.iter().sum::<f64>();
-        sq += d.iter().map(|x| x * x).sum::<f64>();
-        over += usize::from(d.iter().any(|&x| x > 5.0));
-    }
-    let n = (a.len() / 4) as f64;
-    let mse = sq / (3.0 * n);
-    (sum / (3.0 * n), over as f64 / n, 10.0 * (255.0 * 255.0 / mse.max(1e-12)).log10())
-}
-
 /// The default preset's bound and its stated error against full detail at 256 × 144.
 /// Measured on llvmpipe: mean 0.296 codes, 0.849% of the pixels off by more than 5 codes,
 /// PSNR 35.8 dB, with 10,978 of 194,434 triangles. The bounds are about 2x (3 dB); a 2 px
@@ -84,7 +71,7 @@ fn the_default_lod_bound_stays_within_its_stated_error_of_full_detail() {
         let (full, full_tris) = frame(ctx, &s, 0.0);
         assert_eq!(full_tris, 49 * 64 * 32 * 2 - 49 * 64 * 2 + 2, "0 px draws full detail");
         let (lod, tris) = frame(ctx, &s, BOUND_PX);
-        let (mean, over5, psnr) = error(&lod, &full);
+        let ImageError { mean, over5, psnr, .. } = image_error(&lod, &full);
         println!(
             "LOD {BOUND_PX} px at {W}x{H}: {tris} of {full_tris} triangles; mean {mean:.3} codes, {:.3}% > 5 codes, PSNR {psnr:.1} dB",
             over5 * 100.0

@@ -11,7 +11,9 @@ use anyhow::{Context as _, Result};
 use gfx_core::Scene;
 use gfx_gl::Context;
 
-use super::lod::{frame_with, image_error, ImageError};
+use gfx_core::image_diff::{image_error, ImageError};
+
+use super::lod::frame_with;
 use crate::presets::Preset;
 use crate::renderer::Features;
 use demo::cli::{Args, PresetName};
