@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Makes the release archives a user downloads and runs from any folder:
-#   <target>/package/glfx-<version>-x86_64-linux.tar.gz   (demo, built with the system's SDL2)
-#   <target>/package/glfx-<version>-x86_64-windows.zip    (demo.exe, SDL2 built in: `bundled`)
+#   <target>/package/glfx-<version>-x86_64-linux.tar.gz   (glfx, built with the system's SDL2)
+#   <target>/package/glfx-<version>-x86_64-windows.zip    (glfx.exe, SDL2 built in: `bundled`)
 # Each holds the binary, `assets/` beside it (the demo looks next to its executable first, so the
 # archive works wherever it is unpacked), the licence files and a short README.txt.
 #
@@ -48,39 +48,39 @@ EOF
 }
 
 if [ "$what" != windows ]; then
-    echo "== package: Linux (cargo build --release -p demo)"
-    cargo build --release -p demo
+    echo "== package: Linux (cargo build --release -p glfx)"
+    cargo build --release -p glfx
     name=glfx-$version-x86_64-linux
-    common "$name" ./demo
+    common "$name" ./glfx
     printf '%s\n' "Linux: needs the SDL2 runtime (Debian/Ubuntu: libsdl2-2.0-0) and Mesa or a GPU driver." \
         >>"$stage/$name/README.txt"
-    install -m 755 "$target_dir/release/demo" "$stage/$name/demo"
+    install -m 755 "$target_dir/release/glfx" "$stage/$name/glfx"
     command -v strip >/dev/null || fail "no strip (binutils) to strip the packaged demo"
-    strip "$stage/$name/demo"
+    strip "$stage/$name/glfx"
     tar -C "$stage" -czf "$dist/$name.tar.gz" "$name"
     echo "$dist/$name.tar.gz"
 fi
 
 if [ "$what" != linux ]; then
-    echo "== package: Windows (cargo build --release --target $WIN_TARGET -p demo --features demo/bundled)"
-    cargo build --release --target "$WIN_TARGET" -p demo --features demo/bundled
-    exe=$target_dir/$WIN_TARGET/release/demo.exe
+    echo "== package: Windows (cargo build --release --target $WIN_TARGET -p glfx --features glfx/bundled)"
+    cargo build --release --target "$WIN_TARGET" -p glfx --features glfx/bundled
+    exe=$target_dir/$WIN_TARGET/release/glfx.exe
     # The zip carries no DLLs: SDL2 is linked in (`bundled`) and mingw's runtime statically, so
-    # demo.exe may import only DLLs that every Windows 10/11 has.
-    objdump=$(command -v x86_64-w64-mingw32-objdump || command -v objdump) || fail "no objdump to list demo.exe's DLLs"
+    # glfx.exe may import only DLLs that every Windows 10/11 has.
+    objdump=$(command -v x86_64-w64-mingw32-objdump || command -v objdump) || fail "no objdump to list glfx.exe's DLLs"
     imports=$("$objdump" -p "$exe" | sed -n 's/^[[:space:]]*DLL Name: //p' | tr 'A-Z' 'a-z' | sort -u)
-    [ -n "$imports" ] || fail "could not read demo.exe's imported DLLs"
+    [ -n "$imports" ] || fail "could not read glfx.exe's imported DLLs"
     system='^(kernel32|kernelbase|ntdll|user32|gdi32|winmm|imm32|ole32|oleaut32|version|advapi32|setupapi|shell32|shlwapi|ws2_32|userenv|bcrypt|bcryptprimitives|msvcrt|opengl32|cfgmgr32|hid|dinput8|dwmapi|uxtheme|api-ms-win-.*)\.dll$'
     others=$(grep -Ev "$system" <<<"$imports" || true)
-    [ -z "$others" ] || fail "demo.exe needs DLLs that Windows does not ship: $(echo $others)"
+    [ -z "$others" ] || fail "glfx.exe needs DLLs that Windows does not ship: $(echo $others)"
     name=glfx-$version-x86_64-windows
-    common "$name" demo.exe
+    common "$name" glfx.exe
     printf '%s\n' "Windows: needs Windows 10 or 11 and a GPU driver with OpenGL 4.3 (no other DLLs)." \
         >>"$stage/$name/README.txt"
     sed -i 's/$/\r/' "$stage/$name/README.txt"
-    cp "$exe" "$stage/$name/demo.exe"
+    cp "$exe" "$stage/$name/glfx.exe"
     strip=$(command -v x86_64-w64-mingw32-strip) || fail "no x86_64-w64-mingw32-strip (binutils-mingw-w64-x86-64)"
-    "$strip" "$stage/$name/demo.exe"
+    "$strip" "$stage/$name/glfx.exe"
     rm -f "$dist/$name.zip"
     (cd "$stage" && zip -qr "$dist/$name.zip" "$name")
     echo "$dist/$name.zip"

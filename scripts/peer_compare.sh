@@ -28,9 +28,9 @@ export CARGO_TARGET_DIR_PEER=${CARGO_TARGET_DIR_PEER:-/tmp/three-d-peer-target}
 out=${OUT:-$(mktemp -d)}
 
 (cd "$peer_dir" && CARGO_TARGET_DIR=$CARGO_TARGET_DIR_PEER cargo build --release --locked -q)
-(cd "$root" && cargo build --release -q -p demo)
+(cd "$root" && cargo build --release -q -p glfx)
 peer=$CARGO_TARGET_DIR_PEER/release/three-d-bench
-demo=${CARGO_TARGET_DIR:-$root/target}/release/demo
+demo=${CARGO_TARGET_DIR:-$root/target}/release/glfx
 
 glfx() { # name, args...
     local name=$1

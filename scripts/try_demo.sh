@@ -6,8 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${OUT_DIR:-target/try-demo}
 mkdir -p "$out"
-cargo build -q -p demo
-bin=target/debug/demo
+cargo build -q -p glfx
+bin=target/debug/glfx
 display=:$((90 + RANDOM % 9))
 Xvfb "$display" -screen 0 1280x720x24 -nolisten tcp >"$out/xvfb.log" 2>&1 &
 xvfb=$!

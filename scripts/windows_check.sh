@@ -4,11 +4,11 @@
 #   1. installs what it needs (apt-get: mingw-w64, cmake, Wine, Xvfb, ...; rustup: the
 #      x86_64-pc-windows-gnu target);
 #   2. cross-builds, in one profile (release, `gfx-gl/bundled`, so SDL2 is built from source and
-#      linked in), the GL test binaries and demo.exe, and the Wine-only stub bcryptprimitives.dll
+#      linked in), the GL test binaries and glfx.exe, and the Wine-only stub bcryptprimitives.dll
 #      (scripts/wine/bcryptprimitives.c says why);
 #   3. runs every glfx-tests binary under Wine (the GL tests; egl_host.rs is Linux-only and has
-#      no tests on Windows), then `demo.exe --headless --frames 5 --screenshot` and a small
-#      `demo.exe bench`;
+#      no tests on Windows), then `glfx.exe --headless --frames 5 --screenshot` and a small
+#      `glfx.exe bench`;
 #   4. packages both platforms (scripts/package.sh), unpacks each into a temporary folder with no
 #      source tree beside it and runs the headless demo from there: Linux natively (SDL's
 #      offscreen EGL driver, no display), Windows under Wine;
@@ -102,11 +102,11 @@ for line in open(sys.argv[1]):
 EOF
 [ -s "$out/test-binaries.txt" ] || fail "cargo listed no test binaries"
 
-say "cross-build: demo.exe (cargo build --release --target $WIN_TARGET -p demo --features demo/bundled)"
-cargo build --release --target "$WIN_TARGET" -p demo --features demo/bundled ||
-    fail "cross-building demo.exe failed"
+say "cross-build: glfx.exe (cargo build --release --target $WIN_TARGET -p glfx --features glfx/bundled)"
+cargo build --release --target "$WIN_TARGET" -p glfx --features glfx/bundled ||
+    fail "cross-building glfx.exe failed"
 exe_dir=$target_dir/$WIN_TARGET/release
-[ -f "$exe_dir/demo.exe" ] || fail "no $exe_dir/demo.exe after the build"
+[ -f "$exe_dir/glfx.exe" ] || fail "no $exe_dir/glfx.exe after the build"
 
 say "the Wine-only stub bcryptprimitives.dll (mingw)"
 stub=$out/bcryptprimitives.dll
@@ -165,19 +165,19 @@ while IFS=$'\t' read -r name bin; do
 done <"$out/test-binaries.txt"
 echo "tests passed under Wine: $total" | tee -a "$summary"
 
-# ---- 5. demo.exe from the build folder: headless screenshot, then a small bench
-say "demo.exe --headless --frames 5 --screenshot (build folder, under Wine)"
-wine_run "$out/demo-build.log" 600 "$exe_dir/demo.exe" --headless --frames 5 -w $W -h $H \
-    --screenshot "$out/windows-build.png" || { show_log "$out/demo-build.log"; fail "demo.exe --headless failed under Wine"; }
+# ---- 5. glfx.exe from the build folder: headless screenshot, then a small bench
+say "glfx.exe --headless --frames 5 --screenshot (build folder, under Wine)"
+wine_run "$out/demo-build.log" 600 "$exe_dir/glfx.exe" --headless --frames 5 -w $W -h $H \
+    --screenshot "$out/windows-build.png" || { show_log "$out/demo-build.log"; fail "glfx.exe --headless failed under Wine"; }
 cat "$out/demo-build.log"
 grep -q 'video driver: windows' "$out/demo-build.log" ||
-    fail "demo.exe --headless did not use a hidden window on SDL's windows driver"
-[ -s "$out/windows-build.png" ] || fail "demo.exe wrote no screenshot"
+    fail "glfx.exe --headless did not use a hidden window on SDL's windows driver"
+[ -s "$out/windows-build.png" ] || fail "glfx.exe wrote no screenshot"
 
-say "demo.exe bench (small, under Wine)"
-wine_run "$out/bench.log" 600 "$exe_dir/demo.exe" bench --scene spheres -w 320 -h 180 --frames 3 ||
-    { show_log "$out/bench.log"; fail "demo.exe bench failed under Wine"; }
-grep -q '^glfx bench |' "$out/bench.log" || { show_log "$out/bench.log"; fail "demo.exe bench printed no table"; }
+say "glfx.exe bench (small, under Wine)"
+wine_run "$out/bench.log" 600 "$exe_dir/glfx.exe" bench --scene spheres -w 320 -h 180 --frames 3 ||
+    { show_log "$out/bench.log"; fail "glfx.exe bench failed under Wine"; }
+grep -q '^glfx bench |' "$out/bench.log" || { show_log "$out/bench.log"; fail "glfx.exe bench printed no table"; }
 grep '^glfx bench |' "$out/bench.log"
 
 # ---- 6. the release archives, unpacked and run from a folder with no source tree beside it
@@ -198,8 +198,8 @@ assets_from_package() {
 say "the Linux tarball, unpacked in a temporary folder, headless (no display)"
 mkdir -p "$tmp/linux" "$tmp/cwd"
 tar -C "$tmp/linux" -xzf "$tarball"
-lin_bin=$(find "$tmp/linux" -maxdepth 2 -name demo -type f)
-[ -x "$lin_bin" ] || fail "no demo in $tarball"
+lin_bin=$(find "$tmp/linux" -maxdepth 2 -name glfx -type f)
+[ -x "$lin_bin" ] || fail "no glfx in $tarball"
 (cd "$tmp/cwd" && env -u DISPLAY -u WAYLAND_DISPLAY timeout 300 "$lin_bin" --headless --frames 5 -w $W -h $H \
     --screenshot "$out/linux-package.png" </dev/null >"$out/demo-linux-package.log" 2>&1) ||
     { show_log "$out/demo-linux-package.log"; fail "the packaged Linux demo failed"; }
@@ -211,13 +211,13 @@ assets_from_package "$out/demo-linux-package.log"
 say "the Windows zip, unpacked in a temporary folder, headless under Wine"
 mkdir -p "$tmp/windows"
 unzip -q "$zipfile" -d "$tmp/windows"
-win_exe=$(find "$tmp/windows" -maxdepth 2 -name demo.exe -type f)
-[ -f "$win_exe" ] || fail "no demo.exe in $zipfile"
+win_exe=$(find "$tmp/windows" -maxdepth 2 -name glfx.exe -type f)
+[ -f "$win_exe" ] || fail "no glfx.exe in $zipfile"
 # Wine only: the zip has no stub DLL (Windows has the real one).
 cp "$stub" "$(dirname "$win_exe")/"
 (cd "$tmp/cwd" && wine_run "$out/demo-windows-package.log" 600 "$win_exe" --headless --frames 5 -w $W -h $H \
     --screenshot "$out/windows-package.png") ||
-    { show_log "$out/demo-windows-package.log"; fail "the packaged demo.exe failed under Wine"; }
+    { show_log "$out/demo-windows-package.log"; fail "the packaged glfx.exe failed under Wine"; }
 cat "$out/demo-windows-package.log"
 assets_from_package "$out/demo-windows-package.log"
 
@@ -228,7 +228,7 @@ metric() { compare -metric "$1" "${@:2}" null: 2>&1 || true; }
     fail "the screenshots differ in size"
 exact=$(metric AE "$out/windows-package.png" "$out/windows-build.png")
 echo "windows package vs build folder: $exact pixels differ"
-[ "${exact%% *}" = 0 ] || fail "the packaged demo.exe rendered another picture than the build folder's ($exact pixels)"
+[ "${exact%% *}" = 0 ] || fail "the packaged glfx.exe rendered another picture than the build folder's ($exact pixels)"
 ae=$(metric AE "$out/windows-build.png" "$out/linux-package.png")
 pae=$(metric PAE "$out/windows-build.png" "$out/linux-package.png")
 rmse=$(metric RMSE "$out/windows-build.png" "$out/linux-package.png")

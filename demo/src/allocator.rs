@@ -5,9 +5,9 @@
 //! allocates them again for the next one, so with the default threshold every frame of the
 //! 194k-triangle bench scene faulted about 7,000 pages (28 MiB) back in: 450k page faults in a
 //! 60-frame bench run. With the threshold at 256 MiB the same run takes 26k
-//! (`perf stat -e page-faults demo bench --scene spheres --only-selected --preset medium
+//! (`perf stat -e page-faults glfx bench --scene spheres --only-selected --preset medium
 //! --lod 0 --effects shadows --dynamic-shadows --frames 40`; docs/PERFORMANCE.md has the frame
-//! times). This is the application's choice, not the library's: `effects` never touches the
+//! times). This is the application's choice, not the library's: `glfx-effects` never touches the
 //! process allocator, and docs/HOST.md tells hosts on llvmpipe how to do the same.
 //!
 //! A `MALLOC_TRIM_THRESHOLD_` in the environment wins (glibc reads it at start-up), and

@@ -3,15 +3,15 @@
 use std::time::{Duration, Instant};
 
 use anyhow::{Context as _, Result};
-use gfx_gl::{Context, ContextConfig, PassTimer, SdlWindow, TimingMode};
 use glam::Mat4;
+use glfx_gl::{Context, ContextConfig, PassTimer, SdlWindow, TimingMode};
 use sdl2::event::{Event, WindowEvent};
 use sdl2::keyboard::{Keycode, Mod};
 
 use crate::input::FlyInput;
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use demo::cli::{Args, DebugView, SceneName, Timing};
+use glfx::cli::{Args, DebugView, SceneName, Timing};
 
 /// Picks the timing mode from `--timing` and the renderer.
 pub fn timing_mode(flag: Timing, ctx: &Context) -> TimingMode {
@@ -72,13 +72,13 @@ impl FixedTick {
 }
 
 /// The `cube` scene's rotation, advanced per tick.
-fn spin_cube(scene: &mut gfx_core::Scene, angle: &mut f32, dt: f32) {
+fn spin_cube(scene: &mut glfx_core::Scene, angle: &mut f32, dt: f32) {
     *angle += dt * 0.8;
     scene.items[0].transform = Mat4::from_rotation_y(*angle) * Mat4::from_rotation_x(*angle * 0.5);
 }
 
 /// Runs the showcase until Esc, the window closes, or `--frames` frames were drawn.
-pub fn run(args: &Args, mut scene: gfx_core::Scene) -> Result<()> {
+pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
     let ctx = open_context(args)?;
     let timer = PassTimer::new(&ctx, timing_mode(args.timing, &ctx));
     let features = Features::from_effects(&args.effects);
@@ -126,7 +126,7 @@ pub fn run(args: &Args, mut scene: gfx_core::Scene) -> Result<()> {
 }
 
 fn apply_debug_flag(views: &[DebugView], r: &mut Renderer) -> Result<()> {
-    use effects::debug::VertexAttribute as A;
+    use glfx_effects::debug::VertexAttribute as A;
     for v in views {
         match v {
             DebugView::NanInf => {
@@ -145,7 +145,7 @@ fn apply_debug_flag(views: &[DebugView], r: &mut Renderer) -> Result<()> {
 }
 
 /// The final pose, in `--camera` syntax (scripts compare it with the start).
-fn print_camera(c: &gfx_core::Camera) {
+fn print_camera(c: &glfx_core::Camera) {
     let p = c.position;
     println!("camera: {:.3},{:.3},{:.3},{:.2},{:.2}", p.x, p.y, p.z, c.yaw.to_degrees(), c.pitch.to_degrees());
 }
@@ -185,7 +185,7 @@ fn handle_event(
     ctx: &Context,
     r: &mut Renderer,
     input: &mut FlyInput,
-    scene: &mut gfx_core::Scene,
+    scene: &mut glfx_core::Scene,
 ) -> Result<bool> {
     match event {
         Event::Quit { .. } => return Ok(false),

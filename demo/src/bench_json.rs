@@ -1,8 +1,8 @@
-//! `demo bench --json`: the table as JSON, written with `serde_json` (which escapes every
+//! `glfx bench --json`: the table as JSON, written with `serde_json` (which escapes every
 //! string and writes non-finite numbers as `null`). Field names are a contract with the
 //! scripts that read the file: add fields, never rename.
 
-use demo::cli::{Args, Named};
+use glfx::cli::{Args, Named};
 use serde::Serialize;
 
 use crate::bench::{GeometryRow, LodRow, Step, SubmitRow};
@@ -89,7 +89,7 @@ impl<'a> Report<'a> {
     /// The report of one bench run.
     pub fn new(
         args: &Args,
-        info: &'a gfx_gl::GlInfo,
+        info: &'a glfx_gl::GlInfo,
         frames: usize,
         rows: &'a [Step],
         submit: &[SubmitRow],
@@ -167,7 +167,7 @@ mod tests {
 
     #[test]
     fn every_field_is_kept_and_control_characters_are_escaped() {
-        let info = gfx_gl::GlInfo {
+        let info = glfx_gl::GlInfo {
             renderer: "llvm\u{1}pipe \"x\" \\ \n".into(),
             vendor: "Mesa".into(),
             version: "4.5".into(),
@@ -175,7 +175,7 @@ mod tests {
             major_minor: (4, 5),
             core_profile: true,
         };
-        let counts = gfx_gl::counters::GlCounters { calls: 250, upload_bytes: 208 };
+        let counts = glfx_gl::counters::GlCounters { calls: 250, upload_bytes: 208 };
         let rows = [Step { name: "+PBR".into(), frame_ms: 1.5, passes: vec![("lit".into(), 0.25, f64::NAN)], counts }];
         let submit =
             [SubmitRow { objects: 100, batched_ms: 0.5, naive_ms: 2.0, batched: counts, naive: Default::default() }];

@@ -3,11 +3,11 @@
 //! session that never opens one pays nothing.
 
 use anyhow::Result;
-use gfx_gl::{Context, Framebuffer, Texture2D};
 use glam::Mat4;
+use glfx_gl::{Context, Framebuffer, Texture2D};
 
-use effects::debug::{BufferOverlay, OverlayMode, TbnLines, TextOverlay, VertexAttribute, VertexView};
-use effects::pbr::GpuScene;
+use glfx_effects::debug::{BufferOverlay, OverlayMode, TbnLines, TextOverlay, VertexAttribute, VertexView};
+use glfx_effects::pbr::GpuScene;
 
 /// Which debug views are on, and their lazily built passes.
 #[derive(Default)]

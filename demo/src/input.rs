@@ -1,6 +1,6 @@
 //! Free-fly camera input: held keys, mouse look, speed.
 
-use gfx_core::Camera;
+use glfx_core::Camera;
 use sdl2::keyboard::Scancode;
 
 /// Held movement keys and mouse deltas accumulated between ticks.

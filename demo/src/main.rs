@@ -1,4 +1,4 @@
-//! The glfx showcase demo. `demo --help` lists the options and keys.
+//! The glfx showcase demo. `glfx --help` lists the options and keys.
 
 mod allocator;
 mod app;
@@ -12,7 +12,7 @@ mod scenes;
 mod sky;
 mod soak;
 
-use demo::cli::{self, Mode};
+use glfx::cli::{self, Mode};
 
 /// Exit code of a usage error: a bad flag, value, path or input file, found before any GL.
 const USAGE: i32 = 2;

@@ -1,14 +1,14 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
-use effects::bloom::BloomSettings;
-use effects::flare::FlareSettings;
-use effects::hdr::HdrFormat;
-use effects::scattering::ScatteringSettings;
-use effects::shadow::ShadowSettings;
-use effects::tonemap::{Encode, Operator, TonemapSettings};
+use glfx_effects::bloom::BloomSettings;
+use glfx_effects::flare::FlareSettings;
+use glfx_effects::hdr::HdrFormat;
+use glfx_effects::scattering::ScatteringSettings;
+use glfx_effects::shadow::ShadowSettings;
+use glfx_effects::tonemap::{Encode, Operator, TonemapSettings};
 
-use demo::cli::{Args, Gamma, PresetName, SceneName, ToneMapper};
-use effects::post::{PostFeatures, PostSettings};
+use glfx::cli::{Args, Gamma, PresetName, SceneName, ToneMapper};
+use glfx_effects::post::{PostFeatures, PostSettings};
 
 /// The quality preset of every effect.
 #[derive(Clone, Debug)]

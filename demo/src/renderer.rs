@@ -1,17 +1,17 @@
 //! Assembles the effects into one frame: shadow → lit HDR → post → tone map → present.
 
 use anyhow::Result;
-use gfx_core::{Camera, Scene};
-use gfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
+use glfx_core::{Camera, Scene};
+use glfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
 
-use effects::debug::OverlayMode;
-use effects::hdr::HdrTarget;
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use effects::shadow::ShadowMap;
+use glfx_effects::debug::OverlayMode;
+use glfx_effects::hdr::HdrTarget;
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use glfx_effects::shadow::ShadowMap;
 
-use effects::post::{PostChain, PostFeatures, PostInput};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput};
 
-use demo::cli::Effect;
+use glfx::cli::Effect;
 
 use crate::debug_views::{DebugViews, Shown};
 use crate::presets::Preset;
@@ -68,7 +68,7 @@ pub fn ldr_target(ctx: &Context, size: (u32, u32)) -> Result<Framebuffer> {
     // sRGB storage: the no-post path lets GL encode (GL_FRAMEBUFFER_SRGB on); every other writer
     // encodes in its shader with it off, which stores the bytes as written.
     let color = Texture2D::new(ctx, &TextureDesc::target(w, h, TextureFormat::Srgb8Alpha8, "ldr-color"))?;
-    let depth = Texture2D::new(ctx, &TextureDesc::target(w, h, effects::hdr::DEPTH_FORMAT, "ldr-depth"))?;
+    let depth = Texture2D::new(ctx, &TextureDesc::target(w, h, glfx_effects::hdr::DEPTH_FORMAT, "ldr-depth"))?;
     Ok(Framebuffer::new(ctx, vec![color], Some(depth), "ldr")?)
 }
 
@@ -142,13 +142,13 @@ impl Renderer {
     /// The tone mapping for the lit and sky shaders when nothing runs between them and the
     /// display (no post effect, no buffer or vertex debug view, no auto exposure); `None` keeps
     /// the HDR target and the tone-mapping pass.
-    fn display_output(&mut self) -> Option<effects::tonemap::TonemapSettings> {
+    fn display_output(&mut self) -> Option<glfx_effects::tonemap::TonemapSettings> {
         let f = self.features.post;
         if f.bloom || f.scattering || f.flare || self.debug.buffers || self.debug.vertex.is_some() {
             return None;
         }
         let t = self.post.tonemap().settings().clone();
-        effects::tonemap::display_defines(&t)?;
+        glfx_effects::tonemap::display_defines(&t)?;
         self.sky.supports_display(&t, &self.ldr).then_some(t)
     }
 

@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use demo::cli::{Args, SceneName};
-use gfx_core::texgen::{self, Image8, TextureSet};
-use gfx_core::{
+use glam::{Mat4, Quat, Vec3};
+use glfx::cli::{Args, SceneName};
+use glfx_core::texgen::{self, Image8, TextureSet};
+use glfx_core::{
     primitives, Camera, Material, MaterialId, PointLight, Scene, Sun, TextureDesc, TextureId, TextureSource,
 };
-use glam::{Mat4, Quat, Vec3};
 
 /// Texture size of the procedural PBR sets.
 const TEXTURE_SIZE: u32 = 512;
@@ -25,7 +25,7 @@ pub struct Assets {
 
 /// The folder with the committed assets. Searched in this order, the first that holds `models/`
 /// wins:
-/// 1. `assets/` next to the executable (an unpacked release: `demo`, `demo.exe` beside `assets/`);
+/// 1. `assets/` next to the executable (an unpacked release: `glfx`, `glfx.exe` beside `assets/`);
 /// 2. the source tree's `assets/` (a path fixed at build time: a binary run from its checkout);
 /// 3. `$GLFX_ASSETS`.
 ///
@@ -90,10 +90,10 @@ fn trs(t: Vec3, r: Quat, s: Vec3) -> Mat4 {
 pub fn spheres(aspect: f32) -> Scene {
     let mut s = Scene::new(camera(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, aspect));
     // Full detail is the specified 64 x 32; the coarser levels are for the LOD presets.
-    let sphere = s.add_mesh_with_lods(gfx_core::lod::uv_sphere_levels(0.4, 64, 32));
+    let sphere = s.add_mesh_with_lods(glfx_core::lod::uv_sphere_levels(0.4, 64, 32));
     for row in 0..7 {
         for col in 0..7 {
-            let roughness = (col as f32 / 6.0).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
+            let roughness = (col as f32 / 6.0).max(glfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
             let m = scalar_material(
                 &mut s,
                 &format!("sphere-{row}-{col}"),
@@ -170,10 +170,10 @@ pub fn showcase(aspect: f32) -> Scene {
 }
 
 fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
-    let sphere = s.add_mesh_with_lods(gfx_core::lod::uv_sphere_levels(0.3, 32, 16));
+    let sphere = s.add_mesh_with_lods(glfx_core::lod::uv_sphere_levels(0.3, 32, 16));
     for row in 0..n {
         for col in 0..n {
-            let r = (col as f32 / (n - 1) as f32).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
+            let r = (col as f32 / (n - 1) as f32).max(glfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
             let m = row as f32 / (n - 1) as f32;
             let mat = scalar_material(s, &format!("grid-{row}-{col}"), Vec3::new(0.95, 0.64, 0.54), r, m);
             let p = origin + Vec3::new(col as f32 * 0.75, 0.3, row as f32 * 0.75);
@@ -188,7 +188,7 @@ fn add_dragon(s: &mut Scene) {
     let model = assets_dir().and_then(|a| {
         eprintln!("assets: {} ({})", a.dir.display(), a.found);
         let path = a.dir.join("models/dragon_48k.obj");
-        Ok(gfx_core::load_obj(&path)?)
+        Ok(glfx_core::load_obj(&path)?)
     });
     match model {
         Ok(model) => {
@@ -207,9 +207,9 @@ fn add_dragon(s: &mut Scene) {
 
 /// An OBJ file with the default lights, the camera framing its bounds, its textures decoded.
 pub fn model(path: &Path, aspect: f32) -> Result<Scene> {
-    // gfx-core's errors name the file and the cause.
-    let obj = gfx_core::load_obj(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
-    let mut s = gfx_core::viewer::model_scene(obj, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+    // glfx-core's errors name the file and the cause.
+    let obj = glfx_core::load_obj(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+    let mut s = glfx_core::viewer::model_scene(obj, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?;
     for w in s.decode_texture_files() {
         eprintln!("warning: {w}");
     }
@@ -230,7 +230,7 @@ pub fn build(args: &Args) -> Result<Scene> {
         let c = &mut scene.camera;
         c.position = Vec3::new(x, y, z);
         c.yaw = yaw.to_radians();
-        c.pitch = pitch.to_radians().clamp(-gfx_core::camera::MAX_PITCH, gfx_core::camera::MAX_PITCH);
+        c.pitch = pitch.to_radians().clamp(-glfx_core::camera::MAX_PITCH, glfx_core::camera::MAX_PITCH);
     }
     Ok(scene)
 }

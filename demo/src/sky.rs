@@ -2,9 +2,9 @@
 //! light-scattering and lens-flare passes see as the light source).
 
 use anyhow::Result;
-use effects::tonemap::TonemapSettings;
-use gfx_core::{Camera, Sun};
-use gfx_gl::{gl, Context, Framebuffer, Shader, VertexArray};
+use glfx_core::{Camera, Sun};
+use glfx_effects::tonemap::TonemapSettings;
+use glfx_gl::{gl, Context, Framebuffer, Shader, VertexArray};
 
 /// Angular radius of the drawn sun disc (the real sun's is 0.27°; larger reads better).
 const SUN_RADIUS_DEG: f32 = 0.8;
@@ -24,14 +24,14 @@ pub struct Sky {
 impl Sky {
     /// Builds the program (from `demo/src/sky.glsl`, hot-reloadable in a checkout).
     pub fn new(ctx: &Context) -> Result<Sky> {
-        effects::register_shaders(ctx);
+        glfx_effects::register_shaders(ctx);
         {
             let lib = ctx.shaders();
             let mut lib = lib.borrow_mut();
             lib.add_embedded(&[("sky.glsl", include_str!("sky.glsl"))]);
             lib.add_root(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src").as_path());
         }
-        let shader = gfx_gl::Shader::load(ctx, "sky.glsl", &[])?;
+        let shader = glfx_gl::Shader::load(ctx, "sky.glsl", &[])?;
         Ok(Sky { ctx: ctx.clone(), shader, display: Default::default(), vao: VertexArray::new(ctx, "sky") })
     }
 
@@ -39,7 +39,7 @@ impl Sky {
     /// `sky.glsl` under hot reload cannot build a new variant: the frame then takes the HDR
     /// path, whose program keeps the last good build). Prints the error.
     pub fn supports_display(&self, display: &TonemapSettings, target: &Framebuffer) -> bool {
-        let srgb = effects::tonemap::encodes_in_target(display, target);
+        let srgb = glfx_effects::tonemap::encodes_in_target(display, target);
         match self.program(Some(display), srgb) {
             Ok(_) => true,
             Err(e) => {
@@ -52,7 +52,7 @@ impl Sky {
     /// The program: linear HDR, or tone-mapped by `display` into an LDR target.
     fn program(&self, display: Option<&TonemapSettings>, srgb_target: bool) -> Result<Shader> {
         let Some(t) = display else { return Ok(self.shader.clone()) };
-        let mut defines: Vec<(String, String)> = effects::tonemap::display_defines(t)
+        let mut defines: Vec<(String, String)> = glfx_effects::tonemap::display_defines(t)
             .ok_or_else(|| anyhow::anyhow!("the sky cannot tone-map with auto exposure or a debug view"))?
             .into_iter()
             .map(|(k, v)| (k.to_string(), v))
@@ -62,7 +62,7 @@ impl Sky {
         }
         let mut cached = self.display.borrow_mut();
         if cached.as_ref().map(|(d, _)| d) != Some(&defines) {
-            let shader = gfx_gl::Shader::load(&self.ctx, "sky.glsl", &defines)?;
+            let shader = glfx_gl::Shader::load(&self.ctx, "sky.glsl", &defines)?;
             *cached = Some((defines, shader));
         }
         Ok(cached.as_ref().expect("set above").1.clone())
@@ -77,8 +77,8 @@ impl Sky {
         sun: Option<Sun>,
         display: Option<&TonemapSettings>,
     ) -> Result<()> {
-        let _g = gfx_gl::DebugGroup::new("sky");
-        let srgb = display.is_some_and(|t| effects::tonemap::encodes_in_target(t, target));
+        let _g = glfx_gl::DebugGroup::new("sky");
+        let srgb = display.is_some_and(|t| glfx_effects::tonemap::encodes_in_target(t, target));
         let shader = self.program(display, srgb)?;
         target.bind();
         if srgb {
@@ -86,7 +86,7 @@ impl Sky {
         }
         let p = shader.bind();
         if let Some(t) = display {
-            effects::tonemap::set_display_uniforms(&p, t);
+            glfx_effects::tonemap::set_display_uniforms(&p, t);
         }
         p.set_mat4("u_inv_view_proj", &camera.view_projection().inverse());
         let (to_sun, radiance) = match sun {

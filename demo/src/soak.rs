@@ -1,4 +1,4 @@
-//! `demo soak --frames N`: the default scene, headless, for N frames. Every few frames one step
+//! `glfx soak --frames N`: the default scene, headless, for N frames. Every few frames one step
 //! of a cycle runs: resizes (1x1, 0x0, back, and 4096x2160 in the second cycle), every effect
 //! toggled, every tone mapper and preset, and the sky shader reloaded broken and then good from
 //! a temporary `--shader-dir`. Each cycle ends in the start state, where the GL live-object
@@ -8,9 +8,9 @@
 use std::path::PathBuf;
 
 use anyhow::{bail, Context as _, Result};
-use demo::cli::{Args, Effect, Named, PresetName, ToneMapper};
-use gfx_core::Scene;
-use gfx_gl::{Context, PassTimer};
+use glfx::cli::{Args, Effect, Named, PresetName, ToneMapper};
+use glfx_core::Scene;
+use glfx_gl::{Context, PassTimer};
 
 use crate::app::{open_context, timing_mode};
 use crate::presets::{operator, Preset};
@@ -129,9 +129,9 @@ impl Soak<'_> {
         Ok(())
     }
 
-    fn set_operator(&mut self, op: effects::tonemap::Operator) -> Result<()> {
+    fn set_operator(&mut self, op: glfx_effects::tonemap::Operator) -> Result<()> {
         let post = self.renderer.post();
-        let t = effects::tonemap::TonemapSettings { operator: op, ..post.settings().tonemap.clone() };
+        let t = glfx_effects::tonemap::TonemapSettings { operator: op, ..post.settings().tonemap.clone() };
         Ok(post.set_tonemap(t)?)
     }
 
@@ -263,7 +263,7 @@ impl Monitor {
         }
         self.end_objects = objects;
         // The driver frees deleted resources once the GPU (llvmpipe's threads) is done with them.
-        unsafe { gfx_gl::gl::Finish() };
+        unsafe { glfx_gl::gl::Finish() };
         let rss = rss_bytes();
         self.max_rss = self.max_rss.max(rss);
         self.recent_rss.push(rss);

@@ -14,7 +14,7 @@ fn temp_dir(name: &str) -> PathBuf {
 
 /// Runs the demo headless for one frame with `args`; (exit code, stderr).
 fn demo(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_demo"))
+    let out = Command::new(env!("CARGO_BIN_EXE_glfx"))
         .args(["--headless", "--frames", "1", "-w", "32", "-h", "32"])
         .args(args)
         .output()

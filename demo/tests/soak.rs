@@ -1,4 +1,4 @@
-//! A short `demo soak`: two cycles of resizes (1x1, 0x0, 4096x2160), effect toggles, tone
+//! A short `glfx soak`: two cycles of resizes (1x1, 0x0, 4096x2160), effect toggles, tone
 //! mappers, presets and a broken-then-good shader reload, checking the GL object count after
 //! each cycle. The 10,000-frame figures are in docs/RELIABILITY.md.
 
@@ -7,7 +7,7 @@ use std::process::Command;
 #[test]
 fn soak_300_frames_keeps_the_object_count() {
     let t = std::time::Instant::now();
-    let out = Command::new(env!("CARGO_BIN_EXE_demo"))
+    let out = Command::new(env!("CARGO_BIN_EXE_glfx"))
         .args(["soak", "--frames", "300", "-w", "64", "-h", "64", "--preset", "low"])
         .output()
         .expect("run the soak");

@@ -1,11 +1,11 @@
-//! The one error type of the effects crate.
+//! The one error type of the glfx-effects crate.
 
 /// Errors from building or running an effect. Messages name the file and carry the driver log.
 #[derive(Debug, thiserror::Error)]
 pub enum EffectError {
     /// A GL-level failure (shader compile with `file:line`, incomplete framebuffer, ...).
     #[error(transparent)]
-    Gl(#[from] gfx_gl::GlError),
+    Gl(#[from] glfx_gl::GlError),
     /// A setting is out of its documented range.
     #[error("{effect}: setting `{field}` = {value} is outside {range}")]
     Setting {

@@ -1,10 +1,42 @@
-//! # effects
+//! # glfx-effects
 //!
-//! Reusable OpenGL 4.3 special-effects passes for any GL 4.3 app: a context the host created
-//! (adopted with [`gfx_gl::Context::from_loader`]), textures and framebuffers the host owns
-//! (wrapped with [`gfx_gl::Texture2D::borrowed`], [`gfx_gl::Framebuffer::borrowed`] and
-//! [`gfx_gl::Framebuffer::current`]), and GL state left as found. `docs/HOST.md` shows it for an
-//! SDL host and for egui; [`post::PostChain`] is the assembled chain a host usually wants.
+//! Reusable OpenGL 4.3 special-effects passes for any GL 4.3 app. A host adopts the context it
+//! made, borrows its own images and applies the chain:
+//!
+//! ```no_run
+//! use glfx_effects::post::{PostChain, PostInput, PostSettings};
+//! use glfx_gl::{AdoptOptions, Context, Framebuffer, Texture2D, TextureFormat};
+//! # fn host(
+//! #     get_proc_address: impl Fn(&str) -> *const std::ffi::c_void,
+//! #     hdr_texture: u32,
+//! #     (w, h): (u32, u32),
+//! #     view_projection: glam::Mat4,
+//! #     eye: glam::Vec3,
+//! # ) -> glfx_effects::Result<()> {
+//! // The host's GL 4.3 context is current on this thread: adopt it.
+//! let ctx = unsafe { Context::from_loader(|s| get_proc_address(s), AdoptOptions::default())? };
+//! // Borrow the host's HDR colour texture and its default framebuffer (never deleted by glfx).
+//! let color = Texture2D::borrowed(&ctx, hdr_texture, w, h, TextureFormat::Rgba16f)?;
+//! let screen = Framebuffer::borrowed(&ctx, 0, [0, 0, w as i32, h as i32])?;
+//! // Bloom, scattering, the flare and tone mapping, in one pass over the host's image.
+//! let mut post = PostChain::new(&ctx, (w, h), PostSettings::HIGH)?;
+//! post.apply(&PostInput { color: &color, depth: None, view_projection, eye, sun: None }, &screen)?;
+//! # Ok(())
+//! # }
+//! ```
+//!
+//! The context is adopted with [`glfx_gl::Context::from_loader`]; textures and framebuffers the
+//! host owns are wrapped with [`glfx_gl::Texture2D::borrowed`], [`glfx_gl::Framebuffer::borrowed`]
+//! and [`glfx_gl::Framebuffer::current`]; GL state is left as found. `docs/HOST.md` shows it for
+//! an SDL host and for egui; [`post::PostChain`] is the assembled chain a host usually wants.
+//!
+//! ## Public API and versioning
+//!
+//! The public API is what these docs list: the modules below and their `pub` items, the
+//! settings structs and their preset consts, [`EffectError`] and [`SHADERS`]. The GLSL files'
+//! contents, uniform names and the exact pixels are not part of it; a change to them that keeps
+//! the documented error bounds is not a breaking change. Until 1.0, a breaking change bumps
+//! the minor version (0.1 -> 0.2), as Cargo's semver rules read 0.x versions.
 //!
 //! ## One shape
 //!
@@ -17,7 +49,7 @@
 //! The struct owns its framebuffers and programs; `Drop` frees them. Settings are plain structs
 //! whose `Default` is a named preset const and whose `validate` checks every documented range.
 //! Shader variants come from `#define`s, so a disabled feature costs no shader branch. All GLSL
-//! is embedded with `include_str!` and registered in the context's [`gfx_gl::ShaderLibrary`];
+//! is embedded with `include_str!` and registered in the context's [`glfx_gl::ShaderLibrary`];
 //! when the context allows hot reload and this crate's `src/` folder exists at run time, the same
 //! files are read from disk and hot-reloaded.
 //!
@@ -44,7 +76,7 @@
 //! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box and
 //! pixel-store state. It does not depend on host state either: it starts from a fixed baseline
 //! (scissor off, colour mask on, blending off, fill polygons, ...). Both halves come from one
-//! guard, [`gfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
+//! guard, [`glfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
 //! runs every pass, reads each piece back with `glGet*` and compares the output bit for bit.
 //!
 //! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 86
@@ -73,7 +105,7 @@ pub mod tonemap;
 
 pub use error::{EffectError, Result};
 
-use gfx_gl::{Context, Shader};
+use glfx_gl::{Context, Shader};
 
 /// Every module's GLSL files, by logical name (the path under `src/`).
 pub const SHADERS: &[&[(&str, &str)]] = &[
@@ -89,7 +121,7 @@ pub const SHADERS: &[&[(&str, &str)]] = &[
 ];
 
 /// Registers this crate's shaders with the context's library and, when the context allows hot
-/// reload (`ContextConfig::hot_reload`, [`gfx_gl::AdoptOptions::hot_reload`]), this crate's source
+/// reload (`ContextConfig::hot_reload`, [`glfx_gl::AdoptOptions::hot_reload`]), this crate's source
 /// folder as a hot-reload root when it exists. An adopted context without hot reload uses only
 /// the embedded sources. Idempotent; every effect calls it from `new`.
 pub fn register_shaders(ctx: &Context) {

@@ -5,7 +5,7 @@
 use std::ffi::OsString;
 use std::os::unix::ffi::OsStringExt;
 
-use demo::cli::{self, Gamma, GAMMA_RANGE, MAX_SIZE};
+use glfx::cli::{self, Gamma, GAMMA_RANGE, MAX_SIZE};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

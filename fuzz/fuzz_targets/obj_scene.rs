@@ -13,7 +13,7 @@ fuzz_target!(|data: &[u8]| {
     let mtl = mtl.to_string();
     let read_mtl = move |_: &Path| Ok(mtl.clone());
     let path = Path::new("fuzz/model.obj");
-    let Ok(model) = gfx_core::parse_obj(path, obj, &read_mtl) else {
+    let Ok(model) = glfx_core::parse_obj(path, obj, &read_mtl) else {
         return;
     };
     for m in &model.meshes {
@@ -21,7 +21,7 @@ fuzz_target!(|data: &[u8]| {
         assert!(m.data.normals.iter().all(|n| n.is_finite()), "normals are finite");
         assert!(m.data.tangents.iter().all(|t| t.is_finite()), "tangents are finite");
     }
-    if let Ok(scene) = gfx_core::viewer::model_scene(model, path, 16.0 / 9.0) {
+    if let Ok(scene) = glfx_core::viewer::model_scene(model, path, 16.0 / 9.0) {
         scene.validate().expect("a framed scene is valid");
         assert!(scene.camera.view_projection().is_finite());
     }

@@ -6,7 +6,7 @@
 
 use std::collections::HashMap;
 
-use gfx_gl::preprocess::{preprocess, Stage};
+use glfx_gl::preprocess::{preprocess, Stage};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
@@ -37,7 +37,7 @@ fuzz_target!(|data: &[u8]| {
     assert!(!pre.stages.is_empty());
     for st in &pre.stages {
         assert!(st.source.starts_with("#version 430 core\n"), "{:?}", st.stage);
-        assert_eq!(st.files[0], gfx_gl::preprocess::HEADER_FILE);
+        assert_eq!(st.files[0], glfx_gl::preprocess::HEADER_FILE);
         // Map a driver log of every shape back; must not panic for any numbers.
         let log = "0:1(1): error: x\n0(4294967295) : error C0000: y\nERROR: 7:100001: z\n";
         let _ = st.map_log(log);

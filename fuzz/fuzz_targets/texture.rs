@@ -2,8 +2,8 @@
 //! (`Scene::validate`'s `width * height * 4` bytes), without GL.
 #![no_main]
 
-use gfx_core::texture_file::{decode_image, MAX_TEXTURE_SIZE};
-use gfx_core::{Camera, Scene, TextureDesc, TextureSource};
+use glfx_core::texture_file::{decode_image, MAX_TEXTURE_SIZE};
+use glfx_core::{Camera, Scene, TextureDesc, TextureSource};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-/// Every error that `gfx-core` returns.
+/// Every error that `glfx-core` returns.
 ///
 /// Messages that come from a file name the file and, where known, the line
 /// (`path:line: message`), so a user can jump straight to the problem.

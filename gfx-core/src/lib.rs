@@ -27,7 +27,7 @@
 //! Conventions: right-handed world, +Y up, the camera looks down -Z at
 //! yaw = pitch = 0, triangles are counter-clockwise when front-facing, and
 //! tangents store the bitangent sign in `w` so that `B = w * cross(N, T)`.
-//! The maths types are [`glam`]'s, re-exported as `gfx_core::glam`.
+//! The maths types are [`glam`]'s, re-exported as `glfx_core::glam`.
 #![warn(missing_docs)]
 
 pub mod aabb;

@@ -17,7 +17,7 @@ macro_rules! pod {
     ($($t:ty),*) => { $(unsafe impl Pod for $t {})* };
 }
 pod!(u8, u16, u32, i32, f32, [f32; 2], [f32; 3], [f32; 4], [u32; 4], [i32; 4]);
-pod!(glam::Vec2, glam::Vec3, glam::Vec4, glam::Mat4, gfx_core::Vertex);
+pod!(glam::Vec2, glam::Vec3, glam::Vec4, glam::Mat4, glfx_core::Vertex);
 
 /// The bind point a buffer is used with.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -260,7 +260,7 @@ mod tests {
         // reachable here.
         let e = check_version(&info((3, 3), true), true).unwrap_err().to_string();
         assert!(e.contains("GL 3.3 (core)") && e.contains("'x' on 'r'"), "{e}");
-        assert!(check_version(&info((4, 5), false), false).is_err(), "gfx-gl's own context must be core");
+        assert!(check_version(&info((4, 5), false), false).is_err(), "glfx-gl's own context must be core");
         assert!(check_version(&info((4, 5), false), true).is_ok(), "a host's compatibility context is fine");
         assert!(check_version(&info((4, 3), true), false).is_ok());
     }

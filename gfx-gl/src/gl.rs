@@ -1,6 +1,6 @@
-//! `gfx_gl::gl` with the `counting` feature: the `gl` crate, with every function glfx calls
+//! `glfx_gl::gl` with the `counting` feature: the `gl` crate, with every function glfx calls
 //! wrapped to count calls and bytes uploaded (see [`crate::counters`]). Without the feature
-//! `gfx_gl::gl` is the `gl` crate itself. The wrapped list is the set of functions the
+//! `glfx_gl::gl` is the `gl` crate itself. The wrapped list is the set of functions the
 //! workspace calls; any other `gl` function passes through uncounted.
 #![allow(non_snake_case, clippy::too_many_arguments, clippy::missing_safety_doc)]
 

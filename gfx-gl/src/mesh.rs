@@ -1,7 +1,7 @@
 //! A [`MeshData`] uploaded to the GPU.
 
 use crate::gl;
-use gfx_core::{MeshData, Vertex};
+use glfx_core::{MeshData, Vertex};
 
 use crate::buffer::{Buffer, BufferTarget, BufferUsage};
 use crate::context::Context;

@@ -159,7 +159,7 @@ pub struct StateGuard {
 
 impl Context {
     /// Records the GL state (outermost guard only) and sets glfx's baseline; the state comes back
-    /// when the guard drops. Every public pass of the effects crate holds one.
+    /// when the guard drops. Every public pass of the glfx-effects crate holds one.
     pub fn guard(&self) -> StateGuard {
         StateGuard::new(self)
     }

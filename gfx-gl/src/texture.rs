@@ -305,7 +305,7 @@ impl Texture2D {
     /// Loads a PNG or JPEG file.
     pub fn load(ctx: &Context, path: &Path, srgb: bool) -> Result<Texture2D> {
         // The same checked decode as the demo's (claimed size checked first, decoder limits).
-        let img = gfx_core::texture_file::load_image(path)
+        let img = glfx_core::texture_file::load_image(path)
             .map_err(|message| GlError::Image { path: path.display().to_string(), message })?;
         let label = path.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
         Texture2D::from_rgba8(ctx, img.width, img.height, &img.pixels, srgb, &label)

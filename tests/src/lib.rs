@@ -14,7 +14,7 @@ pub mod quad;
 
 use std::sync::Mutex;
 
-use gfx_gl::{Context, ContextConfig};
+use glfx_gl::{Context, ContextConfig};
 
 pub use compare::{assert_close, assert_golden, compare, Tolerance};
 

@@ -1,7 +1,7 @@
 //! A full-screen pass helper for tests: compile a fragment body and draw it into a target.
 
-use gfx_gl::preprocess::preprocess;
-use gfx_gl::{Context, Framebuffer, Program, TextureFormat, VertexArray};
+use glfx_gl::preprocess::preprocess;
+use glfx_gl::{Context, Framebuffer, Program, TextureFormat, VertexArray};
 use std::collections::HashMap;
 
 /// The vertex stage of a full-screen triangle drawn from `gl_VertexID`, with `v_uv` in [0,1].
@@ -34,4 +34,4 @@ pub fn draw_fullscreen(ctx: &Context, fb: &Framebuffer) {
 }
 
 /// Re-export so tests can call GL directly.
-pub use gfx_gl::gl;
+pub use glfx_gl::gl;

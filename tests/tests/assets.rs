@@ -1,14 +1,14 @@
 //! Missing and corrupt assets: a missing texture falls back to a 1-pixel default (with a
 //! warning) and the frame still renders; a corrupt image or OBJ is an error naming the file.
 
-use gfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc, TextureSource};
-use gfx_gl::{Framebuffer, Texture2D, TextureDesc as GlDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc, TextureSource};
+use glfx_gl::{Framebuffer, Texture2D, TextureDesc as GlDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 
-fn file_texture(scene: &mut Scene, path: &str, srgb: bool) -> gfx_core::TextureId {
+fn file_texture(scene: &mut Scene, path: &str, srgb: bool) -> glfx_core::TextureId {
     scene.add_texture(TextureDesc { source: TextureSource::File(path.into()), srgb, label: path.into() })
 }
 
@@ -66,7 +66,7 @@ fn a_corrupt_image_is_an_error_naming_the_file() {
 fn a_corrupt_obj_names_the_file_and_line() {
     let path = std::env::temp_dir().join(format!("glfx-corrupt-{}.obj", std::process::id()));
     std::fs::write(&path, "v 0 0 0\nv 1 0 0\nv 0 1 zero\nf 1 2 3\n").unwrap();
-    let err = gfx_core::load_obj(&path).expect_err("a corrupt OBJ must not load").to_string();
+    let err = glfx_core::load_obj(&path).expect_err("a corrupt OBJ must not load").to_string();
     assert!(err.contains(&path.display().to_string()) && err.contains(":3"), "{err}");
     let _ = std::fs::remove_file(&path);
 }
@@ -75,7 +75,7 @@ fn a_corrupt_obj_names_the_file_and_line() {
 fn the_committed_models_load() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/models");
     for (name, tris) in [("dragon_11k.obj", 11_102), ("dragon_48k.obj", 47_794), ("bunny.obj", 3_674)] {
-        let m = gfx_core::load_obj(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
+        let m = glfx_core::load_obj(&dir.join(name)).unwrap_or_else(|e| panic!("{e}"));
         let t: usize = m.meshes.iter().map(|m| m.data.triangle_count()).sum();
         assert_eq!(t, tris, "{name}");
         for mesh in &m.meshes {

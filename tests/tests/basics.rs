@@ -4,8 +4,8 @@ use glfx_tests::half::round_to_f16;
 use glfx_tests::quad::{draw_fullscreen, fullscreen_program, gl, target};
 use glfx_tests::{assert_close, with_gl, Tolerance};
 
-use gfx_gl::preprocess::preprocess;
-use gfx_gl::{Buffer, BufferTarget, BufferUsage, Program, Shader, Texture2D, TextureDesc, TextureFormat, VertexArray};
+use glfx_gl::preprocess::preprocess;
+use glfx_gl::{Buffer, BufferTarget, BufferUsage, Program, Shader, Texture2D, TextureDesc, TextureFormat, VertexArray};
 use std::collections::HashMap;
 
 #[test]
@@ -191,7 +191,7 @@ const HOT_B: &str = "#VERTEX\nvoid main(){ vec2 p = vec2((gl_VertexID<<1)&2, gl_
 const HOT_BROKEN: &str =
     "#VERTEX\nvoid main(){ gl_Position = vec4(0); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = nope; }\n";
 
-fn render_first_pixel(ctx: &gfx_gl::Context, shader: &Shader) -> Vec<u8> {
+fn render_first_pixel(ctx: &glfx_gl::Context, shader: &Shader) -> Vec<u8> {
     let fb = target(ctx, 4, 4, TextureFormat::Rgba8);
     fb.clear([0.0; 4]);
     let _p = shader.bind();
@@ -258,7 +258,7 @@ fn incomplete_framebuffer_is_an_error() {
     with_gl(|ctx| {
         // A depth texture on a colour attachment point is incomplete.
         let depth_as_colour = Texture2D::new(ctx, &TextureDesc::target(8, 8, TextureFormat::Depth32f, "bad")).unwrap();
-        let r = gfx_gl::Framebuffer::new(ctx, vec![depth_as_colour], None, "bad-fbo");
+        let r = glfx_gl::Framebuffer::new(ctx, vec![depth_as_colour], None, "bad-fbo");
         let err = r.err().expect("incomplete framebuffer accepted").to_string();
         assert!(err.contains("bad-fbo") && err.contains("INCOMPLETE"), "{err}");
         // Attaching a depth texture to a colour point raises a GL error on some drivers; drain it.

@@ -2,10 +2,10 @@
 //! output. Bad names give a clear error, never a GL error or a panic; dropping a borrow deletes
 //! nothing; and an effect gives the same pixels through borrowed handles as through its own.
 
-use effects::bloom::{Bloom, BloomSettings};
-use effects::tonemap::{Tonemap, TonemapSettings};
-use gfx_gl::gl::types::GLuint;
-use gfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_effects::bloom::{Bloom, BloomSettings};
+use glfx_effects::tonemap::{Tonemap, TonemapSettings};
+use glfx_gl::gl::types::GLuint;
+use glfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;
 
@@ -46,7 +46,7 @@ fn pattern() -> Vec<f32> {
         .collect()
 }
 
-fn err(r: gfx_gl::Result<Texture2D>) -> String {
+fn err(r: glfx_gl::Result<Texture2D>) -> String {
     match r {
         Ok(_) => panic!("a bad texture name was accepted"),
         Err(e) => e.to_string(),
@@ -96,7 +96,7 @@ fn bad_foreign_textures_are_clear_errors() {
 #[test]
 fn bad_foreign_framebuffers_are_clear_errors() {
     with_gl(|ctx| {
-        let msg = |r: gfx_gl::Result<Framebuffer>| r.err().map(|e| e.to_string()).unwrap_or_default();
+        let msg = |r: glfx_gl::Result<Framebuffer>| r.err().map(|e| e.to_string()).unwrap_or_default();
         let (mut incomplete, mut deleted) = (0, 0);
         unsafe {
             gl::GenFramebuffers(1, &mut incomplete);

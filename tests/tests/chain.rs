@@ -1,17 +1,17 @@
 //! The whole post chain (bloom → scattering → flare → tone mapping) on extreme inputs: HDR values
 //! of 1e5, beyond the fp16 maximum, Inf and NaN; exposure 1e-4 and 1e4; targets of 1x1 and
 //! 4096x2160; resizing to 0x0 and back. No NaN or Inf may come out of any stage, and no GL error.
-//! This runs the library's own chain ([`effects::post::PostChain`]), as the demo does.
+//! This runs the library's own chain ([`glfx_effects::post::PostChain`]), as the demo does.
 
-use gfx_core::{Camera, Sun};
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::Vec3;
+use glfx_core::{Camera, Sun};
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
-use effects::scattering::ScatteringSettings;
-use effects::tonemap::{TonemapSettings, View};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_effects::scattering::ScatteringSettings;
+use glfx_effects::tonemap::{TonemapSettings, View};
 
 /// The library's chain with its scene depth (cleared to the far plane, so the sun is visible),
 /// every effect on, and an RGBA32F output.
@@ -52,7 +52,7 @@ impl Chain {
         };
         self.post.apply(&frame, &self.out).unwrap();
         // The flare reads its occlusion query frames later: run again once it has landed.
-        unsafe { gfx_gl::gl::Finish() };
+        unsafe { glfx_gl::gl::Finish() };
         self.post.apply(&frame, &self.out).unwrap();
         ctx.assert_no_gl_errors();
         self.out.read_rgba_f32(0)
@@ -170,11 +170,11 @@ fn every_stage_writes_only_finite_values() {
 /// mapper) must give the same 8-bit image up to the fp16 rounding of its intermediates.
 #[test]
 fn folded_chain_matches_the_unfolded_composites() {
-    use effects::bloom::Bloom;
-    use effects::common::sun::sun_screen;
-    use effects::flare::Flare;
-    use effects::scattering::Scattering;
-    use effects::tonemap::Tonemap;
+    use glfx_effects::bloom::Bloom;
+    use glfx_effects::common::sun::sun_screen;
+    use glfx_effects::flare::Flare;
+    use glfx_effects::scattering::Scattering;
+    use glfx_effects::tonemap::Tonemap;
     with_gl(|ctx| {
         let size = (160, 96);
         let px: Vec<f32> = (0..size.0 * size.1)

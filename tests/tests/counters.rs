@@ -1,13 +1,13 @@
-//! What glfx asks of the driver per frame (gfx-gl's `counting` feature), independent of the
+//! What glfx asks of the driver per frame (glfx-gl's `counting` feature), independent of the
 //! driver's speed: for a static scene the lit pass issues the same GL calls for 100 objects as
 //! for 10,000 (one indirect multi-draw per draw group), and uploads only the frame's uniforms.
 
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
-use effects::post::{PostChain, PostInput, PostSettings};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
-use gfx_gl::counters::{self, GlCounters};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::post::{PostChain, PostInput, PostSettings};
+use glfx_gl::counters::{self, GlCounters};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;
 
@@ -25,7 +25,7 @@ fn grid(n: usize) -> Scene {
 }
 
 /// Counts for the third frame of the lit pass (the first two compile and warm up).
-fn lit_frame_counts(ctx: &gfx_gl::Context, n: usize) -> GlCounters {
+fn lit_frame_counts(ctx: &glfx_gl::Context, n: usize) -> GlCounters {
     let scene = grid(n);
     let gpu = GpuScene::new(ctx, &scene).unwrap();
     let mut pbr = Pbr::new(ctx, PbrSettings { shadows: false, ..PbrSettings::HIGH }).unwrap();
@@ -58,7 +58,7 @@ fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
         let (w, h) = (64, 48);
         let hdr = HdrTarget::new(ctx, (w, h), HdrFormat::Rgba16f).unwrap();
         hdr.clear();
-        let out = target(ctx, w, h, gfx_gl::TextureFormat::Rgba8);
+        let out = target(ctx, w, h, glfx_gl::TextureFormat::Rgba8);
         let mut chain = PostChain::new(ctx, (w, h), PostSettings::HIGH).unwrap();
         let cam = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
         let input = PostInput {
@@ -107,7 +107,7 @@ fn view_culling_draws_fewer_objects_and_the_same_frame() {
         let (culled, drawn) = render(true);
         let (full, all) = render(false);
         let vp = scene.camera.view_projection();
-        let bounds = |it: &gfx_core::DrawItem| scene.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform);
+        let bounds = |it: &glfx_core::DrawItem| scene.meshes[it.mesh.0 as usize].aabb().transformed(&it.transform);
         let visible = scene.items.iter().filter(|it| !bounds(it).outside_clip(&vp, true)).count();
         println!("view culling: {drawn} of {all} objects drawn, {visible} reach the frustum");
         let differ = culled.chunks(4).zip(full.chunks(4)).filter(|(a, b)| a != b).count();

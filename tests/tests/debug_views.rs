@@ -1,14 +1,14 @@
 //! The debug views draw what they claim: vertex normals as colours, TBN lines in their colours.
 
-use gfx_core::{primitives, Camera, Material, Scene};
-use gfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene};
+use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use effects::debug::{TbnLines, VertexAttribute, VertexView};
-use effects::pbr::GpuScene;
+use glfx_effects::debug::{TbnLines, VertexAttribute, VertexView};
+use glfx_effects::pbr::GpuScene;
 
-fn setup(ctx: &gfx_gl::Context) -> (Scene, GpuScene, Framebuffer) {
+fn setup(ctx: &glfx_gl::Context) -> (Scene, GpuScene, Framebuffer) {
     let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 3.0, 0.5), Vec3::ZERO, 1.2, 1.0, 0.1, 10.0));
     let plane = s.add_mesh(primitives::plane(2.0, 2.0, 4, 1.0));
     let m = s.add_material(Material::default());

@@ -6,10 +6,10 @@
 
 use std::ffi::c_void;
 
-use effects::bloom::{Bloom, BloomSettings};
-use effects::tonemap::{Tonemap, TonemapSettings};
-use gfx_gl::gl::types::GLuint;
-use gfx_gl::{gl, AdoptOptions, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_effects::bloom::{Bloom, BloomSettings};
+use glfx_effects::tonemap::{Tonemap, TonemapSettings};
+use glfx_gl::gl::types::GLuint;
+use glfx_gl::{gl, AdoptOptions, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;
 use khronos_egl as egl;

@@ -4,11 +4,11 @@
 //! The tests read query results synchronously with `Flare::finish_queries` (glFinish + poll);
 //! the real path only polls `GL_QUERY_RESULT_AVAILABLE`.
 
-use effects::common::sun::{screen_fade, SunScreen};
-use effects::flare::layout::{GHOSTS, HALO, STARBURST};
-use effects::flare::{Flare, FlareSettings};
-use gfx_core::glam::{Mat2, Vec2, Vec3};
-use gfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_core::glam::{Mat2, Vec2, Vec3};
+use glfx_effects::common::sun::{screen_fade, SunScreen};
+use glfx_effects::flare::layout::{GHOSTS, HALO, STARBURST};
+use glfx_effects::flare::{Flare, FlareSettings};
+use glfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::half::round_to_f16;
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;

@@ -5,15 +5,15 @@
 //! prints the difference from the previous golden); unset or `0` compares, any other value is an
 //! error.
 
-use gfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
-use gfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
+use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::{assert_golden, with_gl, Tolerance};
 
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use effects::shadow::{ShadowMap, ShadowSettings};
-use effects::tonemap::{Tonemap, TonemapSettings};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::tonemap::{Tonemap, TonemapSettings};
 
 const SIZE: u32 = 128;
 
@@ -81,7 +81,8 @@ fn display_output_matches_the_tone_mapping_pass() {
         let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
         let ldr = |format, label: &str| {
             let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, format, label)).unwrap();
-            let d = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, effects::hdr::DEPTH_FORMAT, label)).unwrap();
+            let d =
+                Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, glfx_effects::hdr::DEPTH_FORMAT, label)).unwrap();
             Framebuffer::new(ctx, vec![c], Some(d), label).unwrap()
         };
         let settings = TonemapSettings::FILMIC;

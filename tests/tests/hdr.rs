@@ -1,10 +1,10 @@
 //! HDR target tests: R11G11B10F precision against RGBA16F, 1x1 and 4096x2160 targets, resizing
 //! to 0x0 and back, depth format, and extreme values through to a finite tone-mapped output.
 
-use effects::hdr::{HdrFormat, HdrTarget, DEPTH_FORMAT};
-use effects::tonemap::curves::{encode_cpu, tonemap_cpu, unorm8};
-use effects::tonemap::{Tonemap, TonemapSettings};
-use gfx_gl::{Context, Program, Texture2D, TextureDesc, TextureFormat};
+use glfx_effects::hdr::{HdrFormat, HdrTarget, DEPTH_FORMAT};
+use glfx_effects::tonemap::curves::{encode_cpu, tonemap_cpu, unorm8};
+use glfx_effects::tonemap::{Tonemap, TonemapSettings};
+use glfx_gl::{Context, Program, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::{draw_fullscreen, fullscreen_program, target};
 use glfx_tests::{assert_close, with_gl, Tolerance};
 

@@ -1,14 +1,14 @@
 //! Levels of detail: the default preset's bound (0.5 px) keeps the benchmark scene's frame
 //! within a stated error of full detail, and the LOD frame is pinned by a golden image.
 
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use effects::shadow::{ShadowMap, ShadowSettings};
-use effects::tonemap::{Tonemap, TonemapSettings};
-use gfx_core::image_diff::{image_error, ImageError};
-use gfx_core::{lod, primitives, Camera, Material, Scene, Sun};
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::image_diff::{image_error, ImageError};
+use glfx_core::{lod, primitives, Camera, Material, Scene, Sun};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::tonemap::{Tonemap, TonemapSettings};
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::{assert_golden, with_gl, Tolerance};
 
 const W: u32 = 256;
@@ -24,7 +24,7 @@ fn spheres() -> Scene {
         for col in 0..7 {
             let m = s.add_material(Material {
                 albedo: Vec3::new(0.8, 0.3, 0.2),
-                roughness: (col as f32 / 6.0).max(gfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS),
+                roughness: (col as f32 / 6.0).max(glfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS),
                 metallic: row as f32 / 6.0,
                 ..Material::default()
             });

@@ -1,26 +1,26 @@
 //! Normal mapping: a plane with a known analytic bump map under a known sun matches the shading
 //! the CPU computes from the exact analytic normal, with correct handedness on mirrored UVs.
 
-use gfx_core::brdf::evaluate_vectors;
-use gfx_core::texgen::bump_normal_map;
-use gfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc as CoreTex, TextureSource};
-use gfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec2, Vec3, Vec4};
+use glfx_core::brdf::evaluate_vectors;
+use glfx_core::texgen::bump_normal_map;
+use glfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc as CoreTex, TextureSource};
+use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 
 const SIZE: u32 = 128;
 const SUN: Vec3 = Vec3::new(-0.3, -1.0, -0.2);
 
-fn scene(mirror_u: bool) -> (Scene, gfx_core::texgen::AnalyticBump) {
+fn scene(mirror_u: bool) -> (Scene, glfx_core::texgen::AnalyticBump) {
     scene_with_handedness(mirror_u, false)
 }
 
 /// The plane with its tangents' handedness `w` negated when `flip_handedness` (the bitangent
 /// then points the wrong way: the bug a wrong sign in the tangent generator, the mesh transform
 /// or the shader's `B = w · cross(N, T)` would cause).
-fn scene_with_handedness(mirror_u: bool, flip_handedness: bool) -> (Scene, gfx_core::texgen::AnalyticBump) {
+fn scene_with_handedness(mirror_u: bool, flip_handedness: bool) -> (Scene, glfx_core::texgen::AnalyticBump) {
     let cam = Camera::looking_at(Vec3::new(0.0, 2.2, 0.8), Vec3::ZERO, 1.0, 1.0, 0.1, 10.0);
     let mut s = Scene::new(cam);
     let mut plane = primitives::plane(2.0, 2.0, 8, 1.0);
@@ -48,7 +48,7 @@ fn scene_with_handedness(mirror_u: bool, flip_handedness: bool) -> (Scene, gfx_c
     (s, bump)
 }
 
-fn render(ctx: &gfx_gl::Context, s: &Scene, normal_maps: bool) -> Vec<f32> {
+fn render(ctx: &glfx_gl::Context, s: &Scene, normal_maps: bool) -> Vec<f32> {
     let color = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba32f, "c")).unwrap();
     let depth = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Depth24, "d")).unwrap();
     let fb = Framebuffer::new(ctx, vec![color], Some(depth), "nm").unwrap();
@@ -72,7 +72,7 @@ fn plane_point(cam: &Camera, x: u32, y: u32) -> Option<Vec3> {
 }
 
 /// Relative error statistics of the GPU image against the CPU shading of the analytic normal.
-fn compare(s: &Scene, bump: &gfx_core::texgen::AnalyticBump, px: &[f32], mirror_u: bool) -> (f32, usize, usize) {
+fn compare(s: &Scene, bump: &glfx_core::texgen::AnalyticBump, px: &[f32], mirror_u: bool) -> (f32, usize, usize) {
     let sun = s.sun.unwrap();
     let (mut worst, mut over, mut n) = (0f32, 0, 0);
     for y in (0..SIZE).step_by(3) {

@@ -1,14 +1,14 @@
-//! The lit pass against the CPU reference (`gfx_core::brdf`), its extremes, and batching.
+//! The lit pass against the CPU reference (`glfx_core::brdf`), its extremes, and batching.
 
-use gfx_core::brdf::{evaluate, BrdfInput, FP16_MAX};
-use gfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
-use gfx_gl::{Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::brdf::{evaluate, BrdfInput, FP16_MAX};
+use glfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
+use glfx_gl::{Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::gl;
 use glfx_tests::with_gl;
 
-use effects::common::FullscreenTriangle;
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::common::FullscreenTriangle;
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 
 const GRID: u32 = 256;
 
@@ -56,7 +56,7 @@ void main() {
 #[test]
 fn glsl_brdf_matches_the_cpu_reference() {
     with_gl(|ctx| {
-        effects::register_shaders(ctx);
+        glfx_effects::register_shaders(ctx);
         ctx.shaders().borrow_mut().add_embedded(&[("test/brdf_grid.glsl", BRDF_GRID_GLSL)]);
         let shader = Shader::load(ctx, "test/brdf_grid.glsl", &[]).unwrap();
         let tex = Texture2D::new(ctx, &TextureDesc::target(GRID, GRID, TextureFormat::Rgba32f, "brdf")).unwrap();
@@ -101,7 +101,7 @@ fn material(albedo: Vec3, roughness: f32, metallic: f32) -> Material {
     Material { albedo, roughness, metallic, ..Material::default() }
 }
 
-fn render(ctx: &gfx_gl::Context, scene: &Scene, size: u32, settings: PbrSettings) -> Vec<f32> {
+fn render(ctx: &glfx_gl::Context, scene: &Scene, size: u32, settings: PbrSettings) -> Vec<f32> {
     let color = Texture2D::new(ctx, &TextureDesc::target(size, size, TextureFormat::Rgba16f, "hdr")).unwrap();
     let depth = Texture2D::new(ctx, &TextureDesc::target(size, size, TextureFormat::Depth24, "depth")).unwrap();
     let fb = Framebuffer::new(ctx, vec![color], Some(depth), "hdr").unwrap();
@@ -164,8 +164,8 @@ fn zero_normals_and_degenerate_tangents_stay_finite() {
         mesh.tangents.iter_mut().for_each(|t| *t = glam::Vec4::ZERO);
         let id = s.add_mesh(mesh);
         let flat = [128u8, 128, 255, 255].repeat(4);
-        let tex = s.add_texture(gfx_core::TextureDesc {
-            source: gfx_core::TextureSource::Rgba8 { width: 2, height: 2, pixels: flat },
+        let tex = s.add_texture(glfx_core::TextureDesc {
+            source: glfx_core::TextureSource::Rgba8 { width: 2, height: 2, pixels: flat },
             srgb: false,
             label: "flat".into(),
         });

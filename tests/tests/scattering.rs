@@ -1,11 +1,11 @@
 //! Render tests of the light-scattering effect against a plain CPU implementation of the same
 //! occlusion buffer, radial blur and composite (written here, independently of the module).
 
-use effects::common::sun::{sun_screen, SunScreen};
-use effects::scattering::{Scattering, ScatteringSettings};
-use gfx_core::camera::Camera;
-use gfx_core::glam::{Vec2, Vec3};
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_core::camera::Camera;
+use glfx_core::glam::{Vec2, Vec3};
+use glfx_effects::common::sun::{sun_screen, SunScreen};
+use glfx_effects::scattering::{Scattering, ScatteringSettings};
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::half::round_to_f16;
 use glfx_tests::quad::target;
 use glfx_tests::{assert_close, with_gl, Tolerance};
@@ -411,10 +411,10 @@ fn zero_size_and_bad_settings() {
 fn time_ms(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
     let mut t: Vec<f64> = (0..runs)
         .map(|_| {
-            unsafe { gfx_gl::gl::Finish() };
+            unsafe { glfx_gl::gl::Finish() };
             let start = std::time::Instant::now();
             f();
-            unsafe { gfx_gl::gl::Finish() };
+            unsafe { glfx_gl::gl::Finish() };
             start.elapsed().as_secs_f64() * 1000.0
         })
         .collect();

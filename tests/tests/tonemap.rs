@@ -1,11 +1,11 @@
 //! Tone mapping render tests: every operator and both encodes against the CPU curves
-//! (`effects::tonemap::curves`), exposure sweep, NaN/Inf debug view, extremes, auto exposure,
+//! (`glfx_effects::tonemap::curves`), exposure sweep, NaN/Inf debug view, extremes, auto exposure,
 //! lazy variants, zero sizes, the copy pass, and an ignored cost measurement.
 
-use effects::tonemap::curves::{self, encode_cpu, nan_inf_view_cpu, tonemap_cpu, unorm8};
-use effects::tonemap::{AutoExposureSettings, Blit, Encode, Operator, Tonemap, TonemapSettings, View};
-use effects::EffectError;
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_effects::tonemap::curves::{self, encode_cpu, nan_inf_view_cpu, tonemap_cpu, unorm8};
+use glfx_effects::tonemap::{AutoExposureSettings, Blit, Encode, Operator, Tonemap, TonemapSettings, View};
+use glfx_effects::EffectError;
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::half::round_to_f16;
 use glfx_tests::quad::{gl, target};
 use glfx_tests::{assert_close, with_gl, with_gl_sized, Tolerance};
@@ -32,7 +32,7 @@ fn ramp_pixels() -> Vec<[f32; 3]> {
 
 fn float_texture(ctx: &Context, w: u32, h: u32, format: TextureFormat, px: &[[f32; 3]]) -> Texture2D {
     let mut desc = TextureDesc::target(w, h, format, "tonemap-test-input");
-    desc.filter = gfx_gl::Filter::Nearest;
+    desc.filter = glfx_gl::Filter::Nearest;
     let tex = Texture2D::new(ctx, &desc).unwrap();
     let data: Vec<f32> = px.iter().flat_map(|p| [p[0], p[1], p[2], 1.0]).collect();
     tex.upload_f32(0, &data);
@@ -296,7 +296,7 @@ fn auto_exposure_converges_to_key_over_luminance_and_adapts_at_its_speed() {
         let mut worst = 0f32;
         for frame in 1..=90 {
             tm.apply(&dark, &out);
-            cpu = effects::tonemap::auto_exposure::adapt_log_luminance(cpu, l2.log2(), dt, speed);
+            cpu = glfx_effects::tonemap::auto_exposure::adapt_log_luminance(cpu, l2.log2(), dt, speed);
             if frame % 15 == 0 {
                 let gpu = tm.adapted_luminance().unwrap().log2();
                 worst = worst.max((gpu - cpu).abs());

@@ -9,12 +9,12 @@
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use gfx_core::Scene;
-use gfx_gl::{gl, timing::median, Context, Framebuffer, Texture2D, TextureDesc};
+use glfx_core::Scene;
+use glfx_gl::{gl, timing::median, Context, Framebuffer, Texture2D, TextureDesc};
 
 use super::{measure, WARMUP};
 use crate::renderer::Features;
-use demo::cli::Args;
+use glfx::cli::Args;
 
 /// One measured point.
 #[derive(Clone, Debug)]
@@ -57,10 +57,10 @@ fn dragon(args: &Args, file: &str, copies: usize) -> Result<Scene> {
 
 /// Median ms of a depth-only pass of `scene` from its camera.
 fn depth_pass(ctx: &Context, scene: &Scene, size: (u32, u32), frames: usize) -> Result<f64> {
-    let gpu = effects::pbr::GpuScene::new(ctx, scene)?;
-    let depth = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, effects::hdr::DEPTH_FORMAT, "p4-depth"))?;
+    let gpu = glfx_effects::pbr::GpuScene::new(ctx, scene)?;
+    let depth = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, glfx_effects::hdr::DEPTH_FORMAT, "p4-depth"))?;
     let fb = Framebuffer::new(ctx, Vec::new(), Some(depth), "p4-depth")?;
-    let shader = effects::shader(ctx, "shadow/shadow_depth.glsl", &[])?;
+    let shader = glfx_effects::shader(ctx, "shadow/shadow_depth.glsl", &[])?;
     let _state = ctx.guard();
     let mut times = Vec::new();
     for i in 0..WARMUP + frames {

@@ -3,14 +3,14 @@
 //! in 8-bit codes, pixels off by more than 5 codes, PSNR).
 
 use anyhow::Result;
-use gfx_core::image_diff::{image_error, ImageError};
-use gfx_core::Scene;
-use gfx_gl::Context;
+use glfx_core::image_diff::{image_error, ImageError};
+use glfx_core::Scene;
+use glfx_gl::Context;
 
 use super::run_frames;
 use crate::presets::Preset;
 use crate::renderer::Features;
-use demo::cli::Args;
+use glfx::cli::Args;
 
 /// The bounds swept, in pixels (0 = full detail, the reference).
 pub const BOUNDS: [f32; 6] = [0.0, 0.25, 0.5, 1.0, 2.0, 4.0];

@@ -1,4 +1,4 @@
-//! `demo bench`: the thesis's table (no effects, +PBR, +shadows, +post) with the median frame
+//! `glfx bench`: the thesis's table (no effects, +PBR, +shadows, +post) with the median frame
 //! time of each step and of each pass, and the issue-8 figures from the same run:
 //! - P1: with `--effects LIST`, that configuration as its own row (the peer's run is
 //!   `--scene spheres --preset medium --effects shadows --dynamic-shadows`; `--only-selected`
@@ -12,15 +12,15 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use anyhow::{Context as _, Result};
-use gfx_core::Scene;
-use gfx_gl::counters::{self, GlCounters};
-use gfx_gl::{gl, timing::median, Context, PassTimer};
+use glfx_core::Scene;
+use glfx_gl::counters::{self, GlCounters};
+use glfx_gl::{gl, timing::median, Context, PassTimer};
 
 use crate::app::{open_context, timing_mode};
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use demo::cli::{Args, Named, PresetName};
-use effects::post::PostFeatures;
+use glfx::cli::{Args, Named, PresetName};
+use glfx_effects::post::PostFeatures;
 
 mod geometry;
 mod lod;
@@ -264,9 +264,9 @@ fn markdown(header: &str, rows: &[Step]) -> String {
 /// relative costs in docs/EFFECTS.md.
 fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
     let mk =
-        |label: &str| gfx_gl::Framebuffer::color_target(ctx, size.0, size.1, gfx_gl::TextureFormat::Rgba16f, label);
+        |label: &str| glfx_gl::Framebuffer::color_target(ctx, size.0, size.1, glfx_gl::TextureFormat::Rgba16f, label);
     let (a, b) = (mk("copy-src")?, mk("copy-dst")?);
-    let blit = effects::tonemap::Blit::new(ctx)?;
+    let blit = glfx_effects::tonemap::Blit::new(ctx)?;
     let mut times = Vec::new();
     for i in 0..WARMUP + frames {
         unsafe { gl::Finish() };

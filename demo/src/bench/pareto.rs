@@ -8,15 +8,15 @@
 use std::fmt::Write as _;
 
 use anyhow::{Context as _, Result};
-use gfx_core::Scene;
-use gfx_gl::Context;
+use glfx_core::Scene;
+use glfx_gl::Context;
 
-use gfx_core::image_diff::{image_error, ImageError};
+use glfx_core::image_diff::{image_error, ImageError};
 
 use super::lod::frame_with;
 use crate::presets::Preset;
 use crate::renderer::Features;
-use demo::cli::{Args, PresetName};
+use glfx::cli::{Args, PresetName};
 
 /// One point: `(series, label, ms of the passes the series changes, error)`.
 pub type Point = (&'static str, String, f64, ImageError);
@@ -33,7 +33,7 @@ const PRESETS: [(&str, PresetName); 4] = [
 fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
     let mut out = base.clone();
     match series {
-        "shadows" => out.shadow = effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
+        "shadows" => out.shadow = glfx_effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
         "bloom" => out.post.bloom = p.post.bloom.clone(),
         "scattering" => out.post.scattering = p.post.scattering.clone(),
         "flare" => out.post.flare = p.post.flare.clone(),
@@ -60,7 +60,7 @@ const ROUNDS: usize = 3;
 
 /// Measures every point.
 pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Vec<Point>> {
-    let features = Features::from_effects(&demo::cli::all_effects());
+    let features = Features::from_effects(&glfx::cli::all_effects());
     let ultra_args = Args { preset: PresetName::Ultra, static_shadows: false, lod: None, ..args.clone() };
     let base = Preset::from_args(&ultra_args);
     let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;

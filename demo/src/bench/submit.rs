@@ -1,15 +1,15 @@
 //! P3, the submit cost: what glfx asks of the driver per frame for 100 to 10,000 objects
-//! (GL calls and bytes uploaded, counted by gfx-gl's `counting` layer), batched against the
+//! (GL calls and bytes uploaded, counted by glfx-gl's `counting` layer), batched against the
 //! naive per-object loop. The wall-clock time is kept, but on llvmpipe vertex shading runs
 //! inside the draw call on the calling thread, so there it measures the driver, not glfx.
 
 use std::time::Instant;
 
 use anyhow::Result;
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
-use gfx_gl::counters::{self, GlCounters};
-use gfx_gl::{gl, timing::median, Context};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_gl::counters::{self, GlCounters};
+use glfx_gl::{gl, timing::median, Context};
 
 use super::WARMUP;
 
@@ -66,10 +66,11 @@ fn counted(f: impl FnOnce() -> Result<()>) -> Result<(f64, GlCounters)> {
 /// The submit row for `n` objects.
 pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
     let scene = many_objects(n);
-    let gpu = effects::pbr::GpuScene::new(ctx, &scene)?;
-    let mut pbr = effects::pbr::Pbr::new(ctx, effects::pbr::PbrSettings::HIGH)?;
+    let gpu = glfx_effects::pbr::GpuScene::new(ctx, &scene)?;
+    let mut pbr = glfx_effects::pbr::Pbr::new(ctx, glfx_effects::pbr::PbrSettings::HIGH)?;
     let target = crate::renderer::ldr_target(ctx, (320, 180))?;
-    let naive = effects::shader(ctx, "pbr/pbr.glsl", &[("HAS_SUN", String::new()), ("NAIVE_DRAW", String::new())])?;
+    let naive =
+        glfx_effects::shader(ctx, "pbr/pbr.glsl", &[("HAS_SUN", String::new()), ("NAIVE_DRAW", String::new())])?;
     let (mut batched, mut looped) = (Vec::new(), Vec::new());
     let mut row = SubmitRow {
         objects: n,
@@ -79,7 +80,7 @@ pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
         naive: Default::default(),
     };
     for i in 0..WARMUP + 15 {
-        let frame = effects::pbr::Frame { scene: &scene, camera: &scene.camera, shadow: None };
+        let frame = glfx_effects::pbr::Frame { scene: &scene, camera: &scene.camera, shadow: None };
         let (b, bc) = counted(|| Ok(pbr.render(&gpu, &frame, &target)?))?;
         let (l, lc) = counted(|| {
             naive_loop(&naive, &gpu, &scene, &target);
@@ -98,7 +99,12 @@ pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
 
 /// The per-object loop the batching replaces: material uniforms and the object index set
 /// before each of `n` draw calls.
-fn naive_loop(shader: &gfx_gl::Shader, gpu: &effects::pbr::GpuScene, scene: &Scene, target: &gfx_gl::Framebuffer) {
+fn naive_loop(
+    shader: &glfx_gl::Shader,
+    gpu: &glfx_effects::pbr::GpuScene,
+    scene: &Scene,
+    target: &glfx_gl::Framebuffer,
+) {
     target.bind();
     let p = shader.bind();
     p.set_mat4("u_view_proj", &scene.camera.view_projection());

@@ -34,9 +34,9 @@ pub(crate) use usage;
 pub enum Mode {
     /// The showcase, windowed or `--headless`.
     Run,
-    /// `demo bench`: the cost table.
+    /// `glfx bench`: the cost table.
     Bench,
-    /// `demo soak`: resizes, toggles and reloads for `--frames` frames, checking for leaks.
+    /// `glfx soak`: resizes, toggles and reloads for `--frames` frames, checking for leaks.
     Soak,
 }
 
@@ -173,7 +173,7 @@ fn text(p: &mut lexopt::Parser, flag: &str) -> Result<String, UsageError> {
     v.into_string().map_err(|v| usage!("{flag} '{}': not valid UTF-8", v.to_string_lossy()))
 }
 
-/// `demo --help`. The names of scenes, presets, tone mappers, effects, debug views and timing
+/// `glfx --help`. The names of scenes, presets, tone mappers, effects, debug views and timing
 /// modes come from their tables in [`names`].
 pub fn help() -> String {
     format!(
@@ -181,9 +181,9 @@ pub fn help() -> String {
 glfx demo: a real-time OpenGL 4.3 scene with PBR, shadows and post effects
 
 USAGE:
-    demo [OPTIONS]            run the showcase (a window, or --headless)
-    demo bench [OPTIONS]      render headless and print the cost of each effect
-    demo soak --frames <N>    render headless, resizing, toggling and reloading; fail on leaks
+    glfx [OPTIONS]            run the showcase (a window, or --headless)
+    glfx bench [OPTIONS]      render headless and print the cost of each effect
+    glfx soak --frames <N>    render headless, resizing, toggling and reloading; fail on leaks
 
 OPTIONS:
     -w, --width <N>           width in pixels (default 1280)

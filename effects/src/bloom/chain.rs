@@ -1,7 +1,7 @@
 //! The mip-chain mode: 13-tap downsamples from the input to `mip_count` mips (half resolution
 //! first), then tent upsamples added back up the chain, ending in a half-resolution bloom texture.
 
-use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat, VertexArray};
+use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat, VertexArray};
 
 use super::kernels::threshold_params;
 use super::settings::BloomSettings;
@@ -122,7 +122,7 @@ impl MipChain {
         }
     }
 
-    fn set_up_uniforms(&self, p: &gfx_gl::Program, src: &Texture2D, dst: &Framebuffer) {
+    fn set_up_uniforms(&self, p: &glfx_gl::Program, src: &Texture2D, dst: &Framebuffer) {
         let (sw, sh) = src.size();
         let (w, h) = dst.size();
         p.set_i32("u_source", 0);

@@ -1,12 +1,12 @@
 //! The Gaussian mode: bright pass at reduced resolution, then a separable Gaussian (two passes).
 
-use gfx_gl::{DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat};
+use glfx_gl::{DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat};
 
 use super::kernels::{gaussian_radius, gaussian_weights, integer_taps, linear_taps, threshold_params};
 use super::settings::BloomSettings;
 use crate::common::FullscreenTriangle;
 use crate::Result;
-use gfx_gl::Context;
+use glfx_gl::Context;
 
 /// The reduced-resolution targets.
 struct Targets {

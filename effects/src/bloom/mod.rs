@@ -34,7 +34,7 @@ mod gaussian;
 
 pub use settings::{BloomFormat, BloomMode, BloomResolution, BloomSettings};
 
-use gfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
 use crate::Result;

@@ -1,6 +1,6 @@
 //! Bloom settings, presets and their validation.
 
-use gfx_gl::TextureFormat;
+use glfx_gl::TextureFormat;
 
 use crate::error::check_setting;
 use crate::Result;

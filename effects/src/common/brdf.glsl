@@ -1,6 +1,6 @@
 // Cook-Torrance with GGX D, height-correlated Smith visibility and Schlick Fresnel
 // (Karis 2013, "Real Shading in Unreal Engine 4"; Heitz 2014; Filament's "Physically Based
-// Rendering in Filament"). Mirrors gfx_core::brdf on the CPU, which the render tests compare.
+// Rendering in Filament"). Mirrors glfx_core::brdf on the CPU, which the render tests compare.
 const float PI = 3.14159265358979;
 // Perceptual roughness floor: a = r^2 must keep D's peak 1/(pi a^2) finite in fp16 math.
 const float MIN_PERCEPTUAL_ROUGHNESS = 0.045;

@@ -7,7 +7,7 @@
 
 pub mod sun;
 
-use gfx_gl::{Context, Framebuffer, VertexArray};
+use glfx_gl::{Context, Framebuffer, VertexArray};
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
@@ -47,4 +47,4 @@ impl FullscreenTriangle {
     }
 }
 
-use gfx_gl::gl;
+use glfx_gl::gl;

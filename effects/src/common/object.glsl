@@ -1,5 +1,5 @@
 // Per-object geometry inputs shared by every scene pass (lit, depth, debug views).
-// Vertices are gfx_core::Vertex; `a_object` is a per-instance attribute (divisor 1) whose value
+// Vertices are glfx_core::Vertex; `a_object` is a per-instance attribute (divisor 1) whose value
 // comes from the draw's baseInstance, so one glMultiDrawElementsIndirect draws many objects
 // with no per-object uniform (GL 4.3 has no gl_DrawID).
 #ifdef STAGE_VERTEX

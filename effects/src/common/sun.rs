@@ -10,7 +10,7 @@
 //! there: it is continuous in the direction everywhere. No input gives NaN: a zero or non-finite
 //! direction or matrix gives `fade` 0.
 
-use gfx_core::glam::{Mat2, Mat4, Vec2, Vec3, Vec4};
+use glfx_core::glam::{Mat2, Mat4, Vec2, Vec3, Vec4};
 
 /// How far (in uv, 0..1 across the screen) inside every edge the sun must be for `fade` = 1.
 pub const FADE_INSIDE: f32 = 0.1;
@@ -110,7 +110,7 @@ pub fn sun_screen(view_projection: Mat4, camera_position: Vec3, sun_direction: V
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gfx_core::camera::Camera;
+    use glfx_core::camera::Camera;
 
     fn camera() -> Camera {
         Camera::looking_at(Vec3::new(1.0, 2.0, 3.0), Vec3::new(1.0, 2.0, -10.0), 60f32.to_radians(), 1.5, 0.1, 100.0)

@@ -7,8 +7,8 @@
 
 pub mod text;
 
-use gfx_gl::{gl, Context, Sampler, Shader, Texture2D};
 use glam::Mat4;
+use glfx_gl::{gl, Context, Sampler, Shader, Texture2D};
 
 pub use text::TextOverlay;
 
@@ -70,7 +70,7 @@ impl VertexView {
     /// Draws `scene` showing `attr`, into the bound framebuffer and viewport.
     pub fn draw(&self, scene: &GpuScene, view_proj: &Mat4, attr: VertexAttribute) {
         let _state = scene.context().guard();
-        let _g = gfx_gl::DebugGroup::new("debug-vertex-view");
+        let _g = glfx_gl::DebugGroup::new("debug-vertex-view");
         let i = VertexAttribute::ALL.iter().position(|a| *a == attr).unwrap_or(0);
         let p = self.shaders[i].bind();
         p.set_mat4("u_view_proj", view_proj);
@@ -94,7 +94,7 @@ impl TbnLines {
     /// Draws lines of `length` world units over the bound framebuffer (depth-tested).
     pub fn draw(&self, scene: &GpuScene, view_proj: &Mat4, length: f32) {
         let _state = scene.context().guard();
-        let _g = gfx_gl::DebugGroup::new("debug-tbn-lines");
+        let _g = glfx_gl::DebugGroup::new("debug-tbn-lines");
         let p = self.shader.bind();
         p.set_mat4("u_view_proj", view_proj);
         p.set_f32("u_length", length);
@@ -143,7 +143,7 @@ impl BufferOverlay {
     /// framebuffer. Depth textures are read raw (their compare mode is overridden).
     pub fn draw(&self, tex: &Texture2D, rect: [u32; 4], mode: OverlayMode) {
         let _state = tex.context().guard();
-        let _g = gfx_gl::DebugGroup::new("debug-overlay");
+        let _g = glfx_gl::DebugGroup::new("debug-overlay");
         let shader = match mode {
             OverlayMode::Color { .. } => &self.color,
             OverlayMode::Depth { .. } => &self.depth,

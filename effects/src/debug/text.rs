@@ -1,6 +1,6 @@
 //! A bitmap-font text overlay (8x16 glyphs, ASCII 32..126; `font.bin`, made by `gen_font.py`).
 
-use gfx_gl::{
+use glfx_gl::{
     gl, Buffer, BufferTarget, BufferUsage, Context, Shader, Texture2D, TextureDesc, TextureFormat, VertexArray,
 };
 
@@ -59,7 +59,7 @@ impl TextOverlay {
     pub fn new(ctx: &Context) -> Result<TextOverlay> {
         let _state = ctx.guard();
         let desc = TextureDesc {
-            filter: gfx_gl::Filter::Nearest,
+            filter: glfx_gl::Filter::Nearest,
             ..TextureDesc::target(GLYPH_W * GLYPHS, GLYPH_H, TextureFormat::R8, "debug-font")
         };
         let font = Texture2D::new(ctx, &desc)?;
@@ -77,7 +77,7 @@ impl TextOverlay {
             return;
         }
         let _state = self.font.context().guard();
-        let _g = gfx_gl::DebugGroup::new("debug-text");
+        let _g = glfx_gl::DebugGroup::new("debug-text");
         self.vertices.set_data(&quads, BufferUsage::Dynamic);
         self.vao.attrib_f32(&self.vertices, 0, 2, 16, 0);
         self.vao.attrib_f32(&self.vertices, 1, 2, 16, 8);

@@ -8,7 +8,7 @@
 //! height in NDC is `size_k · scale · (0.5 + 0.5·min(d, 2))`, its half width that over `aspect`
 //! (square on screen). The starburst sits on the light (`t = 0`), the halo on the centre (`t = 1`).
 
-use gfx_core::glam::{Vec2, Vec3};
+use glfx_core::glam::{Vec2, Vec3};
 
 /// A sprite of the atlas (the channel it lives in).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -133,9 +133,9 @@ pub fn layout(
 
 fn finite_pos(x: f32) -> f32 {
     if x.is_finite() {
-        x.clamp(0.0, gfx_core::brdf::FP16_MAX)
+        x.clamp(0.0, glfx_core::brdf::FP16_MAX)
     } else if x == f32::INFINITY {
-        gfx_core::brdf::FP16_MAX
+        glfx_core::brdf::FP16_MAX
     } else {
         0.0
     }

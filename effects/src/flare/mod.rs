@@ -34,8 +34,8 @@ pub mod visibility;
 
 pub use settings::FlareSettings;
 
-use gfx_core::glam::{Vec2, Vec3};
-use gfx_gl::{
+use glfx_core::glam::{Vec2, Vec3};
+use glfx_gl::{
     gl, Context, DebugGroup, Filter, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat, VertexArray, Wrap,
 };
 
@@ -251,7 +251,7 @@ impl Flare {
         let _group = DebugGroup::new("flare");
         let visible = self.is_visible(sun);
         let sprites = if visible { self.sprites(sun, sun_color) } else { Vec::new() };
-        let max = if sprites.is_empty() { gfx_core::brdf::FP16_MAX } else { gfx_core::brdf::FP16_MAX - FLARE_MAX };
+        let max = if sprites.is_empty() { glfx_core::brdf::FP16_MAX } else { glfx_core::brdf::FP16_MAX - FLARE_MAX };
         if output.size().0 == 0 || output.size().1 == 0 {
             return;
         }

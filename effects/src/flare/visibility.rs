@@ -7,7 +7,7 @@
 //! [`RING`] slots (GL 4.3 has no `GL_QUERY_RESULT_NO_WAIT`): the newest available result wins;
 //! a frame whose slots are all in flight issues nothing rather than wait.
 
-use gfx_gl::{Context, Query, QueryKind};
+use glfx_gl::{Context, Query, QueryKind};
 
 /// Slots in the ring: results are used up to `RING - 1` frames late.
 pub const RING: usize = 4;

@@ -14,7 +14,7 @@
 //! References: the thesis (section 2.5.4, "HDR kadro buferis"); Khronos, OpenGL 4.3 core
 //! specification, section 2.3.4 (unsigned 11- and 10-bit floats).
 
-use gfx_gl::{Context, DebugGroup, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 
 use crate::error::Result;
 

@@ -5,8 +5,8 @@
 //! the runs across the smallest gaps are merged (drawing the culled objects between them),
 //! which keeps the GL calls per group bounded whatever the object count.
 
-use gfx_core::Aabb;
 use glam::Mat4;
+use glfx_core::Aabb;
 
 use super::depth_stream::multi_draw;
 use super::gpu_scene::DrawGroup;

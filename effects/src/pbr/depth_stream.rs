@@ -2,11 +2,11 @@
 //! packed stream of their own (12 bytes a vertex instead of the lit pass's 48), and the draw
 //! commands reordered so that closed, unmirrored meshes come first. Their back faces may be
 //! culled: the nearest surface of a closed mesh, seen from any direction, faces the viewer
-//! ([`MeshData::is_closed`](gfx_core::MeshData::is_closed)), so the depth is the same.
+//! ([`MeshData::is_closed`](glfx_core::MeshData::is_closed)), so the depth is the same.
 
-use gfx_core::{Scene, Vertex};
-use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, VertexArray};
 use glam::Mat3;
+use glfx_core::{Scene, Vertex};
+use glfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, VertexArray};
 
 use super::gpu_scene::DrawCommand;
 

@@ -6,9 +6,9 @@
 //! no state change. The object index reaches the shader through a per-instance attribute whose
 //! value is the command's `baseInstance` (see `common/object.glsl`).
 
-use gfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
-use gfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, VertexArray};
 use glam::Mat4;
+use glfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
+use glfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, VertexArray};
 
 use super::depth_stream::{depth_order, multi_draw, DepthStream};
 use super::lod::{pool_meshes, LodTable};
@@ -96,7 +96,7 @@ impl GpuScene {
     /// back to a 1-pixel default with a warning naming the file.
     pub fn new(ctx: &Context, scene: &Scene) -> Result<GpuScene> {
         let _state = ctx.guard();
-        scene.validate().map_err(|e| gfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
+        scene.validate().map_err(|e| glfx_gl::GlError::Invalid { what: "scene".into(), message: e.to_string() })?;
         let (vertices, indices, lod) = pool_meshes(scene);
         let textures = upload_textures(ctx, scene)?;
         let mesh_bounds: Vec<Aabb> = scene.meshes.iter().map(|m| m.aabb()).collect();
@@ -176,13 +176,13 @@ impl GpuScene {
     /// Chooses every object's level of detail for `camera` on a viewport `viewport_height`
     /// pixels tall: the coarsest level whose geometric error, projected at the object's
     /// nearest point, is at most `max_error_px` pixels (0: full detail). Meshes without levels
-    /// ([`Scene::lods`](gfx_core::Scene)) stay full. When a choice changes, the draw commands
+    /// ([`Scene::lods`](glfx_core::Scene)) stay full. When a choice changes, the draw commands
     /// are re-uploaded (20 bytes an object) and the revision moves, so a cached shadow map is
     /// redrawn; returns whether one did.
     pub fn select_lod(
         &mut self,
         scene: &Scene,
-        camera: &gfx_core::Camera,
+        camera: &glfx_core::Camera,
         viewport_height: u32,
         max_error_px: f32,
     ) -> bool {
@@ -303,7 +303,7 @@ impl GpuScene {
     /// The naive reference loop for the benchmark: `per_object(item)` (which sets that item's
     /// uniforms), one `glUniform` of the object index and one draw call per object. The program
     /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object`).
-    pub fn draw_naive(&self, program: &gfx_gl::Program, mut per_object: impl FnMut(usize)) {
+    pub fn draw_naive(&self, program: &glfx_gl::Program, mut per_object: impl FnMut(usize)) {
         self.bind();
         let loc = program.location("u_object");
         for (c, &item) in self.commands.iter().zip(&self.order) {
@@ -342,7 +342,7 @@ fn sorted_items(scene: &Scene, item_bounds: &[Aabb]) -> Vec<usize> {
     order.sort_by_cached_key(|&i| {
         let it = &scene.items[i];
         let f = MaterialFeatures::of(&scene.materials[it.material.0 as usize]);
-        (f.bits(), it.material, it.mesh, gfx_core::aabb::morton_code(&bounds, item_bounds[i].center()))
+        (f.bits(), it.material, it.mesh, glfx_core::aabb::morton_code(&bounds, item_bounds[i].center()))
     });
     order
 }
@@ -469,9 +469,9 @@ mod tests {
     #[test]
     fn groups_go_by_features_then_front_to_back_with_the_ground_last() {
         let plain = MaterialFeatures::default();
-        let textured = MaterialFeatures::of(&gfx_core::Material {
+        let textured = MaterialFeatures::of(&glfx_core::Material {
             albedo_map: Some(TextureId(0)),
-            ..gfx_core::Material::default()
+            ..glfx_core::Material::default()
         });
         let ball = |z: f32| Aabb::new(Vec3::new(-0.4, 0.0, z - 0.4), Vec3::new(0.4, 0.8, z + 0.4));
         let ground = Aabb::new(Vec3::new(-10.0, 0.0, -10.0), Vec3::new(10.0, 0.0, 10.0));

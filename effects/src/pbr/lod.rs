@@ -1,11 +1,11 @@
 //! The scene's levels of detail on the GPU: every level of every mesh lives in the shared
 //! vertex and index buffers, and an object's draw command points at the level chosen for the
-//! camera ([`gfx_core::lod`]). Choosing is per object and per frame on the CPU; the commands
+//! camera ([`glfx_core::lod`]). Choosing is per object and per frame on the CPU; the commands
 //! are re-uploaded only when a choice changes.
 
-use gfx_core::lod::choose_level;
-use gfx_core::{Aabb, Camera, Scene, Vertex};
 use glam::Mat3;
+use glfx_core::lod::choose_level;
+use glfx_core::{Aabb, Camera, Scene, Vertex};
 
 use super::gpu_scene::DrawCommand;
 
@@ -29,7 +29,7 @@ pub(crate) fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, LodTable) {
     let (mut vertices, mut indices) = (Vec::new(), Vec::new());
     let mut table = LodTable { ranges: Vec::new(), errors: Vec::new() };
     for (i, m) in scene.meshes.iter().enumerate() {
-        let id = gfx_core::MeshId(i as u32);
+        let id = glfx_core::MeshId(i as u32);
         let coarser = scene.lods.iter().find(|l| l.mesh == id).map(|l| l.coarser.as_slice()).unwrap_or(&[]);
         let mut ranges = Vec::new();
         for mesh in std::iter::once(m).chain(coarser.iter().map(|c| &c.mesh)) {
@@ -38,8 +38,8 @@ pub(crate) fn pool_meshes(scene: &Scene) -> (Vec<Vertex>, Vec<u32>, LodTable) {
                 count: mesh.indices.len() as u32,
                 base_vertex: vertices.len() as i32,
             });
-            // The GPU copy in vertex-cache order (gfx_core::vertex_cache): the same triangles.
-            let (v, i) = gfx_core::vertex_cache::optimize(&mesh.interleaved(), &mesh.indices);
+            // The GPU copy in vertex-cache order (glfx_core::vertex_cache): the same triangles.
+            let (v, i) = glfx_core::vertex_cache::optimize(&mesh.interleaved(), &mesh.indices);
             vertices.extend(v);
             indices.extend(i);
         }

@@ -1,6 +1,6 @@
 //! Which maps a material samples, and how its textures fall back.
 
-use gfx_core::{Material, Scene, TextureId};
+use glfx_core::{Material, Scene, TextureId};
 
 /// The maps a material samples. Each set bit becomes a `#define` of the lit program, so a
 /// material without, say, a normal map runs no TBN code.

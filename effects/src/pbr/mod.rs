@@ -36,8 +36,8 @@ pub mod settings;
 
 use std::collections::HashMap;
 
-use gfx_core::{Camera, Scene};
-use gfx_gl::{gl, Context, Framebuffer, Program, Shader};
+use glfx_core::{Camera, Scene};
+use glfx_gl::{gl, Context, Framebuffer, Program, Shader};
 
 pub use gpu_scene::{DrawGroup, GpuScene};
 pub use material::{MaterialFeatures, TextureUsage};
@@ -213,7 +213,7 @@ impl Pbr {
     /// Draws every group of `gpu` into `target` (which must have a depth attachment).
     pub fn render(&mut self, gpu: &GpuScene, frame: &Frame, target: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
-        let _g = gfx_gl::DebugGroup::new("pbr");
+        let _g = glfx_gl::DebugGroup::new("pbr");
         target.bind();
         unsafe {
             gl::Enable(gl::DEPTH_TEST);

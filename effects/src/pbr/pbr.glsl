@@ -1,5 +1,5 @@
 // Forward physically based lighting: Cook-Torrance GGX, metallic/roughness (Karis 2013).
-// Variants (set by effects::pbr from the material and the scene):
+// Variants (set by glfx_effects::pbr from the material and the scene):
 //   HAS_ALBEDO_MAP, HAS_NORMAL_MAP, HAS_ROUGHNESS_MAP, HAS_METALLIC_MAP  - material maps
 //   HAS_SUN                                                              - a sun above the horizon
 //   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)

@@ -1,14 +1,14 @@
 //! Receiver planes: flat casters that can shadow nothing.
 //!
-//! A flat mesh ([`MeshData::plane`](gfx_core::MeshData::plane)) occludes only what lies behind
+//! A flat mesh ([`MeshData::plane`](glfx_core::MeshData::plane)) occludes only what lies behind
 //! its plane as the light sees it. When every other object's bounds lie on one side of the
 //! plane and the light is on that side too, the plane shadows nothing, and its own surface,
 //! which faces the light, compares lit whether the map holds its depth or the cleared far
 //! depth. The depth pass then skips it: on the spheres scene that is the ground, whose two
 //! triangles filled every texel of the 2048² map.
 
-use gfx_core::{Aabb, Scene};
 use glam::{Mat3, Mat4, Vec3};
+use glfx_core::{Aabb, Scene};
 
 /// A mesh's plane `(n, d)` in object space, if it is flat.
 pub(crate) type MeshPlane = Option<(Vec3, f32)>;
@@ -96,7 +96,7 @@ pub(crate) fn to_light(clip_from_world: &Mat4) -> Vec3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use gfx_core::{primitives, Camera, Material, Sun};
+    use glfx_core::{primitives, Camera, Material, Sun};
 
     fn scene(sphere_y: f32) -> Scene {
         let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, 1.0, 1.0, 0.1, 60.0));
@@ -134,7 +134,7 @@ mod tests {
     fn the_light_direction_comes_from_the_light_matrix() {
         let to = Vec3::new(0.5, 1.0, 0.3).normalize();
         let bounds = Aabb::new(Vec3::splat(-3.0), Vec3::splat(3.0));
-        let m = gfx_core::light::fit_directional(-to, &bounds, 2048, true);
+        let m = glfx_core::light::fit_directional(-to, &bounds, 2048, true);
         let got = to_light(&m.view_projection);
         assert!((got - to).length() < 1e-5, "{got}");
     }

@@ -17,15 +17,15 @@
 //! or behind a wall) runs no pass and adds no shader code (each layer is a `#define`).
 //! Scattering and flare need the scene depth; without it they are skipped.
 //!
-//! The whole chain runs under one [`gfx_gl::StateGuard`]: the host's GL state is recorded once
+//! The whole chain runs under one [`glfx_gl::StateGuard`]: the host's GL state is recorded once
 //! and restored once per [`PostChain::apply`], however many passes run.
 
 mod settings;
 
 pub use settings::{PostFeatures, PostSettings};
 
-use gfx_core::Sun;
-use gfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
+use glfx_core::Sun;
+use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
 
 use crate::tonemap::Layers;
 use glam::{Mat4, Vec3};
@@ -263,7 +263,7 @@ impl PostChain {
 /// The input must match the chain's size, and the depth the colour's.
 fn check_input(input: &PostInput, size: (u32, u32)) -> Result<()> {
     let bad = |what: &str, got: (u32, u32)| {
-        Err(gfx_gl::GlError::Invalid {
+        Err(glfx_gl::GlError::Invalid {
             what: format!("post chain input {what}"),
             message: format!("is {}x{}, the chain is {}x{} (call resize)", got.0, got.1, size.0, size.1),
         }
@@ -277,7 +277,7 @@ fn check_input(input: &PostInput, size: (u32, u32)) -> Result<()> {
             return bad("depth", d.size());
         }
         if !matches!(d.desc().format, TextureFormat::Depth24 | TextureFormat::Depth32f) {
-            return Err(gfx_gl::GlError::Invalid {
+            return Err(glfx_gl::GlError::Invalid {
                 what: "post chain input depth".into(),
                 message: format!("format {:?} is not a depth format", d.desc().format),
             }

@@ -32,8 +32,8 @@ mod settings;
 
 pub use settings::{ScatteringSettings, MAX_SAMPLES, REFERENCE_SAMPLES};
 
-use gfx_core::glam::{Mat2, Vec3};
-use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
+use glfx_core::glam::{Mat2, Vec3};
+use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
 
 use crate::common::sun::SunScreen;
 use crate::common::FullscreenTriangle;
@@ -73,7 +73,7 @@ pub fn reduced_size(size: (u32, u32), downsample: u32) -> (u32, u32) {
 
 /// `v` with NaN → 0 and each channel clamped to `[0, 65504]`.
 pub fn sanitize_color(v: Vec3) -> Vec3 {
-    let f = |x: f32| if x.is_nan() { 0.0 } else { x.clamp(0.0, gfx_core::brdf::FP16_MAX) };
+    let f = |x: f32| if x.is_nan() { 0.0 } else { x.clamp(0.0, glfx_core::brdf::FP16_MAX) };
     Vec3::new(f(v.x), f(v.y), f(v.z))
 }
 

@@ -1,10 +1,10 @@
 //! Fitting each cascade's light box, and the bias arithmetic. Plain maths, no GL.
 
-use gfx_core::light::{
+use glam::{Vec2, Vec3};
+use glfx_core::light::{
     cascade_splits, fit_directional, fit_directional_points, fit_directional_sphere, light_basis, DEPTH_PADDING,
 };
-use gfx_core::{Aabb, Camera, LightMatrices};
-use glam::{Vec2, Vec3};
+use glfx_core::{Aabb, Camera, LightMatrices};
 
 use super::settings::{PcfKernel, ShadowSettings};
 

@@ -2,9 +2,9 @@
 //!
 //! **Pass.** The casters are drawn depth-only from the sun into a `Depth32f` atlas (Williams
 //! 1978, "Casting curved shadows on curved surfaces"). The light's orthographic box comes from
-//! [`gfx_core::light`]: with one cascade it is fitted to the casters' bounds
-//! ([`fit_directional`](gfx_core::light::fit_directional)); with 2–4 cascades the camera
-//! frustum is split by Zhang's practical scheme ([`cascade_splits`](gfx_core::light::cascade_splits),
+//! [`glfx_core::light`]: with one cascade it is fitted to the casters' bounds
+//! ([`fit_directional`](glfx_core::light::fit_directional)); with 2–4 cascades the camera
+//! frustum is split by Zhang's practical scheme ([`cascade_splits`](glfx_core::light::cascade_splits),
 //! Zhang et al. 2006, "Parallel-split shadow maps") and each slice gets its own tile of the
 //! atlas (Dimitrov 2007, "Cascaded Shadow Maps"). With `snap_to_texels` the boxes move in whole
 //! texels (and cascades fit their slice's bounding sphere) so edges do not swim (Microsoft,
@@ -47,11 +47,11 @@ pub mod pcf;
 pub mod poisson;
 pub mod settings;
 
-use gfx_core::{Camera, Sun};
-use gfx_gl::{
+use glam::{Mat4, Vec3};
+use glfx_core::{Camera, Sun};
+use glfx_gl::{
     gl, Context, DebugGroup, Filter, Framebuffer, Program, Shader, Texture2D, TextureDesc, TextureFormat, Wrap,
 };
-use glam::{Mat4, Vec3};
 
 pub use atlas::{atlas_matrix, AtlasLayout};
 pub use fit::{fit_cascades, normal_offset_world, Cascade};
@@ -106,7 +106,7 @@ pub trait ShadowCaster {
         self.draw_geometry();
     }
     /// World bounds of every caster.
-    fn bounds(&self) -> gfx_core::Aabb;
+    fn bounds(&self) -> glfx_core::Aabb;
     /// A value that changes whenever the casters' geometry or transforms change, unique across
     /// casters; `None` (the default) means unknown, and the map is redrawn every frame.
     fn revision(&self) -> Option<u64> {

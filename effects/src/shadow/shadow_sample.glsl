@@ -48,7 +48,7 @@ uniform float u_shadow_active;
 
 // Interleaved gradient noise (Jimenez 2014) of the pixel centre in [0, 1): a cheap
 // deterministic hash whose neighbouring values are well spread. Mirrored by
-// effects::shadow::poisson::interleaved_gradient_noise.
+// glfx_effects::shadow::poisson::interleaved_gradient_noise.
 float shadow_pixel_noise() {
     return fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
 }
@@ -72,7 +72,7 @@ float shadow_tap(vec2 uv, float depth, vec4 clamp_rect) {
 #if defined(SHADOW_GRID_RADIUS) && !defined(SHADOW_PCF_GRID_NAIVE)
 // Pair k (0..R) of one axis at sub-texel f: (weight, offset past texel -R + 2k). The grid of
 // (2R+1)^2 taps one texel apart weighs each axis's 2R+2 texels (1-f, 1, ..., 1, f); one
-// bilinear compare between each pair of neighbours gives the same weights (effects::shadow::pcf).
+// bilinear compare between each pair of neighbours gives the same weights (glfx_effects::shadow::pcf).
 vec2 shadow_grid_pair(int k, float f) {
     float a = k == 0 ? 1.0 - f : 1.0;
     float b = k == SHADOW_GRID_RADIUS ? f : 1.0;

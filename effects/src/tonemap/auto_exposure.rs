@@ -1,7 +1,7 @@
 //! Auto exposure's GPU state: the log-luminance mip chain and the 1x1 adapted-luminance
 //! ping-pong, plus the adaptation math as plain functions.
 
-use gfx_gl::{Context, DebugGroup, Filter, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat, Wrap};
+use glfx_gl::{Context, DebugGroup, Filter, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat, Wrap};
 
 use super::settings::AutoExposureSettings;
 use crate::common::FullscreenTriangle;

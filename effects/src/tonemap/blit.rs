@@ -1,6 +1,6 @@
 //! A plain full-screen copy pass: the cost floor of any post effect.
 
-use gfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
 use crate::error::Result;

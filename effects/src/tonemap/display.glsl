@@ -2,7 +2,7 @@
 // that tone-map their own output: for a frame with no post effect between the lit pass and the
 // display, the lit (and sky) shaders write display-encoded colour straight into the LDR target,
 // and there is no HDR target and no tone-mapping pass. Build such a program with
-// effects::tonemap::display_defines() and set the uniforms with set_display_uniforms().
+// glfx_effects::tonemap::display_defines() and set the uniforms with set_display_uniforms().
 //   vec3 display_encode(vec3 c)      tone-mapped colour -> display
 //   vec3 display_output(vec3 hdr)    exposure -> operator -> encode, as the pass does
 // Encode defines: ENCODE_GAMMA (pow(x, 1/g)), ENCODE_BY_TARGET (the target is SRGB8_ALPHA8 with

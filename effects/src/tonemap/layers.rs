@@ -13,7 +13,7 @@
 //! lookups in every pixel cost llvmpipe 13× a copy pass, the clear plus the sprites' own pixels
 //! well under one.
 
-use gfx_gl::{Program, Texture2D};
+use glfx_gl::{Program, Texture2D};
 
 /// How the bloom texture combines with the input.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -33,7 +33,7 @@ pub use blit::Blit;
 pub use layers::{BloomBlend, Layers};
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 
-use gfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
 use crate::error::Result;
@@ -65,14 +65,14 @@ pub fn display_defines(s: &TonemapSettings) -> Option<Vec<(&'static str, String)
 /// Whether display output into `target` can leave the sRGB encode to GL: the exact sRGB curve
 /// and an `SRGB8_ALPHA8` colour attachment, written with `GL_FRAMEBUFFER_SRGB` on. The shader
 /// then skips its three `pow`s per pixel (`ENCODE_BY_TARGET`).
-pub fn encodes_in_target(s: &TonemapSettings, target: &gfx_gl::Framebuffer) -> bool {
+pub fn encodes_in_target(s: &TonemapSettings, target: &glfx_gl::Framebuffer) -> bool {
     matches!(s.encode, Encode::Srgb)
         && target.color_count() > 0
-        && target.color(0).desc().format == gfx_gl::TextureFormat::Srgb8Alpha8
+        && target.color(0).desc().format == glfx_gl::TextureFormat::Srgb8Alpha8
 }
 
 /// Sets `tonemap/display.glsl`'s uniforms on the bound `program`.
-pub fn set_display_uniforms(program: &gfx_gl::Program, s: &TonemapSettings) {
+pub fn set_display_uniforms(program: &glfx_gl::Program, s: &TonemapSettings) {
     program.set_f32("u_exposure", s.exposure);
     if let Encode::Gamma(g) = s.encode {
         program.set_f32("u_inv_gamma", 1.0 / g);

@@ -1,4 +1,4 @@
-// Tone-mapping operators. Mirrors effects::tonemap::curves (same formulas, same order).
+// Tone-mapping operators. Mirrors glfx_effects::tonemap::curves (same formulas, same order).
 // Exactly one OP_* define selects the operator used by tonemap().
 #pragma once
 #include "../common/color.glsl"

@@ -7,12 +7,12 @@
 
 use std::cell::RefCell;
 
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
-use effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
-use gfx_gl::{Context, Framebuffer};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_gl::{Context, Framebuffer};
 
 /// glfx's objects, on the paint thread only.
 pub struct GlfxView {
@@ -56,7 +56,7 @@ fn scene() -> Scene {
 /// Creates the view for the context current on this thread. Call once, with the context current.
 pub fn init(ctx: Context) -> Result<(), String> {
     let scene = scene();
-    let err = |e: effects::EffectError| e.to_string();
+    let err = |e: glfx_effects::EffectError| e.to_string();
     let gpu = GpuScene::new(&ctx, &scene).map_err(err)?;
     let pbr = Pbr::new(&ctx, PbrSettings { shadows: false, ..PbrSettings::HIGH }).map_err(err)?;
     let settings =
@@ -81,7 +81,7 @@ pub fn paint(exposure: f32, bloom: f32, t: f32) -> Result<(), String> {
 }
 
 impl GlfxView {
-    fn paint(&mut self, exposure: f32, bloom: f32, t: f32) -> effects::Result<()> {
+    fn paint(&mut self, exposure: f32, bloom: f32, t: f32) -> glfx_effects::Result<()> {
         let target = Framebuffer::current(&self.ctx)?;
         let size = target.size();
         if self.hdr.as_ref().is_none_or(|h| h.size() != size) {
@@ -90,7 +90,7 @@ impl GlfxView {
         }
         let tm = self.post.settings().tonemap.clone();
         if tm.exposure != exposure {
-            self.post.set_tonemap(effects::tonemap::TonemapSettings { exposure, ..tm })?;
+            self.post.set_tonemap(glfx_effects::tonemap::TonemapSettings { exposure, ..tm })?;
         }
         if self.post.settings().bloom.strength != bloom {
             self.post.set_bloom_strength(bloom)?;

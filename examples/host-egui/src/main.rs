@@ -21,7 +21,7 @@ use std::ffi::CString;
 use std::sync::{Arc, Mutex};
 
 use eframe::{egui, egui_glow};
-use gfx_gl::{AdoptOptions, Context};
+use glfx_gl::{AdoptOptions, Context};
 
 /// Command-line options.
 #[derive(Clone)]

@@ -4,7 +4,7 @@
 //! The host opens an SDL2 window and a GL 4.3 core context with the `sdl2` crate itself, draws
 //! its own scene with raw `gl` calls into its own RGBA16F texture and depth texture
 //! ([`scene::HostScene`]), then hands those to glfx as borrowed handles: bloom, light scattering
-//! and tone mapping run through [`effects::post::PostChain`] and present into the host's default
+//! and tone mapping run through [`glfx_effects::post::PostChain`] and present into the host's default
 //! framebuffer. glfx creates no window and no context, deletes nothing of the host's, and leaves
 //! the host's GL state as it found it.
 //!
@@ -14,10 +14,10 @@
 
 mod scene;
 
-use effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
-use gfx_core::Sun;
-use gfx_gl::{AdoptOptions, Context, Framebuffer, Texture2D, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::Sun;
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_gl::{AdoptOptions, Context, Framebuffer, Texture2D, TextureFormat};
 use sdl2::video::GLProfile;
 
 struct Args {
@@ -85,7 +85,7 @@ fn main() {
 fn camera(size: (u32, u32), t: f32) -> (Mat4, Vec3) {
     let eye = Vec3::new(0.6 * (t * 0.3).sin(), 1.4, 7.0);
     let aspect = size.0 as f32 / size.1 as f32;
-    let cam = gfx_core::Camera::looking_at(eye, Vec3::new(0.0, 2.2, 0.0), 55f32.to_radians(), aspect, 0.1, 100.0);
+    let cam = glfx_core::Camera::looking_at(eye, Vec3::new(0.0, 2.2, 0.0), 55f32.to_radians(), aspect, 0.1, 100.0);
     (cam.view_projection(), eye)
 }
 

@@ -307,7 +307,7 @@ fn texgen_height_to_normal_agrees_with_analytic_bump() {
     assert!(worst < 0.01, "worst component error {worst}");
 }
 
-/// Not a test of speed: `cargo test --release -p gfx-core texgen -- --ignored --nocapture`
+/// Not a test of speed: `cargo test --release -p glfx-core texgen -- --ignored --nocapture`
 /// prints how long all five sets take at 512².
 #[test]
 #[ignore]

@@ -1,7 +1,7 @@
 use crate::util::{assert_close, Rng};
-use gfx_core::glam::{Mat3, Mat4, Vec3};
-use gfx_core::light::{cascade_splits, fit_directional, fit_directional_points, fit_directional_sphere, light_basis};
-use gfx_core::{Aabb, LightMatrices};
+use glfx_core::glam::{Mat3, Mat4, Vec3};
+use glfx_core::light::{cascade_splits, fit_directional, fit_directional_points, fit_directional_sphere, light_basis};
+use glfx_core::{Aabb, LightMatrices};
 
 #[test]
 fn aabb_basics() {
@@ -134,7 +134,7 @@ fn fit_contains_corners_and_is_tight() {
 
 #[test]
 fn frustum_points_fit_and_depth_is_tight() {
-    let cam = gfx_core::Camera::new(Vec3::new(3.0, 2.0, 1.0), 0.3, -0.2, 1.0, 1.77, 0.1, 200.0);
+    let cam = glfx_core::Camera::new(Vec3::new(3.0, 2.0, 1.0), 0.3, -0.2, 1.0, 1.77, 0.1, 200.0);
     let pts = cam.frustum_corners_world(0.1, 12.0);
     for d in test_directions() {
         let lm = fit_directional_points(d, &pts, 1024, true);

@@ -2,8 +2,8 @@
 //! 1-pixel default) that names the file and the cause; none panics or exhausts memory.
 
 use crate::util::temp_dir;
-use gfx_core::texture_file::{decode_image, MAX_TEXTURE_SIZE};
-use gfx_core::{load_obj, parse_obj, viewer, Scene, TextureSource};
+use glfx_core::texture_file::{decode_image, MAX_TEXTURE_SIZE};
+use glfx_core::{load_obj, parse_obj, viewer, Scene, TextureSource};
 use std::fs;
 use std::path::Path;
 
@@ -123,7 +123,7 @@ fn mtl_textures_missing_not_images_or_huge_fall_back_to_one_pixel() {
     fs::create_dir_all(dir.join("sub")).unwrap();
     fs::write(dir.join("m.obj"), "mtllib m.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\n").unwrap();
     let model = load_obj(&dir.join("m.obj")).unwrap();
-    let mut scene = Scene::new(gfx_core::Camera::default());
+    let mut scene = Scene::new(glfx_core::Camera::default());
     scene.add_obj(model);
     let warnings = scene.decode_texture_files();
     assert_eq!(warnings.len(), 4, "{warnings:#?}");

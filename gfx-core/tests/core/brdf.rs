@@ -1,6 +1,6 @@
 use crate::util::{assert_close, Rng};
-use gfx_core::brdf::*;
-use gfx_core::glam::Vec3;
+use glfx_core::brdf::*;
+use glfx_core::glam::Vec3;
 use std::f32::consts::PI;
 
 #[test]

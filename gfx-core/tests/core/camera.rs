@@ -1,7 +1,7 @@
 use crate::util::{assert_close, assert_mat_rows};
-use gfx_core::camera::MAX_PITCH;
-use gfx_core::glam::{Mat3, Vec3, Vec4};
-use gfx_core::Camera;
+use glfx_core::camera::MAX_PITCH;
+use glfx_core::glam::{Mat3, Vec3, Vec4};
+use glfx_core::Camera;
 use std::f32::consts::{FRAC_PI_2, PI};
 
 fn cam(position: Vec3, yaw: f32, pitch: f32) -> Camera {

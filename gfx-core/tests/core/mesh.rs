@@ -1,6 +1,6 @@
-use gfx_core::glam::{Mat4, Vec2, Vec3, Vec4};
-use gfx_core::primitives::{cube, cylinder, plane, uv_sphere};
-use gfx_core::{MeshData, Vertex};
+use glfx_core::glam::{Mat4, Vec2, Vec3, Vec4};
+use glfx_core::primitives::{cube, cylinder, plane, uv_sphere};
+use glfx_core::{MeshData, Vertex};
 
 /// Bound on [`tbn_error`] for every mesh the tests build: a few f32 ulps (1.19e-7) of
 /// normalisation and Gram-Schmidt rounding. Measured max 2.4e-7 (the UV sphere's recomputed
@@ -209,7 +209,7 @@ fn transform_keeps_frames_and_winding() {
     let transforms = [
         Mat4::from_scale_rotation_translation(
             Vec3::new(2.0, 0.5, 1.0),
-            gfx_core::glam::Quat::from_rotation_y(0.7),
+            glfx_core::glam::Quat::from_rotation_y(0.7),
             Vec3::ONE,
         ),
         Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0)),

@@ -1,7 +1,7 @@
 use crate::mesh::{tbn_error, MAX_TBN_ERROR};
 use crate::util::temp_dir;
-use gfx_core::glam::{Vec2, Vec3};
-use gfx_core::{load_obj, CoreError, Scene, TextureSource};
+use glfx_core::glam::{Vec2, Vec3};
+use glfx_core::{load_obj, CoreError, Scene, TextureSource};
 use std::fs;
 
 const QUAD: &str = "\

@@ -1,7 +1,7 @@
-use gfx_core::glam::{Mat4, Vec3};
-use gfx_core::primitives::{cube, plane};
-use gfx_core::scene::SceneStats;
-use gfx_core::{Material, MaterialId, MeshId, Scene, Sun, TextureDesc, TextureId, TextureSource};
+use glfx_core::glam::{Mat4, Vec3};
+use glfx_core::primitives::{cube, plane};
+use glfx_core::scene::SceneStats;
+use glfx_core::{Material, MaterialId, MeshId, Scene, Sun, TextureDesc, TextureId, TextureSource};
 
 fn sample_scene() -> Scene {
     let mut s = Scene::default();

@@ -1,6 +1,6 @@
 //! Shared helpers: a deterministic RNG, approximate comparisons, temp dirs.
 
-use gfx_core::glam::{Mat4, Vec3};
+use glfx_core::glam::{Mat4, Vec3};
 use std::path::PathBuf;
 
 /// xorshift64* — small, deterministic, good enough for tests.

@@ -1,4 +1,4 @@
-//! Render tests of `effects::bloom` against independent CPU references:
+//! Render tests of `glfx_effects::bloom` against independent CPU references:
 //! - the Gaussian bright pass against a CPU box average of the soft-threshold curve;
 //! - the separable (and tap-shared) Gaussian against a direct 2-D convolution;
 //! - the mip chain against an f64 CPU implementation of the same 13-tap / tent filters;
@@ -11,9 +11,9 @@
 mod reference;
 mod support;
 
-use effects::bloom::{Bloom, BloomFormat, BloomMode, BloomSettings};
-use effects::EffectError;
-use gfx_gl::TextureFormat;
+use glfx_effects::bloom::{Bloom, BloomFormat, BloomMode, BloomSettings};
+use glfx_effects::EffectError;
+use glfx_gl::TextureFormat;
 use glfx_tests::quad::target;
 use glfx_tests::{assert_close, with_gl, Tolerance};
 use reference::{direct_gaussian, expected_composite, prefilter_texel, read_rgb, reference_chain, rgb_at, to_rgba};

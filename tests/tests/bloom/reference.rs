@@ -1,8 +1,8 @@
 //! CPU references for the bloom tests: RGB image helpers, bilinear sampling, the first pass's
 //! per-texel guard, the expected composites, a direct 2-D Gaussian and an f64 mip chain.
 
-use effects::bloom::kernels::{soft_threshold, threshold_params};
-use effects::bloom::BloomSettings;
+use glfx_effects::bloom::kernels::{soft_threshold, threshold_params};
+use glfx_effects::bloom::BloomSettings;
 
 pub(crate) type Rgb = [f64; 3];
 

@@ -1,8 +1,8 @@
 //! Shared helpers for the bloom tests: texture upload, the test scene, peak / point-spread /
 //! NaN-spread measurements and the timing loop.
 
-use effects::bloom::Bloom;
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_effects::bloom::Bloom;
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::gl;
 
 pub(crate) fn upload(ctx: &Context, w: u32, h: u32, format: TextureFormat, px: &[f32]) -> Texture2D {

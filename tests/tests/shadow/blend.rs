@@ -1,10 +1,10 @@
 //! Cascade blending: the edge of a long wall's shadow runs across a cascade split; the
 //! visibility is probed along lines of pixels that follow the edge across the split.
 
-use effects::shadow::{ShadowMap, ShadowSettings};
-use gfx_core::glam::Vec3;
-use gfx_core::{Camera, Sun};
-use gfx_gl::Context;
+use glfx_core::glam::Vec3;
+use glfx_core::{Camera, Sun};
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_gl::Context;
 
 use crate::gpu::{probe, TestCaster};
 use crate::scene::{boxed, ground};

@@ -2,10 +2,10 @@
 //! unchanged, and it is then the map a fresh pass draws, texel for texel. Moving the sun,
 //! updating transforms, a caster without a revision, or `cache: false` redraw.
 
-use effects::pbr::GpuScene;
-use effects::shadow::{ShadowMap, ShadowSettings};
-use gfx_core::glam::{Mat4, Vec3};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_core::glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::pbr::GpuScene;
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 
 use crate::gpu::TestCaster;

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use gfx_core::glam::{Mat4, Vec3};
+use glfx_core::glam::{Mat4, Vec3};
 use glfx_tests::quad::gl;
 
 use crate::scene::{boxed, ground, Object, Shape};

@@ -5,10 +5,10 @@
 //! mirrored objects are drawn double-sided. The image-level effect is in the ray-traced
 //! accuracy test (`LOW` against `LOW+no_cull`, `MEDIUM` against `MEDIUM+no_cull`).
 
-use effects::pbr::GpuScene;
-use effects::shadow::{DepthCulling, ShadowMap, ShadowSettings};
-use gfx_core::glam::{Mat4, Vec3};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_core::glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::pbr::GpuScene;
+use glfx_effects::shadow::{DepthCulling, ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 
 use crate::gpu::{camera_target, render_visibility};

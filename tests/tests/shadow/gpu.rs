@@ -1,11 +1,11 @@
 //! The GPU side: a ShadowCaster following the geometry contract of common/object.glsl, the
 //! visibility and probe shaders, and the helpers that render and check their images.
 
-use effects::shadow::{DepthCulling, ShadowCaster, ShadowMap, ShadowSettings};
-use gfx_core::glam::Vec3;
-use gfx_core::primitives::{cube, plane, uv_sphere};
-use gfx_core::{Aabb, Camera, MeshData, Sun};
-use gfx_gl::{
+use glfx_core::glam::Vec3;
+use glfx_core::primitives::{cube, plane, uv_sphere};
+use glfx_core::{Aabb, Camera, MeshData, Sun};
+use glfx_effects::shadow::{DepthCulling, ShadowCaster, ShadowMap, ShadowSettings};
+use glfx_gl::{
     Buffer, BufferTarget, BufferUsage, Context, Framebuffer, GpuMesh, Shader, Texture2D, TextureDesc, TextureFormat,
 };
 use glfx_tests::quad::gl;
@@ -101,7 +101,7 @@ impl ShadowCaster for TestCaster {
         self.draw(false);
     }
 
-    fn draw_depth(&self, cull: DepthCulling, _clip_from_world: &gfx_core::glam::Mat4) {
+    fn draw_depth(&self, cull: DepthCulling, _clip_from_world: &glfx_core::glam::Mat4) {
         self.draw(cull.closed_back_faces);
     }
 
@@ -166,7 +166,7 @@ pub(crate) fn test_shader(
     src: &'static str,
     defines: Vec<(&'static str, String)>,
 ) -> Shader {
-    effects::register_shaders(ctx);
+    glfx_effects::register_shaders(ctx);
     ctx.shaders().borrow_mut().add_embedded(&[(name, src)]);
     let defines: Vec<(String, String)> = defines.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
     Shader::load(ctx, name, &defines).unwrap_or_else(|e| panic!("{e}"))

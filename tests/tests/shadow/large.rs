@@ -2,9 +2,9 @@
 //! map fitted to the casters has ~3 cm texels, while the first cascade of HIGH and ULTRA has a
 //! fraction of that near the camera. Seen close up, the single map misclassifies more pixels.
 
-use effects::shadow::ShadowSettings;
-use gfx_core::glam::Vec3;
-use gfx_core::Camera;
+use glfx_core::glam::Vec3;
+use glfx_core::Camera;
+use glfx_effects::shadow::ShadowSettings;
 use glfx_tests::with_gl;
 
 use crate::cost::cost_scene;

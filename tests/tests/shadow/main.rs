@@ -1,4 +1,4 @@
-//! Render tests of `effects::shadow`: shadow visibility against an analytic ray-traced
+//! Render tests of `glfx_effects::shadow`: shadow visibility against an analytic ray-traced
 //! reference, acne, peter-panning, degenerate suns, the below-horizon contract, the cascade
 //! seam with and without blending (`blend`), the Poisson kernel's per-pixel rotation
 //! (`rotation`), and (ignored) the presets' cost.
@@ -14,9 +14,9 @@ mod raycast;
 mod rotation;
 mod scene;
 
-use effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
-use gfx_core::glam::Vec3;
-use gfx_core::{Camera, Sun};
+use glfx_core::glam::Vec3;
+use glfx_core::{Camera, Sun};
+use glfx_effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 
 use cost::{best_interleaved, cost_scene};
@@ -281,7 +281,10 @@ fn out_of_range_settings_are_errors_not_panics() {
             ShadowSettings { cascades: 9, ..ShadowSettings::LOW },
             ShadowSettings { depth_bias_constant: -1.0, ..ShadowSettings::LOW },
         ] {
-            assert!(matches!(ShadowMap::new(ctx, bad.clone()), Err(effects::EffectError::Setting { .. })), "{bad:?}");
+            assert!(
+                matches!(ShadowMap::new(ctx, bad.clone()), Err(glfx_effects::EffectError::Setting { .. })),
+                "{bad:?}"
+            );
         }
         let mut shadow = ShadowMap::new(ctx, ShadowSettings { map_size: 128, ..ShadowSettings::LOW }).unwrap();
         assert!(shadow.set_settings(ShadowSettings { cascade_lambda: 2.0, ..ShadowSettings::LOW }).is_err());

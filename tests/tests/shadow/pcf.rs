@@ -1,7 +1,7 @@
-//! The grid kernels' paired taps (`effects::shadow::pcf`) give the full grid's visibility: the
+//! The grid kernels' paired taps (`glfx_effects::shadow::pcf`) give the full grid's visibility: the
 //! same texel weights from 4 instead of 9 (3×3) and 9 instead of 25 (5×5) compares.
 
-use effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
+use glfx_effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 
 use crate::gpu::{camera_target, render_visibility, TestCaster};

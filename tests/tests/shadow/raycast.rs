@@ -1,8 +1,8 @@
 //! The CPU reference: camera rays and sun rays against the same objects, analytically, and the
 //! comparison of GPU visibility images against it.
 
-use gfx_core::glam::{Vec3, Vec4};
-use gfx_core::Camera;
+use glfx_core::glam::{Vec3, Vec4};
+use glfx_core::Camera;
 
 use crate::scene::{Object, Shape};
 

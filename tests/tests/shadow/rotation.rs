@@ -1,10 +1,10 @@
 //! The per-pixel rotation of the Poisson kernel: the same world point, evaluated at many pixels,
 //! gets a different (deterministic) rotation at each.
 
-use effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
-use gfx_core::glam::Vec3;
-use gfx_core::{Camera, Sun};
-use gfx_gl::Context;
+use glfx_core::glam::Vec3;
+use glfx_core::{Camera, Sun};
+use glfx_effects::shadow::{PcfKernel, ShadowMap, ShadowSettings};
+use glfx_gl::Context;
 
 use crate::gpu::{probe, TestCaster};
 use crate::scene::{boxed, ground};

@@ -1,8 +1,8 @@
 //! The scene: boxes (unit cubes under an affine model matrix) on square planes, the box scene's
 //! sun and camera, and the accuracy views and acne cases built from them.
 
-use gfx_core::glam::{Mat4, Vec3};
-use gfx_core::{Camera, Sun};
+use glfx_core::glam::{Mat4, Vec3};
+use glfx_core::{Camera, Sun};
 
 #[derive(Clone, Copy, Debug)]
 pub(crate) enum Shape {

@@ -1,9 +1,9 @@
 //! A "host" that sets about 45 pieces of GL state to non-default values with raw `gl` calls, and
-//! an independent read-back of all of them. The read-back does not use gfx-gl's guard code, so
+//! an independent read-back of all of them. The read-back does not use glfx-gl's guard code, so
 //! a piece the guard forgets shows up here as a difference.
 
-use gfx_gl::gl;
-use gfx_gl::gl::types::{GLenum, GLuint};
+use glfx_gl::gl;
+use glfx_gl::gl::types::{GLenum, GLuint};
 
 /// GL objects of the host's own, made and deleted with raw calls.
 pub struct Host {

@@ -1,4 +1,4 @@
-//! The GL state contract (`effects` crate docs): every public pass leaves the host's GL state
+//! The GL state contract (`glfx-effects` crate docs): every public pass leaves the host's GL state
 //! exactly as it found it, and does not depend on host state it did not set.
 //!
 //! For each pass: run it on a clean context and read its output; then let a "host" set about 45
@@ -10,19 +10,19 @@
 
 mod host;
 
-use effects::bloom::{Bloom, BloomSettings};
-use effects::common::sun::sun_screen;
-use effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
-use effects::flare::{Flare, FlareSettings};
-use effects::hdr::{HdrFormat, HdrTarget};
-use effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use effects::post::{PostChain, PostInput, PostSettings};
-use effects::scattering::{Scattering, ScatteringSettings};
-use effects::shadow::{ShadowMap, ShadowSettings};
-use effects::tonemap::{Blit, Tonemap, TonemapSettings};
-use gfx_core::{primitives, Camera, Material, Scene, Sun};
-use gfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glam::{Mat4, Vec3};
+use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::bloom::{Bloom, BloomSettings};
+use glfx_effects::common::sun::sun_screen;
+use glfx_effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
+use glfx_effects::flare::{Flare, FlareSettings};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use glfx_effects::post::{PostChain, PostInput, PostSettings};
+use glfx_effects::scattering::{Scattering, ScatteringSettings};
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::tonemap::{Blit, Tonemap, TonemapSettings};
+use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;
 
@@ -170,7 +170,7 @@ fn post_chain() {
         let records = ctx.state_records();
         chain.apply(&frame, &out).unwrap();
         assert_eq!(ctx.state_records() - records, 1, "the chain records the host state once, not per effect");
-        unsafe { gfx_gl::gl::Finish() };
+        unsafe { glfx_gl::gl::Finish() };
         check("PostChain::apply", &out, || {
             chain.apply(&frame, &out).unwrap();
             out.read_rgba_f32(0)
@@ -271,7 +271,10 @@ fn a_borrowed_target_gets_exactly_its_viewport() {
             }
         }
         drop(borrowed);
-        assert!(unsafe { gfx_gl::gl::IsFramebuffer(host_fb.id()) } == gfx_gl::gl::TRUE, "dropping the borrow kept it");
+        assert!(
+            unsafe { glfx_gl::gl::IsFramebuffer(host_fb.id()) } == glfx_gl::gl::TRUE,
+            "dropping the borrow kept it"
+        );
     });
 }
 
@@ -285,12 +288,12 @@ fn guard_cost() {
         let host = Host::new();
         host.set();
         let n = 20_000;
-        unsafe { gfx_gl::gl::Finish() };
+        unsafe { glfx_gl::gl::Finish() };
         let t = std::time::Instant::now();
         for _ in 0..n {
             let _g = ctx.guard();
         }
-        unsafe { gfx_gl::gl::Finish() };
+        unsafe { glfx_gl::gl::Finish() };
         let per = t.elapsed().as_secs_f64() / n as f64;
         println!("one outermost StateGuard (record, baseline, restore): {:.2} us", per * 1e6);
     });
