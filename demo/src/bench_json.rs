@@ -20,6 +20,8 @@ pub struct Report<'a> {
     pub renderer: &'a str,
     pub gl_version: &'a str,
     pub vendor: &'a str,
+    /// The CPU it ran on: `{ model, cores, isa }` (llvmpipe's costs depend on it).
+    pub cpu: crate::cpu::CpuInfo,
     /// Median ms of one full-screen RGBA16F copy pass.
     pub copy_ms: f64,
     pub steps: Vec<StepJson<'a>>,
@@ -116,6 +118,7 @@ impl<'a> Report<'a> {
             renderer: &info.renderer,
             gl_version: &info.version,
             vendor: &info.vendor,
+            cpu: crate::cpu::CpuInfo::detect(),
             copy_ms,
             steps,
             submit: submit
@@ -206,5 +209,7 @@ mod tests {
         assert_eq!((s["batched_gl_calls"].as_u64(), s["naive_gl_calls"].as_u64()), (Some(250), Some(0)));
         let g = &v["geometry"][0];
         assert_eq!((g["mesh"].as_str(), g["triangles"].as_u64()), (Some("dragon_11k x1"), Some(11_000)));
+        let cpu = &v["cpu"];
+        assert!(cpu["model"].is_string() && cpu["cores"].as_u64() >= Some(1) && cpu["isa"].is_array(), "{cpu}");
     }
 }

@@ -4,6 +4,7 @@ mod allocator;
 mod app;
 mod bench;
 mod bench_json;
+mod cpu;
 mod debug_views;
 mod input;
 mod presets;

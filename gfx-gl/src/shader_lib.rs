@@ -69,6 +69,11 @@ impl Shader {
     pub fn name(&self) -> &str {
         &self.0.name
     }
+
+    /// The defines it was built with (name-value pairs).
+    pub fn defines(&self) -> &[(String, String)] {
+        &self.0.defines
+    }
 }
 
 /// What a [`ShaderLibrary::poll`] did for one program.
@@ -160,6 +165,12 @@ impl ShaderLibrary {
             Ok(pre) => Program::new(ctx, &pre).map(|p| (p, files)),
             Err(e) => Err(e.into()),
         }
+    }
+
+    /// Every shader built through this library that is still alive, in the order built
+    /// (diagnostics and tests: e.g. checking every program's interface).
+    pub fn live(&self) -> Vec<Shader> {
+        self.slots.iter().filter_map(Weak::upgrade).map(Shader).collect()
     }
 
     /// Preprocesses, compiles and links `name` with `defines`, and remembers it for hot reload.

@@ -37,18 +37,6 @@ impl VertexArray {
         }
     }
 
-    /// Declares integer attribute `index` as one tightly packed `u32` per instance (divisor 1).
-    /// With `baseInstance` in an indirect draw this carries an object index to the shader.
-    pub fn attrib_u32_instanced(&self, buffer: &Buffer, index: u32) {
-        unsafe {
-            gl::BindVertexArray(self.id);
-            gl::BindBuffer(gl::ARRAY_BUFFER, buffer.id());
-            gl::EnableVertexAttribArray(index);
-            gl::VertexAttribIPointer(index, 1, gl::UNSIGNED_INT, 4, std::ptr::null());
-            gl::VertexAttribDivisor(index, 1);
-        }
-    }
-
     /// Attaches an index buffer (stored in the VAO).
     pub fn set_index_buffer(&self, buffer: &Buffer) {
         unsafe {

@@ -166,14 +166,15 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     }
     let info = ctx.info();
     let header = format!(
-        "glfx bench | scene {} | preset {} | {}x{} | {} frames | {} | {}",
+        "glfx bench | scene {} | preset {} | {}x{} | {} frames | {} | {} | CPU: {}",
         args.scene.name(),
         args.preset.name(),
         args.width,
         args.height,
         frames,
         info.renderer,
-        info.version
+        info.version,
+        crate::cpu::CpuInfo::detect().summary()
     );
     let mut table = markdown(&header, &rows);
     let _ = writeln!(

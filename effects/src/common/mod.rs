@@ -7,7 +7,7 @@
 
 pub mod sun;
 
-use glfx_gl::{Context, Framebuffer, VertexArray};
+use glfx_gl::{Buffer, Context, Framebuffer, VertexArray};
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
@@ -16,6 +16,42 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/brdf.glsl", include_str!("brdf.glsl")),
     ("common/object.glsl", include_str!("object.glsl")),
 ];
+
+/// Vertex attribute locations of the per-object inputs of `common/object.glsl`, after the
+/// vertex's own (0-3, `glfx_gl::mesh::location`).
+pub mod object_attrib {
+    /// `in uint a_object`: the object index (the draw's `baseInstance`).
+    pub const INDEX: u32 = 4;
+    /// `in mat4 a_model`: locations 5-8, one per column.
+    pub const MODEL: u32 = 5;
+    /// `in mat3 a_normal_matrix`: locations 9-11, one per column.
+    pub const NORMAL_MATRIX: u32 = 9;
+    /// Bytes per object in the object buffer: `[model: mat4, normal_matrix: mat4]`, column-major
+    /// (the normal matrix's fourth column and row are unused).
+    pub const STRIDE: usize = 128;
+}
+
+/// Declares the per-object attributes of `common/object.glsl` on the bound VAO, each a
+/// per-instance read (divisor 1) so that a draw with `baseInstance` = object index reads that
+/// object's record: the index from `ids` (one `u32` per object) and the matrices from
+/// `objects` ([`object_attrib::STRIDE`] bytes per object).
+pub fn bind_object_attributes(ids: &Buffer, objects: &Buffer) {
+    let stride = object_attrib::STRIDE as i32;
+    unsafe {
+        gl::BindBuffer(gl::ARRAY_BUFFER, ids.id());
+        gl::EnableVertexAttribArray(object_attrib::INDEX);
+        gl::VertexAttribIPointer(object_attrib::INDEX, 1, gl::UNSIGNED_INT, 4, std::ptr::null());
+        gl::VertexAttribDivisor(object_attrib::INDEX, 1);
+        gl::BindBuffer(gl::ARRAY_BUFFER, objects.id());
+        let columns = (0..4).map(|c| (object_attrib::MODEL + c, 4, 16 * c as usize));
+        let normal = (0..3).map(|c| (object_attrib::NORMAL_MATRIX + c, 3, 64 + 16 * c as usize));
+        for (location, components, offset) in columns.chain(normal) {
+            gl::EnableVertexAttribArray(location);
+            gl::VertexAttribPointer(location, components, gl::FLOAT, gl::FALSE, stride, offset as *const _);
+            gl::VertexAttribDivisor(location, 1);
+        }
+    }
+}
 
 /// Draws a full-screen triangle (no vertex buffer: positions come from `gl_VertexID`).
 pub struct FullscreenTriangle {

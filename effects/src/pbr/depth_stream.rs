@@ -46,7 +46,7 @@ impl DepthStream {
         ctx: &Context,
         vertices: &[Vertex],
         indices: &Buffer,
-        ids: &Buffer,
+        (ids, objects): (&Buffer, &Buffer),
         (commands, closed): (Vec<DrawCommand>, usize),
     ) -> DepthStream {
         let positions: Vec<[f32; 3]> = vertices.iter().map(|v| v.position).collect();
@@ -54,7 +54,7 @@ impl DepthStream {
             Buffer::with_data(ctx, BufferTarget::Vertex, &positions, BufferUsage::Static, "scene-positions");
         let vao = VertexArray::new(ctx, "scene-depth");
         vao.attrib_f32(&positions, 0, 3, 12, 0);
-        vao.attrib_u32_instanced(ids, 4);
+        crate::common::bind_object_attributes(ids, objects);
         vao.set_index_buffer(indices);
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-depth-commands");
@@ -77,7 +77,7 @@ impl DepthStream {
     }
 
     /// Draws every object with the bound program; with `cull_closed`, the closed ones with back
-    /// faces culled (face culling is left disabled). The object SSBO must be bound.
+    /// faces culled (face culling is left disabled).
     pub(crate) fn draw(&self, cull_closed: bool) {
         self.vao.bind();
         self.indirect.bind();

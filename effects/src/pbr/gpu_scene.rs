@@ -1,10 +1,11 @@
 //! A [`Scene`] uploaded for batched drawing.
 //!
 //! All meshes share one vertex and one index buffer. Items are sorted by material features and
-//! material, their matrices live in one SSBO (binding 0), and each (features, material) group is
+//! material, their matrices live in one object buffer, and each (features, material) group is
 //! drawn with a single `glMultiDrawElementsIndirect`: per object there is no uniform upload and
-//! no state change. The object index reaches the shader through a per-instance attribute whose
-//! value is the command's `baseInstance` (see `common/object.glsl`).
+//! no state change. The object's index and matrices reach the shader as per-instance attributes
+//! read at the command's `baseInstance` (see `common/object.glsl`): no vertex shader reads a
+//! buffer at a per-vertex index.
 
 use glam::Mat4;
 use glfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
@@ -110,15 +111,6 @@ impl GpuScene {
         let ib = Buffer::with_data(ctx, BufferTarget::Index, &indices, BufferUsage::Static, "scene-indices");
         let ids: Vec<u32> = (0..order.len().max(1) as u32).collect();
         let idb = Buffer::with_data(ctx, BufferTarget::Vertex, &ids, BufferUsage::Static, "scene-object-ids");
-        set_layout(&vao, &vb, &ib, &idb);
-        // Closed at every level of detail.
-        let closed_meshes: Vec<bool> = (0..scene.meshes.len())
-            .map(|i| {
-                let coarser = scene.lods.iter().filter(|l| l.mesh.0 as usize == i).flat_map(|l| &l.coarser);
-                scene.meshes[i].is_closed() && coarser.into_iter().all(|c| c.mesh.is_closed())
-            })
-            .collect();
-        let depth = DepthStream::new(ctx, &vertices, &ib, &idb, depth_order(scene, &order, &commands, &closed_meshes));
         let objects = Buffer::with_data(
             ctx,
             BufferTarget::Storage,
@@ -126,6 +118,16 @@ impl GpuScene {
             BufferUsage::Dynamic,
             "scene-objects",
         );
+        set_layout(&vao, &vb, &ib, &idb, &objects);
+        // Closed at every level of detail.
+        let closed_meshes: Vec<bool> = (0..scene.meshes.len())
+            .map(|i| {
+                let coarser = scene.lods.iter().filter(|l| l.mesh.0 as usize == i).flat_map(|l| &l.coarser);
+                scene.meshes[i].is_closed() && coarser.into_iter().all(|c| c.mesh.is_closed())
+            })
+            .collect();
+        let depth_commands = depth_order(scene, &order, &commands, &closed_meshes);
+        let depth = DepthStream::new(ctx, &vertices, &ib, (&idb, &objects), depth_commands);
         let indirect =
             Buffer::with_data(ctx, BufferTarget::DrawIndirect, &commands, BufferUsage::Dynamic, "scene-commands");
         let triangles = commands.iter().map(|c| c.count as usize / 3).sum();
@@ -212,13 +214,12 @@ impl GpuScene {
 
     /// Draws the objects for a depth-only pass into the clip volume of `clip_from_world` (a
     /// shadow cascade's orthographic light box) with the bound program, from the
-    /// position-only stream (the program may read only `a_position` and the object index).
+    /// position-only stream (the program may read only `a_position` and the object attributes).
     /// `cull` may leave out back faces of closed objects, objects wholly to one side of the
     /// box or beyond its far plane (those in front of its near plane are kept: the pass clamps
     /// their depth) and receiver planes (`pbr/receiver_planes.rs`). One multi-draw per run of
     /// kept commands; nothing is uploaded. Leaves face culling disabled.
     pub fn draw_depth(&self, cull: DepthCulling, clip_from_world: &glam::Mat4) {
-        self.objects.bind_base(0);
         let (bounds, planes) = (&self.object_bounds, &self.receiver_planes);
         let light = to_light(clip_from_world);
         let keep = |object: usize| {
@@ -271,10 +272,9 @@ impl GpuScene {
         &self.ctx
     }
 
-    /// Binds the VAO, the object SSBO (binding 0) and the indirect buffer.
+    /// Binds the VAO (with the object attributes) and the indirect buffer.
     pub fn bind(&self) {
         self.vao.bind();
-        self.objects.bind_base(0);
         self.indirect.bind();
     }
 
@@ -302,9 +302,11 @@ impl GpuScene {
 
     /// The naive reference loop for the benchmark: `per_object(item)` (which sets that item's
     /// uniforms), one `glUniform` of the object index and one draw call per object. The program
-    /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object`).
+    /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object` and reads the object buffer
+    /// as the SSBO at binding 0).
     pub fn draw_naive(&self, program: &glfx_gl::Program, mut per_object: impl FnMut(usize)) {
         self.bind();
+        self.objects.bind_base(0);
         let loc = program.location("u_object");
         for (c, &item) in self.commands.iter().zip(&self.order) {
             per_object(item);
@@ -322,13 +324,13 @@ impl GpuScene {
     }
 }
 
-fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer) {
+fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer, objects: &Buffer) {
     let stride = std::mem::size_of::<Vertex>();
     vao.attrib_f32(vb, 0, 3, stride, Vertex::OFFSET_POSITION);
     vao.attrib_f32(vb, 1, 3, stride, Vertex::OFFSET_NORMAL);
     vao.attrib_f32(vb, 2, 2, stride, Vertex::OFFSET_UV);
     vao.attrib_f32(vb, 3, 4, stride, Vertex::OFFSET_TANGENT);
-    vao.attrib_u32_instanced(ids, 4);
+    crate::common::bind_object_attributes(ids, objects);
     vao.set_index_buffer(ib);
 }
 

@@ -93,7 +93,7 @@ impl DepthCulling {
 }
 
 /// Something that can draw shadow-casting geometry with the currently bound program (it binds
-/// its own VAO/SSBO at binding 0 and issues the draws).
+/// its own VAO with the object attributes, `common::bind_object_attributes`, and issues the draws).
 pub trait ShadowCaster {
     /// Draws every caster with the bound program (`common/object.glsl` inputs).
     fn draw_geometry(&self);

@@ -119,16 +119,42 @@ float shadow_filter(vec3 p, vec4 clamp_rect) {
 #endif
 }
 
+// One cascade's uniforms. shadow_cascade(c) reads every cascade's at a constant index and
+// keeps cascade c's: read at the per-pixel index c, the arrays would be a per-lane gather on a
+// CPU rasteriser (llvmpipe), where a constant index is one load for all lanes. The same values,
+// so the same result.
+struct ShadowCascade {
+    mat4 matrix;
+    vec4 tile;
+    vec4 clamp_rect;
+    float normal_offset;
+};
+
+ShadowCascade shadow_cascade_at(int i) {
+    return ShadowCascade(u_shadow_matrix[i], u_shadow_tile[i], u_shadow_clamp[i], u_shadow_normal_offset[i]);
+}
+
+ShadowCascade shadow_cascade(int c) {
+    ShadowCascade s = shadow_cascade_at(0);
+    for (int i = 1; i < SHADOW_CASCADES; ++i) {
+        if (c == i) {
+            s = shadow_cascade_at(i);
+        }
+    }
+    return s;
+}
+
 // Visibility of world_pos (unit normal n) in cascade c, before u_shadow_active.
 float shadow_cascade_visibility(int c, vec3 world_pos, vec3 n) {
-    vec3 p = (u_shadow_matrix[c] * vec4(world_pos + n * u_shadow_normal_offset[c], 1.0)).xyz;
-    vec4 tile = u_shadow_tile[c];
+    ShadowCascade s = shadow_cascade(c);
+    vec3 p = (s.matrix * vec4(world_pos + n * s.normal_offset, 1.0)).xyz;
+    vec4 tile = s.tile;
     if (any(lessThan(p.xy, tile.xy)) || any(greaterThan(p.xy, tile.zw)) || any(isnan(p))) {
         return 1.0; // outside the light box: no caster can reach it
     }
     // Nearer than every caster: lit; beyond them all: compare against the farthest depth.
     p.z = clamp(p.z, 0.0, 1.0);
-    return clamp(shadow_filter(p, u_shadow_clamp[c]), 0.0, 1.0);
+    return clamp(shadow_filter(p, s.clamp_rect), 0.0, 1.0);
 }
 
 float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
@@ -139,9 +165,18 @@ float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
     }
     int c = 0;
 #if SHADOW_CASCADES > 1
+    // Cascade c's split and blend start, read at constant indices (see shadow_cascade).
+    float split = u_shadow_split[0];
+#ifdef SHADOW_CASCADE_BLEND
+    float start = u_shadow_blend_start[0];
+#endif
     for (int i = 0; i < SHADOW_CASCADES - 1; ++i) {
         if (view_depth > u_shadow_split[i]) {
             c = i + 1;
+            split = u_shadow_split[i + 1];
+#ifdef SHADOW_CASCADE_BLEND
+            start = u_shadow_blend_start[i + 1];
+#endif
         }
     }
     if (!(view_depth <= u_shadow_split[SHADOW_CASCADES - 1])) {
@@ -151,8 +186,7 @@ float shadow_visibility(vec3 world_pos, vec3 world_normal, float view_depth) {
 #ifdef SHADOW_CASCADE_BLEND
     // In the band at the far end of cascade c (t in 0..1), mix in cascade c + 1 (fitted to
     // cover the band).
-    float start = u_shadow_blend_start[c];
-    float t = (view_depth - start) / max(u_shadow_split[c] - start, 1e-20);
+    float t = (view_depth - start) / max(split - start, 1e-20);
     bool band = c < SHADOW_CASCADES - 1 && t > 0.0;
 #ifdef SHADOW_CASCADE_DITHER
     // One lookup: the next cascade with probability t. (A branch costs both sides for every

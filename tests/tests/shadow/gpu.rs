@@ -18,7 +18,7 @@ pub(crate) struct TestCaster {
     /// Per draw: a closed mesh with an unmirrored transform (its back faces may be culled).
     closed: Vec<bool>,
     _ids: Buffer,
-    objects: Buffer,
+    _objects: Buffer,
     bounds: Aabb,
 }
 
@@ -45,23 +45,17 @@ impl TestCaster {
         let ids: Vec<u32> = (0..scene.len() as u32).collect();
         let ids = Buffer::with_data(ctx, BufferTarget::Vertex, &ids, BufferUsage::Static, "test-object-ids");
         let meshes: Vec<GpuMesh> = datas.iter().map(|d| GpuMesh::new(ctx, d, "test-mesh")).collect();
+        let objects = Buffer::with_data(ctx, BufferTarget::Vertex, &matrices, BufferUsage::Static, "test-objects");
         for m in &meshes {
             m.bind();
-            unsafe {
-                gl::BindBuffer(gl::ARRAY_BUFFER, ids.id());
-                gl::EnableVertexAttribArray(4);
-                gl::VertexAttribIPointer(4, 1, gl::UNSIGNED_INT, 4, std::ptr::null());
-                gl::VertexAttribDivisor(4, 1);
-                gl::BindVertexArray(0);
-            }
+            glfx_effects::common::bind_object_attributes(&ids, &objects);
+            unsafe { gl::BindVertexArray(0) };
         }
-        let objects = Buffer::with_data(ctx, BufferTarget::Storage, &matrices, BufferUsage::Static, "test-objects");
-        TestCaster { meshes, draws, closed, _ids: ids, objects, bounds }
+        TestCaster { meshes, draws, closed, _ids: ids, _objects: objects, bounds }
     }
 
     /// Draws every object; with `cull_closed`, closed ones with their back faces culled.
     fn draw(&self, cull_closed: bool) {
-        self.objects.bind_base(0);
         for (&(mesh, object), &closed) in self.draws.iter().zip(&self.closed) {
             let m = &self.meshes[mesh];
             m.bind();
