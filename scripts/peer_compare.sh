@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Side by side with the peer (three-d 0.19, ../shared/peers/three-d) on the benchmark scene
-# "spheres" at 1280x720: ROUNDS interleaved rounds (default 3) of every configuration, so a
-# drift of the machine's speed hits all of them alike; prints the medians over the rounds and
-# the ratios to three-d. Only ratios from one run of this script count.
+# Side by side with the peer (three-d 0.19, glfx's own harness in peers/three-d) on the benchmark
+# scene "spheres" at 1280x720: ROUNDS interleaved rounds (default 3) of every configuration, so
+# a drift of the machine's speed hits all of them alike; prints the CPU, the medians over the
+# rounds and the ratios to three-d. Only ratios from one run of this script count, and only for
+# the CPU it names: llvmpipe's costs differ between CPUs (AVX2 gathers are slow on AMD Zen).
 #
 #   scripts/peer_compare.sh [ROUNDS] [FRAMES]      (default 3 rounds of 30 frames)
 #
@@ -22,9 +23,9 @@ set -euo pipefail
 rounds=${1:-3}
 frames=${2:-30}
 root=$(cd "$(dirname "$0")/.." && pwd)
-peer_dir=${PEER_DIR:-$root/../shared/peers/three-d}
+peer_dir=${PEER_DIR:-$root/peers/three-d}
 export SDL_VIDEODRIVER=${SDL_VIDEODRIVER:-offscreen}
-export CARGO_TARGET_DIR_PEER=${CARGO_TARGET_DIR_PEER:-/tmp/three-d-peer-target}
+export CARGO_TARGET_DIR_PEER=${CARGO_TARGET_DIR_PEER:-$root/target/peer-three-d}
 out=${OUT:-$(mktemp -d)}
 
 (cd "$peer_dir" && CARGO_TARGET_DIR=$CARGO_TARGET_DIR_PEER cargo build --release --locked -q)
@@ -58,6 +59,10 @@ def med(xs):
     return statistics.median(xs)
 peer = load("three-d"); peer_static = load("three-d-static")
 p_frame = med([p["median_ms"] for p in peer]); p_static = med([p["median_ms"] for p in peer_static])
+cpu = load("p1")[0].get("cpu", {})
+isa = " ".join(cpu.get("isa", []))
+no512 = "" if "AVX-512F" in cpu.get("isa", []) else ", no AVX-512"
+print(f"CPU: {cpu.get('model', 'unknown')}, {cpu.get('cores', '?')} cores, {isa}{no512}")
 print(f"llvmpipe: {peer[0]['gl_renderer']}; {rounds} interleaved rounds; medians of the per-round medians\n")
 print("| configuration | frame ms (per round) | median | shadow pass | main / lit pass | ratio to three-d |")
 print("|---|---|---|---|---|---|")
