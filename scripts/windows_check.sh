@@ -3,7 +3,7 @@
 # Wine with Xvfb, on the same Mesa llvmpipe driver as the Linux tests.
 #   1. installs what it needs (apt-get: mingw-w64, cmake, Wine, Xvfb, ...; rustup: the
 #      x86_64-pc-windows-gnu target);
-#   2. cross-builds, in one profile (release, `gfx-gl/bundled`, so SDL2 is built from source and
+#   2. cross-builds, in one profile (release, `glfx-gl/bundled`, so SDL2 is built from source and
 #      linked in), the GL test binaries and glfx.exe, and the Wine-only stub bcryptprimitives.dll
 #      (scripts/wine/bcryptprimitives.c says why);
 #   3. runs every glfx-tests binary under Wine (the GL tests; egl_host.rs is Linux-only and has
@@ -87,10 +87,10 @@ cleanup() {
 }
 trap cleanup EXIT
 
-# ---- 2. cross-build: one profile (release) and one feature set (gfx-gl/bundled) for both, so
+# ---- 2. cross-build: one profile (release) and one feature set (glfx-gl/bundled) for both, so
 # the demo build after the tests' reuses every dependency and compiles only the demo crate.
 say "cross-build: the GL test binaries (cargo test --release --no-run --target $WIN_TARGET -p glfx-tests)"
-cargo test --release --no-run --target "$WIN_TARGET" -p glfx-tests --features gfx-gl/bundled \
+cargo test --release --no-run --target "$WIN_TARGET" -p glfx-tests --features glfx-gl/bundled \
     --message-format=json-render-diagnostics >"$out/tests-build.json" ||
     fail "cross-building the test binaries failed (see the compiler output above)"
 python3 - "$out/tests-build.json" >"$out/test-binaries.txt" <<'EOF'

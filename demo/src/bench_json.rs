@@ -177,6 +177,7 @@ mod tests {
             glsl: "4.50".into(),
             major_minor: (4, 5),
             core_profile: true,
+            clip_control: true,
         };
         let counts = glfx_gl::counters::GlCounters { calls: 250, upload_bytes: 208 };
         let rows = [Step { name: "+PBR".into(), frame_ms: 1.5, passes: vec![("lit".into(), 0.25, f64::NAN)], counts }];

@@ -9,7 +9,7 @@ use glfx_effects::hdr::HdrTarget;
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use glfx_effects::shadow::ShadowMap;
 
-use glfx_effects::post::{PostChain, PostFeatures, PostInput};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, SceneDepth};
 
 use glfx::cli::Effect;
 
@@ -197,7 +197,7 @@ impl Renderer {
             self.post.set_features(self.features.post);
             let input = PostInput {
                 color: self.hdr.color(),
-                depth: Some(self.hdr.depth()),
+                depth: Some(SceneDepth::standard(self.hdr.depth())),
                 view_projection: camera.view_projection(),
                 eye: camera.position,
                 sun: scene.sun,

@@ -73,15 +73,18 @@
 //! texture and sampler of units 0-7, the active unit), enables (scissor, stencil, blend, depth,
 //! cull, depth clamp, polygon offset, logic op, rasterizer discard, primitive restart, alpha to
 //! coverage, sample mask, clip distances, `GL_FRAMEBUFFER_SRGB`), funcs and modes (depth, blend,
-//! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box and
-//! pixel-store state. It does not depend on host state either: it starts from a fixed baseline
-//! (scissor off, colour mask on, blending off, fill polygons, ...). Both halves come from one
+//! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box,
+//! pixel-store state and, where the context has `glClipControl` (GL 4.5), the clip origin and
+//! depth mode. It does not depend on host state either: it starts from a fixed baseline
+//! (scissor off, colour mask on, blending off, fill polygons, GL's default clip origin and
+//! depth mode, ...). Both halves come from one
 //! guard, [`glfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
 //! runs every pass, reads each piece back with `glGet*` and compares the output bit for bit.
 //!
-//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 86
-//! `glGet*`/`glIsEnabled` queries at the start of the outermost public call, sets the baseline
-//! and writes the state back at the end: 226 GL calls in all (`tests/tests/counters.rs` counts
+//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 88
+//! `glGet*`/`glIsEnabled` queries at the start of the outermost public call (86 where the
+//! context has no `glClipControl`), sets the baseline and writes the state back at the end: 230
+//! GL calls in all (`tests/tests/counters.rs` counts
 //! them); nested guards (each effect inside [`post::PostChain::apply`]) cost nothing.
 //! On a driver with a command thread the first `glGet` waits for that thread to drain; doing all
 //! of them before any glfx command is queued makes that one wait per call, never one between

@@ -46,6 +46,9 @@ pub struct GlInfo {
     pub major_minor: (i32, i32),
     /// True for a core profile, false for a compatibility one (a superset of core).
     pub core_profile: bool,
+    /// `glClipControl` exists (GL 4.5 or `GL_ARB_clip_control`): a host may have moved the clip
+    /// origin or the depth mode, which the state guard then records and resets.
+    pub clip_control: bool,
 }
 
 impl GlInfo {
@@ -226,7 +229,18 @@ pub(crate) fn query_info() -> GlInfo {
         glsl: gl_string(gl::SHADING_LANGUAGE_VERSION),
         major_minor: (major, minor),
         core_profile: mask as u32 & gl::CONTEXT_CORE_PROFILE_BIT != 0,
+        clip_control: gl::ClipControl::is_loaded()
+            && ((major, minor) >= (4, 5) || has_extension("GL_ARB_clip_control")),
     }
+}
+
+fn has_extension(name: &str) -> bool {
+    let mut n = 0;
+    unsafe { gl::GetIntegerv(gl::NUM_EXTENSIONS, &mut n) };
+    (0..n.max(0) as u32).any(|i| unsafe {
+        let p = gl::GetStringi(gl::EXTENSIONS, i);
+        !p.is_null() && CStr::from_ptr(p as *const _).to_bytes() == name.as_bytes()
+    })
 }
 
 /// GL 4.3 or newer; `allow_compat` accepts a compatibility profile (a host's context).

@@ -5,14 +5,15 @@
 //! clamp, polygon offset, logic op, clip distances, rasterizer discard, primitive restart,
 //! alpha-to-coverage or sample mask; fill polygons; all colour channels and depth writable;
 //! `GL_FRAMEBUFFER_SRGB` off; GL's default depth, blend, cull, front-face and polygon-offset
-//! functions; no VAO, program, pixel buffer or sampler bound; default pixel-store state;
+//! functions; the `[0, 1]` depth range; where the context has `glClipControl`, the lower-left
+//! clip origin and the `[-1, 1]` depth mode; no VAO, program, pixel buffer or sampler bound; default pixel-store state;
 //! texture unit 0 active. Dropping the guard writes every recorded value back.
 //!
 //! What is recorded is listed in [`Saved`]: framebuffer bindings, viewport, scissor box, the
-//! enables above, depth/blend/cull/polygon funcs and modes, colour and depth masks, clear
-//! values, program, VAO, the generic and indexed (0..[`SAVED_BUFFER_INDICES`]) uniform and
-//! storage buffer bindings, pixel-store state, the active unit, and the 2-D texture and sampler
-//! on units 0..[`SAVED_UNITS`].
+//! enables above, depth/blend/cull/polygon funcs and modes, the depth range, colour and depth
+//! masks, clear values, program, VAO, the generic and indexed (0..[`SAVED_BUFFER_INDICES`]) uniform and
+//! storage buffer bindings, pixel-store state, the active unit, the 2-D texture and sampler
+//! on units 0..[`SAVED_UNITS`], and the clip origin and depth mode where they exist.
 //!
 //! **Record once.** Guards nest: only the outermost one of a context records and restores, so a
 //! post chain of four effects costs one record and one restore, not four. Recording is one
@@ -100,10 +101,13 @@ pub struct Saved {
     blend_color: [GLfloat; 4],
     clear_color: [GLfloat; 4],
     clear_depth: [GLfloat; 1],
+    depth_range: [f64; 2],
     polygon_offset: [GLfloat; 2],
     units: Vec<(GLint, GLint)>,
     /// (target, index) -> (buffer, start, size)
     indexed: Vec<(GLenum, GLuint, [GLint; 3])>,
+    /// `GL_CLIP_ORIGIN` and `GL_CLIP_DEPTH_MODE`, where the context has `glClipControl`.
+    clip_control: Option<[GLint; 2]>,
 }
 
 /// Per-context guard bookkeeping (nesting depth and the outermost record).
@@ -175,9 +179,10 @@ impl StateGuard {
     pub fn new(ctx: &Context) -> StateGuard {
         let t = ctx.state();
         if t.depth.get() == 0 {
-            *t.saved.borrow_mut() = Some(Saved::record());
+            let clip_control = ctx.info().clip_control;
+            *t.saved.borrow_mut() = Some(Saved::record(clip_control));
             t.records.set(t.records.get() + 1);
-            baseline();
+            baseline(clip_control);
             t.sampled.set(0);
         }
         t.depth.set(t.depth.get() + 1);
@@ -214,12 +219,14 @@ fn enable(cap: GLenum, on: bool) {
 }
 
 impl Saved {
-    /// Reads the recorded state from the current context.
-    pub fn record() -> Saved {
+    /// Reads the recorded state from the current context; `clip_control` when it has
+    /// `glClipControl` ([`crate::GlInfo::clip_control`]).
+    pub fn record(clip_control: bool) -> Saved {
         let mut s = Saved {
             caps: CAPS.iter().map(|&c| unsafe { gl::IsEnabled(c) } == gl::TRUE).collect(),
             clip: (0..CLIP_DISTANCES).map(|i| unsafe { gl::IsEnabled(gl::CLIP_DISTANCE0 + i) } == gl::TRUE).collect(),
             ints: INTS.iter().map(|&n| get_i(n)).collect(),
+            clip_control: clip_control.then(|| [get_i(gl::CLIP_ORIGIN), get_i(gl::CLIP_DEPTH_MODE)]),
             ..Saved::default()
         };
         // A current program already deleted (GL keeps it until it is no longer current) is gone
@@ -241,6 +248,7 @@ impl Saved {
             gl::GetFloatv(gl::BLEND_COLOR, s.blend_color.as_mut_ptr());
             gl::GetFloatv(gl::COLOR_CLEAR_VALUE, s.clear_color.as_mut_ptr());
             gl::GetFloatv(gl::DEPTH_CLEAR_VALUE, s.clear_depth.as_mut_ptr());
+            gl::GetDoublev(gl::DEPTH_RANGE, s.depth_range.as_mut_ptr());
             gl::GetFloatv(gl::POLYGON_OFFSET_FACTOR, &mut s.polygon_offset[0]);
             gl::GetFloatv(gl::POLYGON_OFFSET_UNITS, &mut s.polygon_offset[1]);
             for u in 0..SAVED_UNITS {
@@ -313,6 +321,9 @@ impl Saved {
         for (i, &on) in self.clip.iter().enumerate() {
             enable(gl::CLIP_DISTANCE0 + i as u32, on);
         }
+        if let Some([origin, depth_mode]) = self.clip_control {
+            unsafe { gl::ClipControl(origin as GLenum, depth_mode as GLenum) };
+        }
         unsafe {
             for &(target, i, [buffer, start, size]) in &self.indexed {
                 if buffer != 0 && size > 0 {
@@ -326,6 +337,7 @@ impl Saved {
                 gl::BindTexture(gl::TEXTURE_2D, tex as GLuint);
                 gl::BindSampler(u as u32, sampler as GLuint);
             }
+            gl::DepthRange(self.depth_range[0], self.depth_range[1]);
             gl::Viewport(self.viewport[0], self.viewport[1], self.viewport[2], self.viewport[3]);
             gl::Scissor(self.scissor[0], self.scissor[1], self.scissor[2], self.scissor[3]);
             // Core profiles keep one mode for both faces.
@@ -389,9 +401,14 @@ fn restore_int(name: GLenum, v: GLint, all: &[GLint]) {
 }
 
 /// The state every glfx pass assumes (see the module documentation).
-fn baseline() {
+fn baseline(clip_control: bool) {
     for &cap in &CAPS {
         enable(cap, false);
+    }
+    if clip_control {
+        // GL's default origin and depth mode: a host's upper-left origin would flip every pass,
+        // and its zero-to-one mode would move every depth glfx writes or tests.
+        unsafe { gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE) };
     }
     for i in 0..CLIP_DISTANCES {
         enable(gl::CLIP_DISTANCE0 + i, false);
@@ -406,6 +423,7 @@ fn baseline() {
         gl::BlendEquation(gl::FUNC_ADD);
         gl::BlendFunc(gl::ONE, gl::ZERO);
         gl::PolygonOffset(0.0, 0.0);
+        gl::DepthRange(0.0, 1.0);
         gl::BindVertexArray(0);
         gl::UseProgram(0);
         gl::BindBuffer(gl::PIXEL_PACK_BUFFER, 0);

@@ -9,7 +9,7 @@ use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::tonemap::{TonemapSettings, View};
 
@@ -45,7 +45,7 @@ impl Chain {
         self.hdr.clear();
         let frame = PostInput {
             color: input,
-            depth: Some(self.hdr.depth()),
+            depth: Some(SceneDepth::standard(self.hdr.depth())),
             view_projection: camera.view_projection(),
             eye: camera.position,
             sun: Some(sun),

@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
-use glfx_effects::post::{PostChain, PostInput, PostSettings};
+use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
 use glfx_gl::counters::{self, GlCounters};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;
@@ -63,7 +63,7 @@ fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
         let cam = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
         let input = PostInput {
             color: hdr.color(),
-            depth: Some(hdr.depth()),
+            depth: Some(SceneDepth::standard(hdr.depth())),
             view_projection: cam.view_projection(),
             eye: cam.position,
             sun: Some(Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 20.0)),

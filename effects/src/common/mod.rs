@@ -17,6 +17,29 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/object.glsl", include_str!("object.glsl")),
 ];
 
+/// How a depth buffer's values run from the camera out. The passes that read a host's scene
+/// depth (light scattering's sky test, the lens flare's occlusion query) need to know which
+/// value is the far plane, where the sky is.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum DepthConvention {
+    /// GL's default: near 0, far (and the sky) 1; cleared to 1, `GL_LESS`.
+    #[default]
+    Standard,
+    /// Reverse-Z: near 1, far (and the sky) 0; cleared to 0, `GL_GREATER`, usually with
+    /// `glClipControl(.., GL_ZERO_TO_ONE)` and an infinite or reversed projection.
+    Reversed,
+}
+
+impl DepthConvention {
+    /// The depth value of the far plane: what the sky holds.
+    pub fn far(self) -> f32 {
+        match self {
+            DepthConvention::Standard => 1.0,
+            DepthConvention::Reversed => 0.0,
+        }
+    }
+}
+
 /// Vertex attribute locations of the per-object inputs of `common/object.glsl`, after the
 /// vertex's own (0-3, `glfx_gl::mesh::location`).
 pub mod object_attrib {

@@ -12,7 +12,9 @@
 //! - **Visibility** (`visibility.rs`): [`Flare::query_visibility`] draws a `query_size`² pixel
 //!   square at the sun, at NDC depth 0.999999, into the scene framebuffer with colour and depth
 //!   writes off, inside a `GL_SAMPLES_PASSED` query with the depth test (`LEQUAL`, so only sky at
-//!   depth 1.0 lets it through) and a second one with the depth test off. `passed / total` is
+//!   depth 1.0 lets it through; with a reverse-Z scene depth, [`DepthConvention::Reversed`],
+//!   the square is at NDC depth −0.999999 and the test `GEQUAL`, so only sky at 0.0 does) and a
+//!   second one with the depth test off. `passed / total` is
 //!   the visibility; results are polled (`GL_QUERY_RESULT_AVAILABLE`) over a ring of 4 query
 //!   pairs and so arrive a frame or more late, never stalling. [`Flare::finish_queries`]
 //!   (`glFinish` + poll) reads them at once, for tests.
@@ -40,7 +42,7 @@ use glfx_gl::{
 };
 
 use crate::common::sun::SunScreen;
-use crate::common::FullscreenTriangle;
+use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::error::Result;
 use layout::{Sprite, FLARE_MAX, MAX_SPRITES};
 use visibility::VisibilityRing;
@@ -52,7 +54,8 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("flare/copy.glsl", include_str!("copy.glsl")),
 ];
 
-/// NDC depth of the query square: in front of the far plane, behind everything drawn.
+/// NDC depth of the query square: in front of the far plane, behind everything drawn (negated
+/// for a reverse-Z scene depth, whose far plane is at window depth 0).
 pub const QUERY_DEPTH: f32 = 0.999_999;
 
 /// The lens flare: owns its sprite atlas, query ring and programs.
@@ -61,6 +64,8 @@ pub struct Flare {
     size: (u32, u32),
     atlas: Texture2D,
     ring: VisibilityRing,
+    /// Where the sky is in the scene depth the query tests against.
+    depth_convention: DepthConvention,
     occlusion: Shader,
     ghosts: Shader,
     copy: Shader,
@@ -92,6 +97,7 @@ impl Flare {
             size,
             atlas,
             ring: VisibilityRing::new(ctx),
+            depth_convention: DepthConvention::Standard,
             occlusion: crate::shader(ctx, "flare/occlusion.glsl", &[])?,
             ghosts: crate::shader(ctx, "flare/ghosts.glsl", &[("MAX_SPRITES", MAX_SPRITES.to_string())])?,
             copy: crate::shader(ctx, "flare/copy.glsl", &[])?,
@@ -150,6 +156,12 @@ impl Flare {
             && sun.fade * self.visibility() > 0.0
     }
 
+    /// Which depth value is the sky in the scene depth that [`Flare::query_visibility`] tests
+    /// against (default [`DepthConvention::Standard`]).
+    pub fn set_depth_convention(&mut self, convention: DepthConvention) {
+        self.depth_convention = convention;
+    }
+
     /// Once per frame, after the scene is drawn into `scene_fb` (which holds the scene depth):
     /// reads the query results that have landed, then issues this frame's pair of queries. A sun
     /// behind the camera or off the screen issues nothing and sets the visibility to 0. Leaves
@@ -168,7 +180,13 @@ impl Flare {
         let p = self.occlusion.bind();
         p.set_vec2("u_center", sun.uv * 2.0 - Vec2::ONE);
         p.set_vec2("u_half_size", Vec2::new(q / w as f32, q / h as f32));
-        p.set_f32("u_depth", QUERY_DEPTH);
+        // The glfx baseline maps NDC depth to window depth as (z + 1) / 2, whatever the host's
+        // clip control: the square sits just in front of the far plane either way.
+        let (depth, func) = match self.depth_convention {
+            DepthConvention::Standard => (QUERY_DEPTH, gl::LEQUAL),
+            DepthConvention::Reversed => (-QUERY_DEPTH, gl::GEQUAL),
+        };
+        p.set_f32("u_depth", depth);
         scene_fb.bind();
         self.vao.bind();
         let draw = || unsafe { gl::DrawArrays(gl::TRIANGLE_STRIP, 0, 4) };
@@ -177,7 +195,7 @@ impl Flare {
             gl::DepthMask(gl::FALSE);
             gl::Disable(gl::BLEND);
             gl::Disable(gl::CULL_FACE);
-            gl::DepthFunc(gl::LEQUAL);
+            gl::DepthFunc(func);
         }
         self.ring.issue(
             || unsafe {

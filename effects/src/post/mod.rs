@@ -15,13 +15,16 @@
 //! Nothing is made before it is needed: each effect is created on the first frame that enables
 //! it, and an enabled effect with nothing to show (scattering or flare with the sun off screen
 //! or behind a wall) runs no pass and adds no shader code (each layer is a `#define`).
-//! Scattering and flare need the scene depth; without it they are skipped.
+//! Scattering and flare need the scene depth; without it they are skipped. A reverse-Z depth
+//! buffer works as well as GL's default one: [`SceneDepth::reversed`] says which value is the
+//! sky, and the frame is the same.
 //!
 //! The whole chain runs under one [`glfx_gl::StateGuard`]: the host's GL state is recorded once
 //! and restored once per [`PostChain::apply`], however many passes run.
 
 mod settings;
 
+pub use crate::common::DepthConvention;
 pub use settings::{PostFeatures, PostSettings};
 
 use glfx_core::Sun;
@@ -42,15 +45,37 @@ use crate::Result;
 pub struct PostInput<'a> {
     /// The scene's linear HDR colour, of the chain's size. Owned or borrowed; never written.
     pub color: &'a Texture2D,
-    /// The scene depth (`Depth24`/`Depth32f`, compare mode off) of the same size, for light
-    /// scattering and the flare's occlusion query. `None` skips both.
-    pub depth: Option<&'a Texture2D>,
+    /// The scene depth of the same size and its convention, for light scattering and the
+    /// flare's occlusion query. `None` skips both.
+    pub depth: Option<SceneDepth<'a>>,
     /// The camera's world → clip matrix.
     pub view_projection: Mat4,
     /// The camera position in world space.
     pub eye: Vec3,
     /// The sun. `None`, or a sun on or below the horizon, shows no rays and no flare.
     pub sun: Option<Sun>,
+}
+
+/// A host's scene depth: a `Depth24`/`Depth32f` texture (compare mode off) and which way its
+/// values run.
+#[derive(Clone, Copy)]
+pub struct SceneDepth<'a> {
+    /// The depth texture.
+    pub texture: &'a Texture2D,
+    /// Where the far plane (the sky) is: 1 ([`DepthConvention::Standard`]) or 0 (reverse-Z).
+    pub convention: DepthConvention,
+}
+
+impl<'a> SceneDepth<'a> {
+    /// GL's default depth: near 0, far 1 (cleared to 1, `GL_LESS`).
+    pub fn standard(texture: &'a Texture2D) -> SceneDepth<'a> {
+        SceneDepth { texture, convention: DepthConvention::Standard }
+    }
+
+    /// Reverse-Z: near 1, far 0 (cleared to 0, `GL_GREATER`).
+    pub fn reversed(texture: &'a Texture2D) -> SceneDepth<'a> {
+        SceneDepth { texture, convention: DepthConvention::Reversed }
+    }
 }
 
 /// The assembled chain. See the module documentation.
@@ -197,7 +222,7 @@ impl PostChain {
         self.run(input, output, Some(timer))
     }
 
-    fn ensure(&mut self, depth: Option<&Texture2D>) -> Result<()> {
+    fn ensure(&mut self, depth: Option<SceneDepth>) -> Result<()> {
         let (ctx, size, f) = (&self.ctx, self.size, self.settings.features);
         if f.bloom && self.bloom.is_none() {
             self.bloom = Some(Bloom::new(ctx, size, self.settings.bloom.clone())?);
@@ -208,7 +233,13 @@ impl PostChain {
         if f.flare && self.flare.is_none() {
             self.flare = Some(Flare::new(ctx, size, self.settings.flare.clone())?);
         }
-        if let (true, Some(d)) = (f.flare, depth) {
+        if let (Some(s), Some(d)) = (self.scattering.as_mut(), depth) {
+            s.set_depth_convention(d.convention)?;
+        }
+        if let (Some(fl), Some(d)) = (self.flare.as_mut(), depth) {
+            fl.set_depth_convention(d.convention);
+        }
+        if let (true, Some(d)) = (f.flare, depth.map(|d| d.texture)) {
             if self.depth_fbo.as_ref().is_none_or(|(id, _)| *id != d.id()) {
                 let (w, h) = d.size();
                 let view = Texture2D::borrowed(ctx, d.id(), w, h, d.desc().format)?;
@@ -237,7 +268,7 @@ impl PostChain {
             }
             _ => None,
         };
-        let rays = match (f.scattering, self.scattering.as_mut(), input.depth) {
+        let rays = match (f.scattering, self.scattering.as_mut(), input.depth.map(|d| d.texture)) {
             (true, Some(s), Some(depth)) if s.is_visible(&screen) => {
                 timed(&mut timer, "scattering", || s.render_rays(depth, &screen, sun_color))
             }
@@ -272,7 +303,7 @@ fn check_input(input: &PostInput, size: (u32, u32)) -> Result<()> {
     if input.color.size() != size {
         return bad("colour", input.color.size());
     }
-    if let Some(d) = input.depth {
+    if let Some(d) = input.depth.map(|d| d.texture) {
         if d.size() != size {
             return bad("depth", d.size());
         }

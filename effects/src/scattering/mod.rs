@@ -36,7 +36,7 @@ use glfx_core::glam::{Mat2, Vec3};
 use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat};
 
 use crate::common::sun::SunScreen;
-use crate::common::FullscreenTriangle;
+use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::error::Result;
 
 /// GLSL files of this module, by logical name.
@@ -59,6 +59,8 @@ pub struct Scattering {
     size: (u32, u32),
     targets: Option<Targets>,
     occlusion: Shader,
+    /// The scene depth's convention the occlusion program is built for.
+    depth_convention: DepthConvention,
     blur: Shader,
     composite: Shader,
     copy: Shader,
@@ -84,7 +86,8 @@ impl Scattering {
         settings.validate()?;
         let mut s = Scattering {
             ctx: ctx.clone(),
-            occlusion: occlusion_shader(ctx, settings.downsample)?,
+            occlusion: occlusion_shader(ctx, settings.downsample, DepthConvention::Standard)?,
+            depth_convention: DepthConvention::Standard,
             blur: crate::shader(ctx, "scattering/radial_blur.glsl", &[])?,
             composite: crate::shader(ctx, "scattering/composite.glsl", &[("WITH_RAYS", "1".into())])?,
             copy: crate::shader(ctx, "scattering/composite.glsl", &[])?,
@@ -127,11 +130,22 @@ impl Scattering {
         settings.validate()?;
         let rebuild = settings.downsample != self.settings.downsample;
         if rebuild {
-            self.occlusion = occlusion_shader(&self.ctx, settings.downsample)?;
+            self.occlusion = occlusion_shader(&self.ctx, settings.downsample, self.depth_convention)?;
         }
         self.settings = settings;
         if rebuild {
             self.resize(self.size)?;
+        }
+        Ok(())
+    }
+
+    /// Which depth value is the sky in the scene depth that `apply` and `render_rays` get
+    /// (default [`DepthConvention::Standard`]); a change rebuilds the occlusion program.
+    pub fn set_depth_convention(&mut self, convention: DepthConvention) -> Result<()> {
+        if convention != self.depth_convention {
+            let _state = self.ctx.guard();
+            self.occlusion = occlusion_shader(&self.ctx, self.settings.downsample, convention)?;
+            self.depth_convention = convention;
         }
         Ok(())
     }
@@ -251,8 +265,12 @@ impl Scattering {
     }
 }
 
-fn occlusion_shader(ctx: &Context, downsample: u32) -> Result<Shader> {
-    crate::shader(ctx, "scattering/occlusion.glsl", &[("DOWNSAMPLE", downsample.to_string())])
+fn occlusion_shader(ctx: &Context, downsample: u32, depth: DepthConvention) -> Result<Shader> {
+    let mut defines = vec![("DOWNSAMPLE", downsample.to_string())];
+    if depth == DepthConvention::Reversed {
+        defines.push(("DEPTH_REVERSED", String::new()));
+    }
+    crate::shader(ctx, "scattering/occlusion.glsl", &defines)
 }
 
 #[cfg(test)]

@@ -1,7 +1,8 @@
 // Light scattering, pass 1: the occlusion (light) buffer at 1/DOWNSAMPLE resolution.
 // Each output texel is the box average of its DOWNSAMPLE x DOWNSAMPLE block of scene depth
-// texels: a texel is lit (sun colour) when it is sky (depth == 1.0) and inside the sun disk
-// (angular radius u_radius around the sun), black otherwise. Defines: DOWNSAMPLE (2 or 4).
+// texels: a texel is lit (sun colour) when it is sky (depth == 1.0; 0.0 with DEPTH_REVERSED)
+// and inside the sun disk (angular radius u_radius around the sun), black otherwise. Defines:
+// DOWNSAMPLE (2 or 4), DEPTH_REVERSED (a reverse-Z scene depth).
 #VERTEX
 #include "../common/fullscreen.glsl"
 
@@ -24,7 +25,11 @@ void main() {
     for (int j = 0; j < DOWNSAMPLE; ++j) {
         for (int i = 0; i < DOWNSAMPLE; ++i) {
             ivec2 t = min(base + ivec2(i, j), dsize - 1);
+#ifdef DEPTH_REVERSED
+            float sky = step(texelFetch(u_depth, t, 0).r, 0.0); // reverse-Z: the sky is 0
+#else
             float sky = step(1.0, texelFetch(u_depth, t, 0).r);
+#endif
             vec2 uv = (vec2(t) + 0.5) / vec2(dsize);
             vec2 ang = u_radian_per_uv * (uv - u_sun_uv);
             float disk = step(dot(ang, ang), u_radius * u_radius);

@@ -11,7 +11,7 @@ use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
 use glfx_gl::{Context, Framebuffer};
 
 /// glfx's objects, on the paint thread only.
@@ -106,7 +106,7 @@ impl GlfxView {
         let cam = &self.scene.camera;
         let input = PostInput {
             color: hdr.color(),
-            depth: Some(hdr.depth()),
+            depth: Some(SceneDepth::standard(hdr.depth())),
             view_projection: cam.view_projection(),
             eye: cam.position,
             sun: self.scene.sun,

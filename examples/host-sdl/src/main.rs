@@ -16,7 +16,7 @@ mod scene;
 
 use glam::{Mat4, Vec3};
 use glfx_core::Sun;
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
 use glfx_gl::{AdoptOptions, Context, Framebuffer, Texture2D, TextureFormat};
 use sdl2::video::GLProfile;
 
@@ -134,7 +134,13 @@ fn run(args: &Args) -> Result<(), String> {
         }
         let (view_proj, eye) = camera(args.size, start.elapsed().as_secs_f32());
         host.draw(view_proj, -sun.direction);
-        let input = PostInput { color: &color, depth: Some(&depth), view_projection: view_proj, eye, sun: Some(sun) };
+        let input = PostInput {
+            color: &color,
+            depth: Some(SceneDepth::standard(&depth)),
+            view_projection: view_proj,
+            eye,
+            sun: Some(sun),
+        };
         post.apply(&input, &window_fb).map_err(|e| e.to_string())?;
         frame += 1;
         if args.frames == Some(frame) {

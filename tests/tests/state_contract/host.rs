@@ -105,6 +105,9 @@ impl Host {
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 1);
             gl::PixelStorei(gl::PACK_ALIGNMENT, 2);
             gl::PixelStorei(gl::UNPACK_ROW_LENGTH, 3);
+            // A host with an upper-left origin and reverse-Z's depth range (GL 4.5; llvmpipe has it).
+            gl::ClipControl(gl::UPPER_LEFT, gl::ZERO_TO_ONE);
+            gl::DepthRange(0.25, 0.75);
         }
     }
 
@@ -127,6 +130,8 @@ impl Host {
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::PACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::UNPACK_ROW_LENGTH, 0);
+            gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE);
+            gl::DepthRange(0.0, 1.0);
         }
     }
 }
@@ -197,6 +202,8 @@ pub fn snapshot() -> Vec<(String, Vec<f64>)> {
         ("stencil func", gl::STENCIL_FUNC, 1),
         ("stencil ref", gl::STENCIL_REF, 1),
         ("stencil writemask", gl::STENCIL_WRITEMASK, 1),
+        ("clip origin", gl::CLIP_ORIGIN, 1),
+        ("clip depth mode", gl::CLIP_DEPTH_MODE, 1),
     ] {
         int(name, e, n, &mut out);
     }
@@ -204,6 +211,7 @@ pub fn snapshot() -> Vec<(String, Vec<f64>)> {
         ("blend color", gl::BLEND_COLOR, 4),
         ("clear color", gl::COLOR_CLEAR_VALUE, 4),
         ("clear depth", gl::DEPTH_CLEAR_VALUE, 1),
+        ("depth range", gl::DEPTH_RANGE, 2),
         ("polygon offset factor", gl::POLYGON_OFFSET_FACTOR, 1),
         ("polygon offset units", gl::POLYGON_OFFSET_UNITS, 1),
     ] {

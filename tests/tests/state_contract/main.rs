@@ -18,7 +18,7 @@ use glfx_effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
 use glfx_effects::flare::{Flare, FlareSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use glfx_effects::post::{PostChain, PostInput, PostSettings};
+use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
 use glfx_effects::scattering::{Scattering, ScatteringSettings};
 use glfx_effects::shadow::{ShadowMap, ShadowSettings};
 use glfx_effects::tonemap::{Blit, Tonemap, TonemapSettings};
@@ -162,7 +162,7 @@ fn post_chain() {
         let cam = camera();
         let frame = PostInput {
             color: &input,
-            depth: Some(hdr.depth()),
+            depth: Some(SceneDepth::standard(hdr.depth())),
             view_projection: cam.view_projection(),
             eye: cam.position,
             sun: Some(sun()),

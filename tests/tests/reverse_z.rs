@@ -1,0 +1,104 @@
+//! A reverse-Z host (depth cleared to 0, `GL_GREATER`, `glClipControl(.., GL_ZERO_TO_ONE)`) gets
+//! the same frame from the chain as a host with GL's default depth: light scattering's sky test
+//! and the lens flare's occlusion query look for the sky at 0 when the depth says
+//! [`SceneDepth::reversed`]. Without that, the sky reads as near: the sun counts as occluded,
+//! and there are no rays and no flare (asserted below, so the test can fail).
+//!
+//! The two depth textures hold the same scene: a bar at the sun's edge at half depth and sky
+//! elsewhere, at the far plane of each convention. The host keeps its reverse-Z clip control set
+//! while the chain runs, as a real one would.
+
+use glam::Vec3;
+use glfx_core::{Camera, Sun};
+use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
+use glfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
+use glfx_tests::with_gl;
+
+const W: u32 = 96;
+const H: u32 = 64;
+
+/// A depth texture: `far` everywhere but a vertical bar (columns 44..52) at 0.5.
+fn depth(ctx: &Context, far: f32, label: &str) -> Texture2D {
+    let t = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Depth32f, label)).unwrap();
+    let texels: Vec<f32> = (0..W * H).map(|i| if (44..52).contains(&(i % W)) { 0.5 } else { far }).collect();
+    t.bind(0);
+    unsafe {
+        gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
+        gl::TexSubImage2D(
+            gl::TEXTURE_2D,
+            0,
+            0,
+            0,
+            W as i32,
+            H as i32,
+            gl::DEPTH_COMPONENT,
+            gl::FLOAT,
+            texels.as_ptr().cast(),
+        );
+        gl::BindTexture(gl::TEXTURE_2D, 0);
+    }
+    t
+}
+
+/// Runs the chain for a few frames (the flare's query result lands frames later) with the sun
+/// just beside the bar, and returns the last output.
+fn frames(ctx: &Context, color: &Texture2D, depth: SceneDepth, out: &Framebuffer) -> Vec<u8> {
+    let camera =
+        Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.2, 0.0), 1.0, W as f32 / H as f32, 0.1, 100.0);
+    let sun = Sun::new(Vec3::new(0.1, -0.05, 1.0).normalize(), Vec3::ONE, 20.0);
+    // A wide, bright sun disk, so that the rays show in 8 bits (as in examples/host-sdl).
+    let mut settings = PostSettings::HIGH;
+    settings.scattering.sun_radius = 0.03;
+    settings.scattering.sun_intensity = 0.6;
+    let mut post = PostChain::new(ctx, (W, H), settings).unwrap();
+    let input = PostInput {
+        color,
+        depth: Some(depth),
+        view_projection: camera.view_projection(),
+        eye: camera.position,
+        sun: Some(sun),
+    };
+    for _ in 0..4 {
+        post.apply(&input, out).unwrap();
+        unsafe { gl::Finish() };
+    }
+    ctx.assert_no_gl_errors();
+    out.read_rgba8(0)
+}
+
+#[test]
+fn reversed_depth_gives_the_standard_frame() {
+    with_gl(|ctx| {
+        let color = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Rgba16f, "hdr")).unwrap();
+        let sky = Framebuffer::new(ctx, vec![color], None, "hdr-fb").unwrap();
+        sky.clear([0.05, 0.08, 0.12, 1.0]);
+        let out = Framebuffer::color_target(ctx, W, H, TextureFormat::Rgba8, "out").unwrap();
+        let standard_depth = depth(ctx, 1.0, "standard-depth");
+        let reversed_depth = depth(ctx, 0.0, "reversed-depth");
+        let standard = frames(ctx, sky.color(0), SceneDepth::standard(&standard_depth), &out);
+
+        // The host's reverse-Z setup stays current around the chain's calls.
+        unsafe {
+            gl::ClipControl(gl::LOWER_LEFT, gl::ZERO_TO_ONE);
+            gl::DepthFunc(gl::GREATER);
+            gl::ClearDepth(0.0);
+        }
+        let reversed = frames(ctx, sky.color(0), SceneDepth::reversed(&reversed_depth), &out);
+        let misread = frames(ctx, sky.color(0), SceneDepth::standard(&reversed_depth), &out);
+        unsafe {
+            gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE);
+            gl::DepthFunc(gl::LESS);
+            gl::ClearDepth(1.0);
+        }
+
+        let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| x != y).count();
+        let sum = |a: &[u8]| a.iter().map(|&v| v as u64).sum::<u64>();
+        assert_eq!(differ(&standard, &reversed), 0, "the reversed depth's frame differs from the standard one");
+        // The sky, the rays and the flare make the frame brighter than the bare sky; reading
+        // reverse-Z as standard loses them.
+        let lost = differ(&standard, &misread);
+        assert!(lost > (W * H) as usize / 20, "reverse-Z read as standard changed only {lost} values");
+        assert!(sum(&misread) < sum(&standard), "misread frame is not darker: no rays or flare were lost");
+        println!("reverse-Z: 0 values differ; read as standard, {lost} of {} differ", standard.len());
+    });
+}
