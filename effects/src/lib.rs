@@ -42,8 +42,8 @@
 //!
 //! ```text
 //! Effect::new(ctx, size, settings) -> Result<Effect>
-//! effect.resize(size)
-//! effect.apply(input, output)
+//! effect.resize(size) -> Result<()>
+//! effect.apply(input, output) -> Result<()>
 //! ```
 //!
 //! The struct owns its framebuffers and programs; `Drop` frees them. Settings are plain structs

@@ -229,7 +229,7 @@ pub(crate) fn query_info() -> GlInfo {
         glsl: gl_string(gl::SHADING_LANGUAGE_VERSION),
         major_minor: (major, minor),
         core_profile: mask as u32 & gl::CONTEXT_CORE_PROFILE_BIT != 0,
-        clip_control: gl::ClipControl::is_loaded()
+        clip_control: gl::ClipControl::is_loaded() // GL 4.5 where present (GlInfo::clip_control)
             && ((major, minor) >= (4, 5) || has_extension("GL_ARB_clip_control")),
     }
 }

@@ -226,7 +226,7 @@ impl Saved {
             caps: CAPS.iter().map(|&c| unsafe { gl::IsEnabled(c) } == gl::TRUE).collect(),
             clip: (0..CLIP_DISTANCES).map(|i| unsafe { gl::IsEnabled(gl::CLIP_DISTANCE0 + i) } == gl::TRUE).collect(),
             ints: INTS.iter().map(|&n| get_i(n)).collect(),
-            clip_control: clip_control.then(|| [get_i(gl::CLIP_ORIGIN), get_i(gl::CLIP_DEPTH_MODE)]),
+            clip_control: clip_control.then(|| [get_i(gl::CLIP_ORIGIN), get_i(gl::CLIP_DEPTH_MODE)]), // GL 4.5 where present (GlInfo::clip_control)
             ..Saved::default()
         };
         // A current program already deleted (GL keeps it until it is no longer current) is gone
@@ -322,7 +322,7 @@ impl Saved {
             enable(gl::CLIP_DISTANCE0 + i as u32, on);
         }
         if let Some([origin, depth_mode]) = self.clip_control {
-            unsafe { gl::ClipControl(origin as GLenum, depth_mode as GLenum) };
+            unsafe { gl::ClipControl(origin as GLenum, depth_mode as GLenum) }; // GL 4.5 where present (GlInfo::clip_control)
         }
         unsafe {
             for &(target, i, [buffer, start, size]) in &self.indexed {
@@ -408,7 +408,7 @@ fn baseline(clip_control: bool) {
     if clip_control {
         // GL's default origin and depth mode: a host's upper-left origin would flip every pass,
         // and its zero-to-one mode would move every depth glfx writes or tests.
-        unsafe { gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE) };
+        unsafe { gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE) }; // GL 4.5 where present (GlInfo::clip_control)
     }
     for i in 0..CLIP_DISTANCES {
         enable(gl::CLIP_DISTANCE0 + i, false);

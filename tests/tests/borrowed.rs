@@ -119,8 +119,8 @@ fn bad_foreign_framebuffers_are_clear_errors() {
 /// Bloom then tone mapping, from `input` into `output`.
 fn bloom_and_tonemap(ctx: &Context, input: &Texture2D, output: &Framebuffer) {
     let scratch = target(ctx, W, H, TextureFormat::Rgba16f);
-    Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap().apply(input, &scratch);
-    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(scratch.color(0), output);
+    Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap().apply(input, &scratch).unwrap();
+    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(scratch.color(0), output).unwrap();
 }
 
 #[test]

@@ -197,21 +197,18 @@ fn folded_chain_matches_the_unfolded_composites() {
         let ping = [0, 1].map(|i| float_target(ctx, size, TextureFormat::Rgba16f, &format!("ping{i}")));
         let hdr = HdrTarget::new(ctx, size, HdrFormat::Rgba16f).unwrap();
         hdr.clear();
-        Bloom::new(ctx, size, s.bloom.clone()).unwrap().apply(&input, &ping[0]);
-        Scattering::new(ctx, size, s.scattering.clone()).unwrap().apply(
-            ping[0].color(0),
-            hdr.depth(),
-            &screen,
-            color,
-            &ping[1],
-        );
+        Bloom::new(ctx, size, s.bloom.clone()).unwrap().apply(&input, &ping[0]).unwrap();
+        Scattering::new(ctx, size, s.scattering.clone())
+            .unwrap()
+            .apply(ping[0].color(0), hdr.depth(), &screen, color, &ping[1])
+            .unwrap();
         let mut flare = Flare::new(ctx, size, s.flare.clone()).unwrap();
         flare.query_visibility(hdr.framebuffer(), &screen);
         flare.finish_queries();
         assert!(flare.is_visible(&screen), "the flare has something to draw");
-        flare.apply(ping[1].color(0), &screen, color, &ping[0]);
+        flare.apply(ping[1].color(0), &screen, color, &ping[0]).unwrap();
         let out = float_target(ctx, size, TextureFormat::Rgba32f, "unfolded");
-        Tonemap::new(ctx, size, s.tonemap.clone()).unwrap().apply(ping[0].color(0), &out);
+        Tonemap::new(ctx, size, s.tonemap.clone()).unwrap().apply(ping[0].color(0), &out).unwrap();
         let want = out.read_rgba_f32(0);
 
         let codes = |v: f32| (v * 255.0).round() as i32;

@@ -81,8 +81,8 @@ fn pattern() -> Vec<f32> {
 
 fn bloom_and_tonemap(ctx: &Context, input: &Texture2D, output: &Framebuffer) {
     let scratch = target(ctx, W, H, TextureFormat::Rgba16f);
-    Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap().apply(input, &scratch);
-    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(scratch.color(0), output);
+    Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap().apply(input, &scratch).unwrap();
+    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(scratch.color(0), output).unwrap();
 }
 
 /// The EGL host: everything of its own made with raw calls, the effects through borrows.

@@ -72,7 +72,7 @@ fn render(ctx: &Context, flare: &mut Flare, scene: &Framebuffer, input: &Texture
     flare.query_visibility(scene, sun);
     flare.finish_queries();
     let out = target(ctx, W, H, TextureFormat::Rgba16f);
-    flare.apply(input, sun, SUN_COLOR, &out);
+    flare.apply(input, sun, SUN_COLOR, &out).unwrap();
     out.read_rgba_f32(0)
 }
 
@@ -224,7 +224,7 @@ fn off_screen_or_behind_issues_no_query() {
             flare.finish_queries();
             assert_eq!(flare.visibility(), 0.0, "a stale query result came back");
             let out = target(ctx, W, H, TextureFormat::Rgba16f);
-            flare.apply(&input, &hidden, SUN_COLOR, &out);
+            flare.apply(&input, &hidden, SUN_COLOR, &out).unwrap();
             assert!(max_abs_diff(&out.read_rgba_f32(0), &input_px) <= 1e-6);
         }
     });
@@ -267,7 +267,7 @@ fn no_nan_or_overflow() {
         flare.finish_queries();
         let out = target(ctx, W, H, TextureFormat::Rgba16f);
         for color in [Vec3::splat(1e30), Vec3::splat(f32::NAN), Vec3::new(f32::INFINITY, 1.0, -1.0)] {
-            flare.apply(&input, &sun, color, &out);
+            flare.apply(&input, &sun, color, &out).unwrap();
             for v in out.read_rgba_f32(0) {
                 assert!(v.is_finite() && (0.0..=65504.0).contains(&v), "{v}");
             }
@@ -288,7 +288,7 @@ fn zero_size_and_bad_settings() {
         flare.finish_queries();
         assert!(!flare.is_visible(&sun));
         let out = target(ctx, W, H, TextureFormat::Rgba16f);
-        flare.apply(&input, &sun, SUN_COLOR, &out);
+        flare.apply(&input, &sun, SUN_COLOR, &out).unwrap();
         assert!(max_abs_diff(&out.read_rgba_f32(0), &input_px) <= 1e-6);
         flare.resize((W, 0)).unwrap();
         flare.resize((W, H)).unwrap();
@@ -319,7 +319,7 @@ fn cost_at_1280x720() {
                     unsafe { gl::Finish() };
                     let start = std::time::Instant::now();
                     flare.query_visibility(&scene, sun);
-                    flare.apply(scene.color(0), sun, SUN_COLOR, &out);
+                    flare.apply(scene.color(0), sun, SUN_COLOR, &out).unwrap();
                     unsafe { gl::Finish() };
                     start.elapsed().as_secs_f64() * 1000.0
                 })

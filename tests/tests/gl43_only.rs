@@ -5,6 +5,11 @@
 //! The function and enum lists are every name the Khronos `gl.xml` introduces in its 4.4, 4.5
 //! and 4.6 features. GLSL checks run on Rust files too, for shader sources embedded in strings.
 //! `//` comments are not scanned.
+//!
+//! One exception, and only on a line that says so with [`OPTIONAL_MARK`]: `glClipControl` and
+//! its enums, which the state guard records and resets where the context has them
+//! (`GlInfo::clip_control`, GL 4.5 or `ARB_clip_control`), because a host may have changed
+//! them; and the tests that play such a host. glfx never needs them on a 4.3 context.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -117,6 +122,10 @@ const DSA_PREFIXES: &[&str] = &[
 ];
 /// GL 4.3 core functions that match a [`DSA_PREFIXES`] rule.
 const ALLOWED: &[&str] = &["TextureView"];
+/// The comment that allows [`OPTIONAL`] names on its line.
+const OPTIONAL_MARK: &str = "// GL 4.5 where present (GlInfo::clip_control)";
+/// GL 4.5 names used only where the context has them.
+const OPTIONAL: &[&str] = &["ClipControl", "CLIP_ORIGIN", "CLIP_DEPTH_MODE", "NEGATIVE_ONE_TO_ONE", "ZERO_TO_ONE"];
 
 /// GLSL built-in functions and variables newer than GLSL 4.30.
 #[rustfmt::skip]
@@ -178,13 +187,13 @@ fn identifiers(line: &str) -> impl Iterator<Item = (usize, &str)> {
     })
 }
 
-/// Uses of `gl::<Name>` that are GL 4.4+.
-fn scan_rust_line(n: usize, line: &str, out: &mut Vec<Violation>) {
+/// Uses of `gl::<Name>` that are GL 4.4+; `optional` allows the [`OPTIONAL`] names.
+fn scan_rust_line(n: usize, line: &str, optional: bool, out: &mut Vec<Violation>) {
     for (at, name) in identifiers(line) {
         let Some(before) = line[..at].strip_suffix("gl::") else {
             continue;
         };
-        if before.ends_with(is_ident) || ALLOWED.contains(&name) {
+        if before.ends_with(is_ident) || ALLOWED.contains(&name) || (optional && OPTIONAL.contains(&name)) {
             continue;
         }
         let dsa = DSA_PREFIXES
@@ -236,7 +245,7 @@ fn scan(text: &str, rust: bool) -> Vec<Violation> {
     for (i, line) in text.lines().enumerate() {
         let code = line.split("//").next().unwrap_or(line);
         if rust {
-            scan_rust_line(i + 1, code, &mut out);
+            scan_rust_line(i + 1, code, line.contains(OPTIONAL_MARK), &mut out);
         }
         scan_glsl_line(i + 1, code, &mut out);
     }

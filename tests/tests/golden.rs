@@ -57,7 +57,7 @@ fn lit_shadowed_tonemapped_scene_matches_its_golden() {
         Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &frame, hdr.framebuffer()).unwrap();
         let out = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba8, "ldr")).unwrap();
         let out = Framebuffer::new(ctx, vec![out], None, "ldr").unwrap();
-        Tonemap::new(ctx, (SIZE, SIZE), TonemapSettings::FILMIC).unwrap().apply(hdr.color(), &out);
+        Tonemap::new(ctx, (SIZE, SIZE), TonemapSettings::FILMIC).unwrap().apply(hdr.color(), &out).unwrap();
         let px = out.read_rgba8(0);
         let report = assert_golden("lit_scene", &px, SIZE, SIZE, Tolerance::FILAMENT);
         println!("golden lit_scene: max diff {:.4}, {} failing pixels", report.max_diff, report.failing);
@@ -92,7 +92,7 @@ fn display_output_matches_the_tone_mapping_pass() {
         let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
         pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
         let via_pass = ldr(TextureFormat::Rgba8, "via-pass");
-        Tonemap::new(ctx, (SIZE, SIZE), settings.clone()).unwrap().apply(hdr.color(), &via_pass);
+        Tonemap::new(ctx, (SIZE, SIZE), settings.clone()).unwrap().apply(hdr.color(), &via_pass).unwrap();
         // Direct.
         let direct = ldr(TextureFormat::Rgba8, "direct");
         direct.clear([0.0, 0.0, 0.0, 1.0]);

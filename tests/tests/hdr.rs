@@ -89,7 +89,7 @@ fn targets_of_1x1_and_4096x2160_clear_and_tonemap() {
         big.clear_to([1e4, 0.18, 0.0, 1.0]);
         let out = target(ctx, w, h, TextureFormat::Rgba8);
         let mut tm = Tonemap::new(ctx, (w, h), TonemapSettings::FILMIC).unwrap();
-        tm.apply(big.color(), &out);
+        tm.apply(big.color(), &out).unwrap();
         let s = TonemapSettings::FILMIC;
         let want = tonemap_cpu(s.operator, s.exposure, [1e4, 0.18, 0.0])
             .map(|v| (unorm8(encode_cpu(s.encode, v)) * 255.0) as u8);
@@ -108,7 +108,7 @@ fn resizing_to_zero_and_back_keeps_a_valid_target() {
         let mut tm = Tonemap::new(ctx, t.size(), TonemapSettings::FILMIC).unwrap();
         let out = target(ctx, 4, 4, TextureFormat::Rgba8);
         out.clear([0.0; 4]);
-        tm.apply(t.color(), &out);
+        tm.apply(t.color(), &out).unwrap();
         assert!(out.read_rgba8(0).iter().all(|&b| b == 0), "a 0x0 tonemap draws nothing");
         for size in [(32, 16), (0, 100), (100, 0), (0, 0), (32, 16), (1, 1), (64, 48)] {
             t.resize(size).unwrap();
@@ -119,7 +119,7 @@ fn resizing_to_zero_and_back_keeps_a_valid_target() {
             assert_eq!(t.color().size(), real);
             assert_eq!(t.depth().size(), real);
             t.clear_to([0.5, 0.25, 0.125, 1.0]);
-            tm.apply(t.color(), &out);
+            tm.apply(t.color(), &out).unwrap();
         }
         assert_eq!(&t.color().read_rgba_f32(0)[..4], &[0.5, 0.25, 0.125, 1.0]);
     });
@@ -142,10 +142,10 @@ fn extreme_values_in_an_rgba32f_input_give_a_finite_output_in_unit_range() {
                 let s = TonemapSettings { exposure, ..settings.clone() };
                 let mut tm = Tonemap::new(ctx, (n, n), s.clone()).unwrap();
                 for input in [&src, hdr.color()] {
-                    tm.apply(input, &float_out);
+                    tm.apply(input, &float_out).unwrap();
                     let f = float_out.read_rgba_f32(0);
                     assert!(f.iter().all(|v| v.is_finite() && (0.0..=1.0).contains(v)), "{s:?}: {f:?}");
-                    tm.apply(input, &byte_out);
+                    tm.apply(input, &byte_out).unwrap();
                     let b = byte_out.read_rgba8(0);
                     let as_float: Vec<f32> = b.iter().map(|&x| x as f32 / 255.0).collect();
                     // The bytes are the float output quantised (so no NaN turned into a code).

@@ -51,7 +51,7 @@ fn frame(ctx: &Context, s: &Scene, max_error_px: f32) -> (Vec<u8>, usize) {
     Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &frame, hdr.framebuffer()).unwrap();
     let out = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Rgba8, "ldr")).unwrap();
     let out = Framebuffer::new(ctx, vec![out], None, "ldr").unwrap();
-    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(hdr.color(), &out);
+    Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap().apply(hdr.color(), &out).unwrap();
     (out.read_rgba8(0), gpu.triangle_count())
 }
 

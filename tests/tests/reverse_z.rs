@@ -79,14 +79,18 @@ fn reversed_depth_gives_the_standard_frame() {
 
         // The host's reverse-Z setup stays current around the chain's calls.
         unsafe {
-            gl::ClipControl(gl::LOWER_LEFT, gl::ZERO_TO_ONE);
+            if ctx.info().clip_control {
+                gl::ClipControl(gl::LOWER_LEFT, gl::ZERO_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
+            }
             gl::DepthFunc(gl::GREATER);
             gl::ClearDepth(0.0);
         }
         let reversed = frames(ctx, sky.color(0), SceneDepth::reversed(&reversed_depth), &out);
         let misread = frames(ctx, sky.color(0), SceneDepth::standard(&reversed_depth), &out);
         unsafe {
-            gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE);
+            if ctx.info().clip_control {
+                gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
+            }
             gl::DepthFunc(gl::LESS);
             gl::ClearDepth(1.0);
         }

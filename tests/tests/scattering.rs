@@ -168,7 +168,7 @@ fn render(ctx: &Context, w: u32, h: u32, settings: ScatteringSettings, sun: &Sun
     let depth = depth_texture(ctx, w, h, &scene_depth(w, h));
     let out = target(ctx, w, h, TextureFormat::Rgba16f);
     let mut fx = Scattering::new(ctx, (w, h), settings).unwrap();
-    fx.apply(&input, &depth, sun, SUN_COLOR, &out);
+    fx.apply(&input, &depth, sun, SUN_COLOR, &out).unwrap();
     (out.read_rgba_f32(0), input_px)
 }
 
@@ -203,7 +203,7 @@ fn occlusion_buffer_matches_cpu() {
             let depth = depth_texture(ctx, w, h, &depth_px);
             let out = target(ctx, w, h, TextureFormat::Rgba16f);
             let mut fx = Scattering::new(ctx, (w, h), settings.clone()).unwrap();
-            fx.apply(&input, &depth, &sun, SUN_COLOR, &out);
+            fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
             let occ = fx.occlusion_texture().unwrap();
             let d = downsample as usize;
             let cpu = cpu_occlusion(&depth_px, w as usize, h as usize, d, &sun, 0.12, SUN_COLOR);
@@ -374,7 +374,7 @@ fn no_nan_or_inf_in_the_output() {
         let mut fx =
             Scattering::new(ctx, (w, h), ScatteringSettings { sun_intensity: 65504.0, ..Default::default() }).unwrap();
         for color in [Vec3::splat(f32::NAN), Vec3::splat(1e30), Vec3::new(f32::INFINITY, -1.0, 3.0)] {
-            fx.apply(&input, &depth, &sun, color, &out);
+            fx.apply(&input, &depth, &sun, color, &out).unwrap();
             assert_finite_fp16("scattering-hostile", &out.read_rgba_f32(0));
         }
     });
@@ -393,14 +393,14 @@ fn zero_size_and_bad_settings() {
         let input = input_texture(ctx, w, h, &input_px);
         let depth = depth_texture(ctx, w, h, &scene_depth(w, h));
         let out: Framebuffer = target(ctx, w, h, TextureFormat::Rgba16f);
-        fx.apply(&input, &depth, &sun, SUN_COLOR, &out);
+        fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
         assert!(max_abs_diff(&out.read_rgba_f32(0), &input_px) <= 1e-6);
         fx.resize((0, 7)).unwrap();
         fx.resize((w, h)).unwrap();
         assert!(fx.is_visible(&sun));
         fx.set_settings(ScatteringSettings { downsample: 4, ..Default::default() }).unwrap();
         assert_eq!(fx.occlusion_texture().unwrap().size(), (8, 8));
-        fx.apply(&input, &depth, &sun, SUN_COLOR, &out);
+        fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
         assert!(fx.set_settings(ScatteringSettings { samples: 0, ..Default::default() }).is_err());
         assert!(Scattering::new(ctx, (w, h), ScatteringSettings { density: 2.0, ..Default::default() }).is_err());
         assert_eq!(fx.settings().downsample, 4);
@@ -437,12 +437,12 @@ fn cost_at_1280x720() {
         let out = target(ctx, w, h, TextureFormat::Rgba16f);
         for (name, preset) in ScatteringSettings::PRESETS {
             let mut fx = Scattering::new(ctx, (w, h), preset).unwrap();
-            fx.apply(&input, &depth, &sun, SUN_COLOR, &out);
-            let (median, min) = time_ms(15, || fx.apply(&input, &depth, &sun, SUN_COLOR, &out));
+            fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
+            let (median, min) = time_ms(15, || fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap());
             println!("{name}: median {median:.2} ms, min {min:.2} ms");
         }
         let mut fx = Scattering::new(ctx, (w, h), ScatteringSettings::default()).unwrap();
-        let (median, min) = time_ms(15, || fx.apply(&input, &depth, &SunScreen::HIDDEN, SUN_COLOR, &out));
+        let (median, min) = time_ms(15, || fx.apply(&input, &depth, &SunScreen::HIDDEN, SUN_COLOR, &out).unwrap());
         println!("hidden (copy only): median {median:.2} ms, min {min:.2} ms");
     });
 }

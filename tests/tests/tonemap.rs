@@ -62,7 +62,7 @@ fn run(ctx: &Context, s: &TonemapSettings, input: &Texture2D, format: TextureFor
     let (w, h) = input.size();
     let out = target(ctx, w, h, format);
     let mut tm = Tonemap::new(ctx, (w, h), s.clone()).unwrap();
-    tm.apply(input, &out);
+    tm.apply(input, &out).unwrap();
     if format == TextureFormat::Rgba8 {
         read_unorm(&out)
     } else {
@@ -234,13 +234,13 @@ fn zero_size_is_a_no_op_until_resized() {
         let out = target(ctx, 4, 4, TextureFormat::Rgba8);
         let mut tm = Tonemap::new(ctx, (0, 0), TonemapSettings::AUTO).unwrap();
         out.clear([0.0; 4]);
-        tm.apply(&input, &out);
+        tm.apply(&input, &out).unwrap();
         assert!(out.read_rgba8(0).iter().all(|&b| b == 0), "nothing drawn at 0x0");
         tm.resize((4, 0)).unwrap();
-        tm.apply(&input, &out);
+        tm.apply(&input, &out).unwrap();
         assert!(out.read_rgba8(0).iter().all(|&b| b == 0), "nothing drawn at 4x0");
         tm.resize((4, 4)).unwrap();
-        tm.apply(&input, &out);
+        tm.apply(&input, &out).unwrap();
         assert!(out.read_rgba8(0).chunks(4).all(|p| p[0] > 100 && p[3] == 255), "drawn after resizing");
     });
 }
@@ -254,7 +254,7 @@ fn apply_draws_into_a_borrowed_default_framebuffer() {
         let mut tm = Tonemap::new(ctx, (32, 16), s.clone()).unwrap();
         unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
         let window = Framebuffer::borrowed(ctx, 0, [0, 0, 32, 16]).unwrap();
-        tm.apply(&input, &window);
+        tm.apply(&input, &window).unwrap();
         let srgb_still_on = unsafe { gl::IsEnabled(gl::FRAMEBUFFER_SRGB) } == gl::TRUE;
         unsafe { gl::Disable(gl::FRAMEBUFFER_SRGB) };
         assert!(srgb_still_on, "GL_FRAMEBUFFER_SRGB is restored");
@@ -287,7 +287,7 @@ fn auto_exposure_converges_to_key_over_luminance_and_adapts_at_its_speed() {
         let mut tm = Tonemap::new(ctx, (64, 32), s.clone()).unwrap();
         tm.set_frame_time(dt);
         // The first frame starts at the measured luminance.
-        tm.apply(&bright, &out);
+        tm.apply(&bright, &out).unwrap();
         let first = tm.adapted_luminance().unwrap();
         assert!((first / l1 - 1.0).abs() < 1e-3, "first frame adapted to {first}, expected {l1}");
         assert!((tm.current_exposure() - key / l1).abs() < 1e-3 * key / l1);
@@ -295,7 +295,7 @@ fn auto_exposure_converges_to_key_over_luminance_and_adapts_at_its_speed() {
         let mut cpu = l1.log2();
         let mut worst = 0f32;
         for frame in 1..=90 {
-            tm.apply(&dark, &out);
+            tm.apply(&dark, &out).unwrap();
             cpu = glfx_effects::tonemap::auto_exposure::adapt_log_luminance(cpu, l2.log2(), dt, speed);
             if frame % 15 == 0 {
                 let gpu = tm.adapted_luminance().unwrap().log2();
@@ -307,7 +307,7 @@ fn auto_exposure_converges_to_key_over_luminance_and_adapts_at_its_speed() {
         let halfway = tm.adapted_luminance().unwrap();
         assert!(halfway > l2 * 1.1, "adapted {halfway} too fast");
         for _ in 0..600 {
-            tm.apply(&dark, &out);
+            tm.apply(&dark, &out).unwrap();
         }
         let e = tm.current_exposure();
         assert!((e / (key / l2) - 1.0).abs() < 0.01, "converged exposure {e}, expected key/L = {}", key / l2);
@@ -378,7 +378,7 @@ fn tonemap_cost_at_1280x720() {
         ];
         for (name, s) in presets {
             let mut tm = Tonemap::new(ctx, (w, h), s).unwrap();
-            println!("tonemap {name}: {:.3} ms", median_ms(|| tm.apply(&input, &out), 20));
+            println!("tonemap {name}: {:.3} ms", median_ms(|| tm.apply(&input, &out).unwrap(), 20));
         }
     });
 }
@@ -399,8 +399,8 @@ fn an_srgb_target_encodes_like_the_shader_within_one_code() {
         let input = float_texture(ctx, w, h, TextureFormat::Rgba32f, &ramp);
         let mut tm = Tonemap::new(ctx, (w, h), TonemapSettings::FILMIC).unwrap();
         let (plain, srgb) = (target(ctx, w, h, TextureFormat::Rgba8), target(ctx, w, h, TextureFormat::Srgb8Alpha8));
-        tm.apply(&input, &plain);
-        tm.apply(&input, &srgb);
+        tm.apply(&input, &plain).unwrap();
+        tm.apply(&input, &srgb).unwrap();
         let (a, b) = (plain.read_rgba8(0), srgb.read_rgba8(0));
         let max = a.iter().zip(&b).map(|(x, y)| x.abs_diff(*y)).max().unwrap();
         let differ = a.chunks(4).zip(b.chunks(4)).filter(|(x, y)| x != y).count();

@@ -91,10 +91,10 @@ impl Bloom {
     /// Writes `input` with bloom into `output` (see the module doc for each mode's composite).
     /// `input` should have the size given to `new`/`resize`; `output` must not own `input`.
     /// Does nothing while the size has a zero dimension.
-    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
+    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
         let _g = DebugGroup::new("bloom");
-        let Some(bloom) = self.bloom_pass(input) else { return };
+        let Some(bloom) = self.bloom_pass(input) else { return Ok(()) };
         let _c = DebugGroup::new("bloom/composite");
         let p = self.composite.bind();
         p.set_i32("u_input", 0);
@@ -103,6 +103,7 @@ impl Bloom {
         input.bind(0);
         bloom.bind(1);
         self.tri.draw_to(output);
+        Ok(())
     }
 
     /// Computes the bloom of `input` without compositing it: the reduced-resolution texture

@@ -264,14 +264,14 @@ impl Flare {
 
     /// Writes `input + flare` into `output` (same size as `input`). With nothing to show (see
     /// [`Flare::is_visible`]) this is a sanitised copy.
-    pub fn apply(&mut self, input: &Texture2D, sun: &SunScreen, sun_color: Vec3, output: &Framebuffer) {
+    pub fn apply(&mut self, input: &Texture2D, sun: &SunScreen, sun_color: Vec3, output: &Framebuffer) -> Result<()> {
         let _state = self.atlas.context().guard();
         let _group = DebugGroup::new("flare");
         let visible = self.is_visible(sun);
         let sprites = if visible { self.sprites(sun, sun_color) } else { Vec::new() };
         let max = if sprites.is_empty() { glfx_core::brdf::FP16_MAX } else { glfx_core::brdf::FP16_MAX - FLARE_MAX };
         if output.size().0 == 0 || output.size().1 == 0 {
-            return;
+            return Ok(());
         }
         {
             let _pass = DebugGroup::new("flare-copy");
@@ -284,6 +284,7 @@ impl Flare {
         if !sprites.is_empty() {
             self.draw_sprites(&sprites, output);
         }
+        Ok(())
     }
 
     fn draw_sprites(&self, sprites: &[Sprite], output: &Framebuffer) {

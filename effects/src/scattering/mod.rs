@@ -184,12 +184,12 @@ impl Scattering {
         sun: &SunScreen,
         sun_color: Vec3,
         output: &Framebuffer,
-    ) {
+    ) -> Result<()> {
         let _state = self.ctx.guard();
         let _group = DebugGroup::new("scattering");
         let Some(targets) = self.rays_pass(depth, sun, sun_color) else {
             self.copy_pass(input, output);
-            return;
+            return Ok(());
         };
         let _pass = DebugGroup::new("scattering-composite");
         let p = self.composite.bind();
@@ -198,6 +198,7 @@ impl Scattering {
         p.set_i32("u_input", 0);
         p.set_i32("u_rays", 1);
         self.triangle.draw_to(output);
+        Ok(())
     }
 
     /// Computes the rays without compositing them: the reduced-resolution texture to add to the

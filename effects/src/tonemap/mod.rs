@@ -236,10 +236,10 @@ impl Tonemap {
     /// Tone-maps `input` (linear HDR) into `output`: an LDR target (its full size), or a borrowed
     /// framebuffer such as the window's or a host's (its viewport rectangle). With auto exposure
     /// this first measures `input` and adapts by one frame.
-    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) {
+    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 {
-            return;
+            return Ok(());
         }
         let _group = DebugGroup::new("tonemap");
         self.update_exposure(input);
@@ -257,6 +257,7 @@ impl Tonemap {
             }
         }
         self.draw(input, variant, &Layers::NONE);
+        Ok(())
     }
 
     /// [`Tonemap::apply`] with `layers` (bloom, rays, flare sprites) composited onto `input` in

@@ -32,7 +32,7 @@ fn gaussian_bright_pass_is_the_box_average_of_the_soft_threshold() {
         for (name, s) in [("low", BloomSettings::LOW), ("thesis", BloomSettings::THESIS)] {
             let f = s.resolution.factor();
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             let got = bloom.bright_texture().unwrap().read_rgba_f32(0);
             let (bw, bh) = (w / f, h / f);
             let mut expected = Vec::new();
@@ -73,7 +73,7 @@ fn separable_gaussian_matches_a_direct_2d_convolution() {
         ];
         for (name, s) in cases {
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             let bright = read_rgb(&bloom.bright_texture().unwrap().read_rgba_f32(0));
             let got = bloom.bloom_texture().unwrap().read_rgba_f32(0);
             let f = s.resolution.factor();
@@ -104,7 +104,7 @@ fn gaussian_composite_adds_strength_times_the_upsampled_bloom() {
         let out = target(ctx, w, h, TextureFormat::Rgba32f);
         let s = BloomSettings { strength: 1.3, ..BloomSettings::THESIS };
         let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-        bloom.apply(&input, &out);
+        bloom.apply(&input, &out).unwrap();
         let b = bloom.bloom_texture().unwrap().read_rgba_f32(0);
         let expected = expected_composite(&input_px, (w, h), &b, (w / 2, h / 2), |a, b| a + s.strength * b);
         let got = out.read_rgba_f32(0);
@@ -139,7 +139,7 @@ fn mip_chain_matches_an_f64_reference_of_its_filters() {
         ];
         for (name, s, rel) in cases {
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             let (ref_mips, ref_bloom) = reference_chain(&input_px, w, h, &s);
             let mips = bloom.mip_textures();
             assert_eq!(mips.len(), s.mip_count as usize);
@@ -186,7 +186,7 @@ fn mip_chain_conserves_the_energy_of_a_single_bright_pixel() {
             let out = target(ctx, w, h, TextureFormat::Rgba32f);
             let plain = BloomSettings { karis_average: false, ..s.clone() };
             let mut bloom = Bloom::new(ctx, (w, h), plain.clone()).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             // A half-resolution texel covers 4 input pixels.
             let bloom_px = bloom.bloom_texture().unwrap().read_rgba_f32(0);
             let energy = |v: &[f32], area: f64| v.chunks(4).map(|c| c[0] as f64).sum::<f64>() * area;
@@ -207,7 +207,7 @@ fn mip_chain_conserves_the_energy_of_a_single_bright_pixel() {
             assert!((e_out - 1.0).abs() < tol, "{name}: output energy {e_out} of the input's");
             // With Karis the isolated pixel is damped on purpose.
             let mut karis = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            karis.apply(&input, &out);
+            karis.apply(&input, &out).unwrap();
             let e_karis = energy(&karis.bloom_texture().unwrap().read_rgba_f32(0), 4.0) / value as f64;
             eprintln!("energy {name} with Karis: {e_karis:.5}");
             assert!(e_karis < 0.5, "Karis must damp a firefly: {e_karis}");
@@ -239,7 +239,7 @@ fn the_half_resolution_level_shapes_a_small_highlight() {
         let glow = |s: &BloomSettings| -> Vec<f32> {
             let s = BloomSettings { karis_average: false, ..s.clone() };
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             let o = out.read_rgba_f32(0);
             (0..(w * h) as usize)
                 .filter(|i| ((*i as i64 % w as i64) - cx).abs() <= 32 && ((*i as i64 / w as i64) - cy).abs() <= 32)
@@ -291,8 +291,8 @@ fn one_nan_and_one_inf_pixel_do_not_spread() {
         ];
         for (name, s) in presets {
             let mut bloom = Bloom::new(ctx, (w, h), s.clone()).unwrap();
-            bloom.apply(&clean_tex, &out_clean);
-            bloom.apply(&dirty_tex, &out_dirty);
+            bloom.apply(&clean_tex, &out_clean).unwrap();
+            bloom.apply(&dirty_tex, &out_dirty).unwrap();
             let a = out_clean.read_rgba_f32(0);
             let b = out_dirty.read_rgba_f32(0);
             assert!(b.iter().all(|v| v.is_finite()), "{name}: non-finite output");
@@ -326,17 +326,17 @@ fn zero_size_does_nothing_until_resized() {
             let mut bloom = Bloom::new(ctx, (0, 720), s.clone()).unwrap();
             assert!(bloom.bright_texture().is_none() && bloom.bloom_texture().is_none());
             assert!(bloom.mip_textures().is_empty());
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             assert!(out.read_rgba_f32(0).chunks(4).all(|p| p == [0.25, 0.5, 0.75, 1.0]), "output touched at zero size");
             bloom.resize((32, 32)).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             assert!(out.read_rgba_f32(0).chunks(4).any(|p| p != [0.25, 0.5, 0.75, 1.0]));
             bloom.resize((1280, 0)).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
             assert!(bloom.bloom_texture().is_none());
             // Tiny sizes still work (mips clamp to 1x1).
             bloom.resize((3, 1)).unwrap();
-            bloom.apply(&input, &out);
+            bloom.apply(&input, &out).unwrap();
         }
     });
 }
@@ -366,7 +366,7 @@ fn a_constant_image_stays_constant_through_the_karis_chain() {
         let input = upload(ctx, w, h, TextureFormat::Rgba32f, &px);
         let out = target(ctx, w, h, TextureFormat::Rgba32f);
         let mut bloom = Bloom::new(ctx, (w, h), BloomSettings { strength: 0.5, ..BloomSettings::ULTRA }).unwrap();
-        bloom.apply(&input, &out);
+        bloom.apply(&input, &out).unwrap();
         let got = out.read_rgba_f32(0);
         assert_close("bloom-constant", &got, &px, w, h, Tolerance::all_within(2e-3));
     });

@@ -97,13 +97,13 @@ pub(crate) fn spread_stats(
 /// (median, minimum) of 10 timed runs after 2 warm-up runs, glFinish around each, in ms.
 pub(crate) fn median_ms(ctx: &Context, bloom: &mut Bloom, input: &Texture2D, out: &Framebuffer) -> (f64, f64) {
     for _ in 0..2 {
-        bloom.apply(input, out);
+        bloom.apply(input, out).unwrap();
     }
     let mut t = Vec::new();
     for _ in 0..10 {
         unsafe { gl::Finish() };
         let start = std::time::Instant::now();
-        bloom.apply(input, out);
+        bloom.apply(input, out).unwrap();
         unsafe { gl::Finish() };
         t.push(start.elapsed().as_secs_f64() * 1e3);
     }

@@ -106,7 +106,9 @@ impl Host {
             gl::PixelStorei(gl::PACK_ALIGNMENT, 2);
             gl::PixelStorei(gl::UNPACK_ROW_LENGTH, 3);
             // A host with an upper-left origin and reverse-Z's depth range (GL 4.5; llvmpipe has it).
-            gl::ClipControl(gl::UPPER_LEFT, gl::ZERO_TO_ONE);
+            if has_clip_control() {
+                gl::ClipControl(gl::UPPER_LEFT, gl::ZERO_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
+            }
             gl::DepthRange(0.25, 0.75);
         }
     }
@@ -130,7 +132,9 @@ impl Host {
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::PACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::UNPACK_ROW_LENGTH, 0);
-            gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE);
+            if has_clip_control() {
+                gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
+            }
             gl::DepthRange(0.0, 1.0);
         }
     }
@@ -164,6 +168,11 @@ impl Drop for Host {
             gl::DeleteProgram(self.program);
         }
     }
+}
+
+/// `glClipControl` exists (GL 4.5; llvmpipe has it): the host then moves the clip origin too.
+fn has_clip_control() -> bool {
+    gl::ClipControl::is_loaded() // GL 4.5 where present (GlInfo::clip_control)
 }
 
 /// Every piece of state the contract covers, read with `glGet*`, by name.
@@ -202,10 +211,12 @@ pub fn snapshot() -> Vec<(String, Vec<f64>)> {
         ("stencil func", gl::STENCIL_FUNC, 1),
         ("stencil ref", gl::STENCIL_REF, 1),
         ("stencil writemask", gl::STENCIL_WRITEMASK, 1),
-        ("clip origin", gl::CLIP_ORIGIN, 1),
-        ("clip depth mode", gl::CLIP_DEPTH_MODE, 1),
     ] {
         int(name, e, n, &mut out);
+    }
+    if has_clip_control() {
+        int("clip origin", gl::CLIP_ORIGIN, 1, &mut out); // GL 4.5 where present (GlInfo::clip_control)
+        int("clip depth mode", gl::CLIP_DEPTH_MODE, 1, &mut out); // GL 4.5 where present (GlInfo::clip_control)
     }
     for (name, e, n) in [
         ("blend color", gl::BLEND_COLOR, 4),

@@ -95,7 +95,7 @@ fn bloom_both_modes() {
         for s in [BloomSettings::HIGH, BloomSettings::LOW] {
             let mut bloom = Bloom::new(ctx, (W, H), s.clone()).unwrap();
             check(&format!("Bloom::apply ({:?})", s.mode), &out, || {
-                bloom.apply(&input, &out);
+                bloom.apply(&input, &out).unwrap();
                 out.read_rgba_f32(0)
             });
         }
@@ -112,7 +112,7 @@ fn scattering() {
         let screen = sun_screen(cam.view_projection(), cam.position, sun().direction);
         assert!(s.is_visible(&screen));
         check("Scattering::apply", &out, || {
-            s.apply(&input, hdr.depth(), &screen, Vec3::splat(20.0), &out);
+            s.apply(&input, hdr.depth(), &screen, Vec3::splat(20.0), &out).unwrap();
             out.read_rgba_f32(0)
         });
     });
@@ -129,7 +129,7 @@ fn flare_query_and_apply() {
         check("Flare::query_visibility + apply", &out, || {
             f.query_visibility(hdr.framebuffer(), &screen);
             f.finish_queries();
-            f.apply(&input, &screen, Vec3::splat(20.0), &out);
+            f.apply(&input, &screen, Vec3::splat(20.0), &out).unwrap();
             out.read_rgba_f32(0)
         });
         assert!(f.visibility() > 0.99, "the sun was visible to the query: {}", f.visibility());
@@ -145,7 +145,7 @@ fn tonemap_plain_and_auto_exposure() {
             let mut tm = Tonemap::new(ctx, (W, H), s.clone()).unwrap();
             check(&format!("Tonemap::apply ({:?}, auto {})", s.operator, s.auto_exposure.is_some()), &out, || {
                 tm.reset_adaptation();
-                tm.apply(&input, &out);
+                tm.apply(&input, &out).unwrap();
                 out.read_rgba_f32(0)
             });
         }
@@ -261,7 +261,7 @@ fn a_borrowed_target_gets_exactly_its_viewport() {
         let borrowed = Framebuffer::borrowed(ctx, host_fb.id(), [8, 4, 20, 10]).unwrap();
         assert_eq!(borrowed.size(), (20, 10));
         let mut tm = Tonemap::new(ctx, (W, H), TonemapSettings::FILMIC).unwrap();
-        check_state("Tonemap::apply into a borrowed framebuffer", || tm.apply(&input, &borrowed));
+        check_state("Tonemap::apply into a borrowed framebuffer", || tm.apply(&input, &borrowed).unwrap());
         let px = host_fb.read_rgba8(0);
         for y in 0..H as usize {
             for x in 0..W as usize {
