@@ -19,13 +19,16 @@ use glfx::cli::{self, Mode};
 const USAGE: i32 = 2;
 
 fn main() {
+    default_sigpipe();
     allocator::keep_freed_memory();
     let args = match cli::parse(std::env::args_os().skip(1)) {
         Ok(a) => a,
         Err(e) => usage_error(&e),
     };
     if args.help {
-        println!("{}", cli::help());
+        // A closed stdout (where SIGPIPE does not end the process: Windows) is no error here.
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), "{}", cli::help());
         return;
     }
     if let Err(e) = cli::check_files(&args) {
@@ -44,6 +47,21 @@ fn main() {
     if let Err(e) = result {
         eprintln!("error: {e:#}");
         std::process::exit(1);
+    }
+}
+
+/// Writing to a closed pipe (`glfx --help | head -1`, `glfx bench | head`) ends the process
+/// quietly, as a C tool's would. Rust ignores SIGPIPE, so `println!` would panic instead.
+fn default_sigpipe() {
+    #[cfg(unix)]
+    {
+        extern "C" {
+            fn signal(signum: i32, handler: usize) -> usize;
+        }
+        const SIGPIPE: i32 = 13;
+        const SIG_DFL: usize = 0;
+        // SAFETY: resets one signal's disposition, before any other thread exists.
+        unsafe { signal(SIGPIPE, SIG_DFL) };
     }
 }
 

@@ -97,3 +97,14 @@ fn shader_include_cycle_and_missing_include_name_the_file_and_line() {
     assert!(err.contains("loop.glsl:1: included file \"gone.glsl\" not found"), "{err}");
     assert_eq!(code, 1);
 }
+
+/// `glfx --help | head -1`: stdout is a pipe whose reader is already gone, so the help text's
+/// write fails; the process ends (by SIGPIPE, as a C tool's would) without a panic message.
+#[test]
+fn a_closed_stdout_is_no_panic() {
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_glfx")).arg("--help").stdout(writer).output().expect("run the demo");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "stderr: {err}");
+}
