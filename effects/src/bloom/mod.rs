@@ -37,6 +37,7 @@ pub use settings::{BloomFormat, BloomMode, BloomResolution, BloomSettings};
 use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
+use crate::tonemap::LayerOp;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.
@@ -122,12 +123,12 @@ impl Bloom {
         }
     }
 
-    /// How [`Bloom::render`]'s texture combines with the input: added with the strength
-    /// (Gaussian) or mixed by it (mip chain).
-    pub fn blend(&self) -> crate::tonemap::BloomBlend {
+    /// How [`Bloom::render`]'s texture combines with the input, as a tone-mapping layer: added
+    /// with the strength (Gaussian) or mixed by it (mip chain).
+    pub fn blend(&self) -> LayerOp {
         match self.settings.mode {
-            BloomMode::Gaussian => crate::tonemap::BloomBlend::Add(self.settings.strength),
-            BloomMode::MipChain => crate::tonemap::BloomBlend::Mix(self.settings.strength),
+            BloomMode::Gaussian => LayerOp::Add(self.settings.strength),
+            BloomMode::MipChain => LayerOp::Mix(self.settings.strength),
         }
     }
 

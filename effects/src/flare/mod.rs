@@ -44,6 +44,7 @@ use glfx_gl::{
 use crate::common::sun::SunScreen;
 use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::error::Result;
+use crate::tonemap::LayerOp;
 use layout::{Sprite, FLARE_MAX, MAX_SPRITES};
 use visibility::VisibilityRing;
 
@@ -155,6 +156,10 @@ impl Flare {
             && sun.in_front
             && sun.fade * self.visibility() > 0.0
     }
+
+    /// How [`Flare::render_lens`]' texture (the sprites over black, the input's size) combines
+    /// with the input, as a tone-mapping layer: added texel for texel.
+    pub const LAYER: LayerOp = LayerOp::AddTexels;
 
     /// Which depth value is the sky in the scene depth that [`Flare::query_visibility`] tests
     /// against (default [`DepthConvention::Standard`]).

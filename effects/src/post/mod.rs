@@ -30,7 +30,7 @@ pub use settings::{PostFeatures, PostSettings};
 use glfx_core::Sun;
 use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
 
-use crate::tonemap::Layers;
+use crate::tonemap::{Layer, Layers};
 use glam::{Mat4, Vec3};
 
 use crate::bloom::Bloom;
@@ -285,7 +285,11 @@ impl PostChain {
             }
             _ => None,
         };
-        let layers = Layers { bloom, rays, lens };
+        let rays = rays.map(|t| (t, Scattering::LAYER));
+        let lens = lens.map(|t| (t, Flare::LAYER));
+        let layers: Vec<Layer> =
+            [bloom, rays, lens].into_iter().flatten().map(|(texture, op)| Layer { texture, op }).collect();
+        let layers = Layers::new(&layers)?;
         let tonemap = &mut self.tonemap;
         timed(&mut timer, "tonemap", || tonemap.apply_layers(input.color, &layers, output))
     }

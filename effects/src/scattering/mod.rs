@@ -38,6 +38,7 @@ use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDe
 use crate::common::sun::SunScreen;
 use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::error::Result;
+use crate::tonemap::LayerOp;
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
@@ -138,6 +139,10 @@ impl Scattering {
         }
         Ok(())
     }
+
+    /// How [`Scattering::render_rays`]' texture combines with the input, as a tone-mapping
+    /// layer: added (the composite's `input + rays`).
+    pub const LAYER: LayerOp = LayerOp::Add(1.0);
 
     /// Which depth value is the sky in the scene depth that `apply` and `render_rays` get
     /// (default [`DepthConvention::Standard`]); a change rebuilds the occlusion program.

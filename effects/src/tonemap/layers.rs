@@ -1,106 +1,115 @@
-//! The post chain's composites folded into the tone-mapping pass: bloom, light-scattering rays
-//! and lens-flare sprites are added to the HDR input in the same full-screen pass that tone maps
-//! it, so the chain pays one full-resolution pass instead of one per effect (and stores no
-//! intermediate HDR image, so nothing is rounded to fp16 in between).
+//! Layers folded into the tone-mapping pass: textures that the post chain's effects render
+//! (at any resolution) and that are combined with the HDR input in the same full-screen pass
+//! that tone maps it, so the chain pays one full-resolution pass instead of one per effect (and
+//! stores no intermediate HDR image, so nothing is rounded to fp16 in between).
 //!
-//! Each layer is a `#define` (`BLOOM_ADD`/`BLOOM_MIX`, `RAYS`, `LENS`); a frame without a layer
-//! runs the plain program. The math is the effects' own composites: bloom `c + s·b` (Gaussian) or
-//! `mix(c, b, s)` (mip chain), `+ rays`, `+ lens` (the flare's sprites drawn over black), with the
-//! input sanitised first as the unfolded chain's first composite did.
-//!
-//! The sprites are rasterised into the flare's lens target ([`crate::flare::Flare::render_lens`])
-//! rather than evaluated per pixel here: a loop over ten quads with explicit-gradient atlas
-//! lookups in every pixel cost llvmpipe 13× a copy pass, the clear plus the sprites' own pixels
-//! well under one.
+//! Tone mapping knows layers, not effects: a layer is a texture and a [`LayerOp`], applied in
+//! order to the sanitised input. Each slot is a `#define` (`LAYER0` .. `LAYER3`, valued by the
+//! op), so a frame without layers runs the plain program and a layer costs its own fetch only.
+//! Which effect renders which layer, and with which op, is each effect's own declaration.
 
 use glfx_gl::{Program, Texture2D};
 
-/// How the bloom texture combines with the input.
+use crate::error::{check_setting, Result};
+
+/// Slots of one tone-mapping pass.
+pub const MAX_LAYERS: usize = 4;
+/// Each slot's `#define`, sampler and strength uniform.
+const SLOTS: [(&str, &str, &str); MAX_LAYERS] = [
+    ("LAYER0", "u_layer0", "u_layer0_strength"),
+    ("LAYER1", "u_layer1", "u_layer1_strength"),
+    ("LAYER2", "u_layer2", "u_layer2_strength"),
+    ("LAYER3", "u_layer3", "u_layer3_strength"),
+];
+
+/// How a layer's texture combines with the running colour `c`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum BloomBlend {
-    /// `c + strength · bloom` (Gaussian bloom).
+pub enum LayerOp {
+    /// `c + strength · t`, the texture sampled bilinearly (any size).
     Add(f32),
-    /// `mix(c, bloom, strength)` (mip-chain bloom: energy conserving).
+    /// `mix(c, t, strength)`, bilinear (any size): an energy-conserving blend.
     Mix(f32),
+    /// `c + t`, texel for texel (the texture has the input's size).
+    AddTexels,
 }
 
-/// What is composited onto the input before tone mapping. [`Layers::NONE`] is the plain pass.
+impl LayerOp {
+    /// The value of the slot's `#define` (`tonemap.glsl`'s `LAYER_ADD`, `LAYER_MIX`,
+    /// `LAYER_ADD_TEXELS`).
+    fn code(self) -> u8 {
+        match self {
+            LayerOp::Add(_) => 1,
+            LayerOp::Mix(_) => 2,
+            LayerOp::AddTexels => 3,
+        }
+    }
+
+    fn strength(self) -> f32 {
+        match self {
+            LayerOp::Add(s) | LayerOp::Mix(s) => s,
+            LayerOp::AddTexels => 1.0,
+        }
+    }
+}
+
+/// One texture and how it combines.
+#[derive(Clone, Copy)]
+pub struct Layer<'a> {
+    /// The layer's texture (linear HDR).
+    pub texture: &'a Texture2D,
+    /// Its combination with what came before.
+    pub op: LayerOp,
+}
+
+/// What is composited onto the input before tone mapping, in order. [`Layers::NONE`] is the
+/// plain pass.
 #[derive(Clone, Copy, Default)]
 pub struct Layers<'a> {
-    /// The bloom texture (any size: sampled bilinearly) and how it blends.
-    pub bloom: Option<(&'a Texture2D, BloomBlend)>,
-    /// The light-scattering rays (any size: sampled bilinearly), added.
-    pub rays: Option<&'a Texture2D>,
-    /// The lens flare's sprites over black, the input's size (texel for texel), added.
-    pub lens: Option<&'a Texture2D>,
+    slots: [Option<Layer<'a>>; MAX_LAYERS],
 }
 
-impl Layers<'_> {
+impl<'a> Layers<'a> {
     /// Nothing composited.
-    pub const NONE: Layers<'static> = Layers { bloom: None, rays: None, lens: None };
+    pub const NONE: Layers<'static> = Layers { slots: [None; MAX_LAYERS] };
+
+    /// `layers` in order; more than [`MAX_LAYERS`] is an error.
+    pub fn new(layers: &[Layer<'a>]) -> Result<Layers<'a>> {
+        check_setting("tonemap", "layers", layers.len(), layers.len() <= MAX_LAYERS, "0..=4 layers")?;
+        let mut slots = [None; MAX_LAYERS];
+        for (slot, layer) in slots.iter_mut().zip(layers) {
+            *slot = Some(*layer);
+        }
+        Ok(Layers { slots })
+    }
 }
 
-/// The `#define`-selected part of a program variant.
+/// The `#define`-selected part of a program variant: each slot's op code (0: empty).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub(super) struct LayerKey {
-    bloom: u8,
-    rays: bool,
-    lens: bool,
-}
+pub(super) struct LayerKey([u8; MAX_LAYERS]);
 
 impl LayerKey {
     pub(super) fn of(l: &Layers) -> LayerKey {
-        LayerKey {
-            bloom: match l.bloom {
-                None => 0,
-                Some((_, BloomBlend::Add(_))) => 1,
-                Some((_, BloomBlend::Mix(_))) => 2,
-            },
-            rays: l.rays.is_some(),
-            lens: l.lens.is_some(),
-        }
+        LayerKey(l.slots.map(|s| s.map_or(0, |l| l.op.code())))
     }
 
     pub(super) fn defines(self) -> Vec<(&'static str, String)> {
-        let mut d = Vec::new();
-        match self.bloom {
-            1 => d.push(("BLOOM_ADD", "1".into())),
-            2 => d.push(("BLOOM_MIX", "1".into())),
-            _ => {}
-        }
-        if self.rays {
-            d.push(("RAYS", "1".into()));
-        }
-        if self.lens {
-            d.push(("LENS", "1".into()));
-        }
-        d
+        (self.0.iter().zip(SLOTS))
+            .filter(|(&code, _)| code != 0)
+            .map(|(code, (define, ..))| (define, code.to_string()))
+            .collect()
     }
 }
 
-/// Texture units: 0 input, 1 adapted luminance, then these.
-const BLOOM_UNIT: u32 = 2;
-const RAYS_UNIT: u32 = 3;
-const LENS_UNIT: u32 = 4;
+/// Texture units: 0 input, 1 adapted luminance, then one per slot.
+const FIRST_UNIT: u32 = 2;
 
 /// Binds the layers' textures and sets their uniforms on the bound program `p`.
 pub(super) fn bind(p: &Program, l: &Layers) {
-    if let Some((tex, blend)) = l.bloom {
-        tex.bind(BLOOM_UNIT);
-        p.set_i32("u_bloom", BLOOM_UNIT as i32);
-        p.set_f32(
-            "u_bloom_strength",
-            match blend {
-                BloomBlend::Add(s) | BloomBlend::Mix(s) => s,
-            },
-        );
-    }
-    if let Some(tex) = l.rays {
-        tex.bind(RAYS_UNIT);
-        p.set_i32("u_rays", RAYS_UNIT as i32);
-    }
-    if let Some(tex) = l.lens {
-        tex.bind(LENS_UNIT);
-        p.set_i32("u_lens", LENS_UNIT as i32);
+    for (unit, (layer, (_, sampler, strength))) in (FIRST_UNIT..).zip(l.slots.iter().zip(SLOTS)) {
+        if let Some(layer) = layer {
+            layer.texture.bind(unit);
+            p.set_i32(sampler, unit as i32);
+            p.set_f32(strength, layer.op.strength());
+        }
     }
 }

@@ -30,7 +30,7 @@ pub mod settings;
 use std::collections::HashMap;
 
 pub use blit::Blit;
-pub use layers::{BloomBlend, Layers};
+pub use layers::{Layer, LayerOp, Layers, MAX_LAYERS};
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 
 use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D};
@@ -260,8 +260,8 @@ impl Tonemap {
         Ok(())
     }
 
-    /// [`Tonemap::apply`] with `layers` (bloom, rays, flare sprites) composited onto `input` in
-    /// the same pass: the post chain's folded composites (see [`layers`]). Auto exposure meters
+    /// [`Tonemap::apply`] with `layers` composited onto `input` in the same pass: the post
+    /// chain's folded composites (see [`layers`]). Auto exposure meters
     /// `input` before the layers. A layer combination's program is compiled on first use; a
     /// compile failure is the error.
     pub fn apply_layers(&mut self, input: &Texture2D, layers: &Layers, output: &Framebuffer) -> Result<()> {

@@ -2,10 +2,10 @@
 // (UNORM or sRGB) target. Defines: one OP_* (see operators.glsl); the encode's (ENCODE_GAMMA,
 // ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance);
 // VIEW_NAN_INF (debug view).
-// Folded composites of the post chain (each absent costs nothing): BLOOM_ADD or BLOOM_MIX (the
-// bloom texture, bilinear, `+ s*b` or `mix(c, b, s)`), RAYS (+ light-scattering rays, bilinear),
-// LENS (+ the lens flare's sprites drawn over black, texel for texel). Any layer first sanitises
-// the input, as the first composite of the unfolded chain did.
+// Folded layers (tonemap/layers.rs; each absent slot costs nothing): LAYER0 .. LAYER3, each
+// valued by its op: LAYER_ADD (c + s * t, bilinear), LAYER_MIX (mix(c, t, s), bilinear) or
+// LAYER_ADD_TEXELS (c + t, texel for texel), applied in slot order. Any layer first sanitises
+// the input, as the first composite of an unfolded chain would.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -17,17 +17,26 @@ uniform sampler2D u_input;
 uniform sampler2D u_adapted; // 1x1 R32F: log2 of the adapted luminance
 uniform float u_key;
 #endif
-#if defined(BLOOM_ADD) || defined(BLOOM_MIX)
-uniform sampler2D u_bloom;
-uniform float u_bloom_strength;
+#define LAYER_ADD 1
+#define LAYER_MIX 2
+#define LAYER_ADD_TEXELS 3
+#ifdef LAYER0
+uniform sampler2D u_layer0;
+uniform float u_layer0_strength;
 #endif
-#ifdef RAYS
-uniform sampler2D u_rays;
+#ifdef LAYER1
+uniform sampler2D u_layer1;
+uniform float u_layer1_strength;
 #endif
-#ifdef LENS
-uniform sampler2D u_lens;
+#ifdef LAYER2
+uniform sampler2D u_layer2;
+uniform float u_layer2_strength;
 #endif
-#if defined(BLOOM_ADD) || defined(BLOOM_MIX) || defined(RAYS) || defined(LENS)
+#ifdef LAYER3
+uniform sampler2D u_layer3;
+uniform float u_layer3_strength;
+#endif
+#if defined(LAYER0) || defined(LAYER1) || defined(LAYER2) || defined(LAYER3)
 #define LAYERS 1
 #endif
 
@@ -62,20 +71,32 @@ vec3 nan_inf_view(vec3 hdr, float e) {
 #endif
 
 #ifdef LAYERS
-// The chain's composites on top of the (sanitised) input, in fp32 with no intermediate target.
+// One layer; `op` is a literal from the slot's define, so each call compiles to its one case.
+vec3 layer(vec3 c, sampler2D t, float s, int op) {
+    if (op == LAYER_ADD) {
+        return c + s * texture(t, v_uv).rgb;
+    }
+    if (op == LAYER_MIX) {
+        return mix(c, texture(t, v_uv).rgb, s);
+    }
+    ivec2 size = textureSize(t, 0);
+    return c + texelFetch(t, clamp(ivec2(v_uv * vec2(size)), ivec2(0), size - 1), 0).rgb;
+}
+
+// The layers on top of the (sanitised) input, in fp32 with no intermediate target.
 vec3 composite(vec3 c) {
     c = sanitize_hdr(c);
-#if defined(BLOOM_ADD)
-    c += u_bloom_strength * texture(u_bloom, v_uv).rgb;
-#elif defined(BLOOM_MIX)
-    c = mix(c, texture(u_bloom, v_uv).rgb, u_bloom_strength);
+#ifdef LAYER0
+    c = layer(c, u_layer0, u_layer0_strength, LAYER0);
 #endif
-#ifdef RAYS
-    c += texture(u_rays, v_uv).rgb;
+#ifdef LAYER1
+    c = layer(c, u_layer1, u_layer1_strength, LAYER1);
 #endif
-#ifdef LENS
-    ivec2 size = textureSize(u_lens, 0);
-    c += texelFetch(u_lens, clamp(ivec2(v_uv * vec2(size)), ivec2(0), size - 1), 0).rgb;
+#ifdef LAYER2
+    c = layer(c, u_layer2, u_layer2_strength, LAYER2);
+#endif
+#ifdef LAYER3
+    c = layer(c, u_layer3, u_layer3_strength, LAYER3);
 #endif
     // Clamp finite values to the fp16 maximum as each unfolded composite did; a NaN or Inf that a
     // layer produced stays, for VIEW_NAN_INF to show (tone mapping sanitises it anyway).
