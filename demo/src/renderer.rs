@@ -144,7 +144,7 @@ impl Renderer {
     /// the HDR target and the tone-mapping pass.
     fn display_output(&mut self) -> Option<glfx_effects::tonemap::TonemapSettings> {
         let f = self.features.post;
-        if f.bloom || f.scattering || f.flare || self.debug.buffers || self.debug.vertex.is_some() {
+        if f.any() || self.debug.buffers || self.debug.vertex.is_some() {
             return None;
         }
         let t = self.post.tonemap().settings().clone();

@@ -22,6 +22,12 @@ impl PostFeatures {
     pub const ALL: PostFeatures = PostFeatures { bloom: true, scattering: true, flare: true };
     /// Tone mapping only.
     pub const NONE: PostFeatures = PostFeatures { bloom: false, scattering: false, flare: false };
+
+    /// True when any effect besides tone mapping runs. Decided here, beside the fields, so that
+    /// a new effect cannot be missing from a caller's own list of them.
+    pub fn any(&self) -> bool {
+        *self != PostFeatures::NONE
+    }
 }
 
 impl Default for PostFeatures {
@@ -89,5 +95,23 @@ impl PostSettings {
 impl Default for PostSettings {
     fn default() -> Self {
         PostSettings::HIGH
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PostFeatures;
+
+    #[test]
+    fn any_is_true_when_one_effect_runs() {
+        assert!(!PostFeatures::NONE.any());
+        assert!(PostFeatures::ALL.any());
+        for f in [
+            PostFeatures { bloom: true, ..PostFeatures::NONE },
+            PostFeatures { scattering: true, ..PostFeatures::NONE },
+            PostFeatures { flare: true, ..PostFeatures::NONE },
+        ] {
+            assert!(f.any(), "{f:?}");
+        }
     }
 }
