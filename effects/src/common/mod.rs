@@ -30,16 +30,6 @@ pub enum DepthConvention {
     Reversed,
 }
 
-impl DepthConvention {
-    /// The depth value of the far plane: what the sky holds.
-    pub fn far(self) -> f32 {
-        match self {
-            DepthConvention::Standard => 1.0,
-            DepthConvention::Reversed => 0.0,
-        }
-    }
-}
-
 /// Vertex attribute locations of the per-object inputs of `common/object.glsl`, after the
 /// vertex's own (0-3, `glfx_gl::mesh::location`).
 pub mod object_attrib {

@@ -287,9 +287,7 @@ impl PostChain {
         };
         let rays = rays.map(|t| (t, Scattering::LAYER));
         let lens = lens.map(|t| (t, Flare::LAYER));
-        let layers: Vec<Layer> =
-            [bloom, rays, lens].into_iter().flatten().map(|(texture, op)| Layer { texture, op }).collect();
-        let layers = Layers::new(&layers)?;
+        let layers = Layers::new([bloom, rays, lens].into_iter().flatten().map(|(texture, op)| Layer { texture, op }))?;
         let tonemap = &mut self.tonemap;
         timed(&mut timer, "tonemap", || tonemap.apply_layers(input.color, &layers, output))
     }

@@ -73,12 +73,16 @@ impl<'a> Layers<'a> {
     pub const NONE: Layers<'static> = Layers { slots: [None; MAX_LAYERS] };
 
     /// `layers` in order; more than [`MAX_LAYERS`] is an error.
-    pub fn new(layers: &[Layer<'a>]) -> Result<Layers<'a>> {
-        check_setting("tonemap", "layers", layers.len(), layers.len() <= MAX_LAYERS, "0..=4 layers")?;
+    pub fn new(layers: impl IntoIterator<Item = Layer<'a>>) -> Result<Layers<'a>> {
         let mut slots = [None; MAX_LAYERS];
-        for (slot, layer) in slots.iter_mut().zip(layers) {
-            *slot = Some(*layer);
+        let mut n = 0;
+        for layer in layers {
+            if let Some(slot) = slots.get_mut(n) {
+                *slot = Some(layer);
+            }
+            n += 1;
         }
+        check_setting("tonemap", "layers", n, n <= MAX_LAYERS, "0..=4 layers")?;
         Ok(Layers { slots })
     }
 }
