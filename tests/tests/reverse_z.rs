@@ -66,6 +66,20 @@ fn frames(ctx: &Context, color: &Texture2D, depth: SceneDepth, out: &Framebuffer
     out.read_rgba8(0)
 }
 
+/// The host's depth setup: reverse-Z (`GL_ZERO_TO_ONE` where the context has clip control,
+/// `GL_GREATER`, cleared to 0) or GL's defaults.
+fn host_reverse_z(ctx: &Context, on: bool) {
+    let (mode, func, clear) =
+        if on { (gl::ZERO_TO_ONE, gl::GREATER, 0.0) } else { (gl::NEGATIVE_ONE_TO_ONE, gl::LESS, 1.0) }; // GL 4.5 where present (GlInfo::clip_control)
+    unsafe {
+        if ctx.info().clip_control {
+            gl::ClipControl(gl::LOWER_LEFT, mode); // GL 4.5 where present (GlInfo::clip_control)
+        }
+        gl::DepthFunc(func);
+        gl::ClearDepth(clear);
+    }
+}
+
 #[test]
 fn reversed_depth_gives_the_standard_frame() {
     with_gl(|ctx| {
@@ -78,22 +92,10 @@ fn reversed_depth_gives_the_standard_frame() {
         let standard = frames(ctx, sky.color(0), SceneDepth::standard(&standard_depth), &out);
 
         // The host's reverse-Z setup stays current around the chain's calls.
-        unsafe {
-            if ctx.info().clip_control {
-                gl::ClipControl(gl::LOWER_LEFT, gl::ZERO_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
-            }
-            gl::DepthFunc(gl::GREATER);
-            gl::ClearDepth(0.0);
-        }
+        host_reverse_z(ctx, true);
         let reversed = frames(ctx, sky.color(0), SceneDepth::reversed(&reversed_depth), &out);
         let misread = frames(ctx, sky.color(0), SceneDepth::standard(&reversed_depth), &out);
-        unsafe {
-            if ctx.info().clip_control {
-                gl::ClipControl(gl::LOWER_LEFT, gl::NEGATIVE_ONE_TO_ONE); // GL 4.5 where present (GlInfo::clip_control)
-            }
-            gl::DepthFunc(gl::LESS);
-            gl::ClearDepth(1.0);
-        }
+        host_reverse_z(ctx, false);
 
         let differ = |a: &[u8], b: &[u8]| a.iter().zip(b).filter(|(x, y)| x != y).count();
         let sum = |a: &[u8]| a.iter().map(|&v| v as u64).sum::<u64>();
