@@ -11,7 +11,7 @@ use sdl2::keyboard::{Keycode, Mod};
 use crate::input::FlyInput;
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use glfx::cli::{Args, DebugView, SceneName, Timing};
+use glfx::cli::{Args, DebugView, Effect, SceneName, Timing};
 
 /// Picks the timing mode from `--timing` and the renderer.
 pub fn timing_mode(flag: Timing, ctx: &Context) -> TimingMode {
@@ -81,7 +81,7 @@ fn spin_cube(scene: &mut glfx_core::Scene, angle: &mut f32, dt: f32) {
 pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
     let ctx = open_context(args)?;
     let timer = PassTimer::new(&ctx, timing_mode(args.timing, &ctx));
-    let features = Features::from_effects(&args.effects);
+    let features = Features::from_args(args);
     let mut renderer =
         Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
     apply_debug_flag(&args.debug, &mut renderer)?;
@@ -207,6 +207,13 @@ fn handle_event(
     Ok(true)
 }
 
+/// The post stage toggled by `key` (each stage declares its key, `StageInfo::key`).
+fn stage_of_key(key: Keycode) -> Option<Effect> {
+    let name = key.name().to_ascii_lowercase();
+    let i = glfx_effects::post::STAGES.iter().position(|e| e.info.key.is_some_and(|k| name == k.to_string()))?;
+    Some(Effect::Stage(i))
+}
+
 fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mut FlyInput) -> Result<()> {
     let ctrl = keymod.intersects(Mod::LCTRLMOD | Mod::RCTRLMOD);
     let alt = keymod.intersects(Mod::LALTMOD | Mod::RALTMOD);
@@ -222,11 +229,10 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         }
         Keycode::Plus | Keycode::KpPlus | Keycode::Equals => input.scale_speed(1.25),
         Keycode::Minus | Keycode::KpMinus => input.scale_speed(0.8),
-        Keycode::N if !ctrl => r.features.normal_maps = !r.features.normal_maps,
+        Keycode::N if !ctrl => r.features.flip(Effect::NormalMaps),
         Keycode::H => r.features.shadows = !r.features.shadows,
-        Keycode::B if !ctrl => r.features.post.bloom = !r.features.post.bloom,
-        Keycode::V => r.features.post.scattering = !r.features.post.scattering,
-        Keycode::F if !ctrl => r.features.post.flare = !r.features.post.flare,
+        Keycode::X => eprintln!("anti-aliasing: {}", r.features.next_aa().name()),
+        k if !ctrl && stage_of_key(k).is_some() => r.features.flip(stage_of_key(k).expect("checked")),
         Keycode::T => eprintln!("tone mapper: {:?}", r.post().next_operator()?),
         Keycode::F12 => {
             let name = format!(

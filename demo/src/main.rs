@@ -43,6 +43,7 @@ fn main() {
         Mode::Run => app::run(&args, scene),
         Mode::Bench => bench::run(&args, scene),
         Mode::Soak => soak::run(&args, scene),
+        Mode::Aa => bench::aa::run(&args, scene),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -1,14 +1,12 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
-use glfx_effects::bloom::BloomSettings;
-use glfx_effects::flare::FlareSettings;
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::shadow::ShadowSettings;
-use glfx_effects::tonemap::{Encode, Operator, TonemapSettings};
+use glfx_effects::tonemap::{Encode, Operator};
 
-use glfx::cli::{Args, Gamma, PresetName, SceneName, ToneMapper};
-use glfx_effects::post::{PostFeatures, PostSettings};
+use glfx::cli::{Aa, Args, Gamma, PresetName, SceneName, ToneMapper};
+use glfx_effects::post::{PostSettings, Quality};
 
 /// The quality preset of every effect.
 #[derive(Clone, Debug)]
@@ -24,7 +22,15 @@ pub struct Preset {
     /// projects to at most this many pixels (0: full detail). LOW 2, MEDIUM 1, HIGH 0.5,
     /// ULTRA 0. See docs/PERFORMANCE.md for the measured image error of each bound.
     pub lod_error_px: f32,
+    /// The anti-aliasing method (`--aa` overrides it), picked by the measurements in
+    /// docs/effects/aa.md.
+    pub aa: Aa,
 }
+
+/// Each preset's anti-aliasing method, by name (low, medium, high, ultra): FXAA halves the edge
+/// error at every preset (docs/effects/aa.md); low keeps none, as FXAA would add 40% to its
+/// llvmpipe frame (3.1 copy passes at 1280x720).
+const AA: [&str; 4] = ["none", "fxaa", "fxaa", "fxaa"];
 
 impl Preset {
     /// The named preset with the default tone mapping (ACES, exact sRGB).
@@ -35,41 +41,20 @@ impl Preset {
             PresetName::High => 0.5,
             PresetName::Ultra => 0.0,
         };
-        let (shadow, bloom, scattering, flare, hdr_format) = match name {
-            PresetName::Low => (
-                ShadowSettings::LOW,
-                BloomSettings::LOW,
-                ScatteringSettings::LOW,
-                FlareSettings::LOW,
-                HdrFormat::R11g11b10f,
-            ),
-            PresetName::Medium => (
-                ShadowSettings::MEDIUM,
-                BloomSettings::MEDIUM,
-                ScatteringSettings::MEDIUM,
-                FlareSettings::MEDIUM,
-                HdrFormat::Rgba16f,
-            ),
-            PresetName::High => (
-                ShadowSettings::HIGH,
-                BloomSettings::HIGH,
-                ScatteringSettings::HIGH,
-                FlareSettings::HIGH,
-                HdrFormat::Rgba16f,
-            ),
-            PresetName::Ultra => (
-                ShadowSettings::ULTRA,
-                BloomSettings::ULTRA,
-                ScatteringSettings::ULTRA,
-                FlareSettings::ULTRA,
-                HdrFormat::Rgba16f,
-            ),
+        let (quality, shadow, hdr_format) = match name {
+            PresetName::Low => (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f),
+            PresetName::Medium => (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f),
+            PresetName::High => (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f),
+            PresetName::Ultra => (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f),
         };
+        // Every post stage at this quality (the chain's registry lists them).
+        let mut post = PostSettings::preset(quality);
         // The showcase's sun disc is small; a wider, brighter source makes the shafts readable.
-        let scattering = ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..scattering };
-        let post =
-            PostSettings { features: PostFeatures::ALL, bloom, scattering, flare, tonemap: TonemapSettings::FILMIC };
-        Preset { shadow, post, hdr_format, lod_error_px }
+        if let Some(s) = post.get::<ScatteringSettings>() {
+            post.set(ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..s.clone() });
+        }
+        let aa = Aa::from_name(AA[name as usize]).unwrap_or(Aa::NONE);
+        Preset { shadow, post, hdr_format, lod_error_px, aa }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.

@@ -9,9 +9,9 @@ use glfx_effects::hdr::HdrTarget;
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use glfx_effects::shadow::ShadowMap;
 
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, SceneDepth};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, SceneDepth, STAGES};
 
-use glfx::cli::Effect;
+use glfx::cli::{Aa, Effect};
 
 use crate::debug_views::{DebugViews, Shown};
 use crate::presets::Preset;
@@ -26,7 +26,7 @@ pub struct Features {
     pub normal_maps: bool,
     /// Sun shadows.
     pub shadows: bool,
-    /// Bloom, light scattering and lens flare.
+    /// The post chain's stages.
     pub post: PostFeatures,
 }
 
@@ -34,9 +34,58 @@ impl Features {
     /// From the `--effects` list.
     pub fn from_effects(list: &[Effect]) -> Features {
         let has = |e: Effect| list.contains(&e);
-        let post =
-            PostFeatures { bloom: has(Effect::Bloom), scattering: has(Effect::Scattering), flare: has(Effect::Flare) };
+        let mut post = PostFeatures::NONE;
+        for (i, e) in STAGES.iter().enumerate() {
+            post = post.set(e.info.name, has(Effect::Stage(i))).expect("a registered name");
+        }
         Features { lighting: true, normal_maps: has(Effect::NormalMaps), shadows: has(Effect::Shadows), post }
+    }
+
+    /// From `--effects` with the anti-aliasing method `aa` (replacing any in the list).
+    pub fn from_effects_and_aa(list: &[Effect], aa: Aa) -> Features {
+        let list: Vec<Effect> =
+            list.iter().copied().filter(|e| e.group() != Some("aa")).chain(aa.0.map(Effect::Stage)).collect();
+        Features::from_effects(&list)
+    }
+
+    /// From the command line: `--effects`, with `--aa`'s method. Without `--aa`, an explicit
+    /// `--effects` list is the whole list (a like-for-like run gets no AA it did not name); the
+    /// default list takes the preset's method.
+    pub fn from_args(args: &glfx::cli::Args) -> Features {
+        match (args.aa, args.effects_given) {
+            (Some(aa), _) => Features::from_effects_and_aa(&args.effects, aa),
+            (None, true) => Features::from_effects(&args.effects),
+            (None, false) => {
+                Features::from_effects_and_aa(&args.effects, crate::presets::Preset::named(args.preset).aa)
+            }
+        }
+    }
+
+    /// Switches to the next anti-aliasing method (`none`, then each of the chain's); returns it.
+    pub fn next_aa(&mut self) -> Aa {
+        let all: Vec<Aa> = Aa::every().collect();
+        let now =
+            all.iter().position(|a| a.0.is_some_and(|i| self.post.has_name(STAGES[i].info.name))).map_or(0, |i| i);
+        let next = all[(now + 1) % all.len()];
+        for a in &all[1..] {
+            self.post = self.post.set(a.name(), false).expect("a registered name");
+        }
+        if next.0.is_some() {
+            self.post = self.post.set(next.name(), true).expect("a registered name");
+        }
+        next
+    }
+
+    /// Flips effect `e`.
+    pub fn flip(&mut self, e: Effect) {
+        match e {
+            Effect::NormalMaps => self.normal_maps = !self.normal_maps,
+            Effect::Shadows => self.shadows = !self.shadows,
+            Effect::Stage(i) => {
+                let name = STAGES[i].info.name;
+                self.post = self.post.set(name, !self.post.has_name(name)).expect("a registered name");
+            }
+        }
     }
 }
 
@@ -263,19 +312,9 @@ impl Renderer {
     }
 }
 
-/// The chain's intermediate buffers for the debug overlay.
+/// The chain's intermediate buffers for the debug overlay (each stage names its own).
 fn post_shown(post: &PostChain) -> Vec<Shown<'_>> {
-    let mut v = Vec::new();
-    if let Some(t) = post.bloom().and_then(|b| b.bright_texture()) {
-        v.push(Shown { name: "bright pass", texture: t, mode: OverlayMode::Color { scale: 1.0 } });
-    }
-    if let Some(t) = post.scattering().and_then(|s| s.occlusion_texture()) {
-        v.push(Shown { name: "light / occlusion", texture: t, mode: OverlayMode::Color { scale: 1.0 } });
-    }
-    if let Some(t) = post.bloom().and_then(|b| b.mip_textures().get(2).copied()) {
-        v.push(Shown { name: "bloom mip 2", texture: t, mode: OverlayMode::Color { scale: 4.0 } });
-    }
-    v
+    post.debug_textures().into_iter().map(|d| Shown { name: d.name, texture: d.texture, mode: d.mode }).collect()
 }
 
 /// Blits all of `src` onto framebuffer `dst` (0 = the window) scaled to `w` x `h`.

@@ -55,7 +55,7 @@ fn perturb(s: &mut Vec<Step>, big: bool) {
         s.extend([Step::Resize(4096, 2160), Step::ResizeBack]);
     }
     s.push(Step::Shader { broken: true });
-    s.extend(Effect::NAMES.iter().map(|&(_, e)| Step::EffectFlip(e)));
+    s.extend(Effect::every().map(Step::EffectFlip));
     s.push(Step::EffectsBack);
     s.push(Step::Shader { broken: false });
     s.extend(ToneMapper::NAMES.iter().map(|&(_, t)| Step::ToneMapper(t)));
@@ -90,7 +90,7 @@ impl Soak<'_> {
     fn renderer(ctx: &Context, args: &Args, scene: &Scene, preset: PresetName, size: (u32, u32)) -> Result<Renderer> {
         let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
         let preset = Preset::from_args(&Args { preset, ..args.clone() });
-        Renderer::new(ctx, scene, size, Features::from_effects(&args.effects), preset, timer)
+        Renderer::new(ctx, scene, size, Features::from_args(args), preset, timer)
     }
 
     fn resize(&mut self, size: (u32, u32)) -> Result<()> {
@@ -105,12 +105,8 @@ impl Soak<'_> {
         let base = (self.args.width, self.args.height);
         let f = &mut self.renderer.features;
         match step {
-            Step::EffectFlip(Effect::NormalMaps) => f.normal_maps = !f.normal_maps,
-            Step::EffectFlip(Effect::Shadows) => f.shadows = !f.shadows,
-            Step::EffectFlip(Effect::Bloom) => f.post.bloom = !f.post.bloom,
-            Step::EffectFlip(Effect::Scattering) => f.post.scattering = !f.post.scattering,
-            Step::EffectFlip(Effect::Flare) => f.post.flare = !f.post.flare,
-            Step::EffectsBack => *f = Features::from_effects(&self.args.effects),
+            Step::EffectFlip(e) => f.flip(e),
+            Step::EffectsBack => *f = Features::from_args(self.args),
             _ => {}
         }
         match step {
@@ -237,6 +233,8 @@ impl Monitor {
     fn start(&mut self, ctx: &Context) {
         (self.start_objects, self.start_rss) = (ctx.live_objects(), rss_bytes());
         println!("soak start: {} GL objects, RSS {:.1} MiB", self.start_objects, mib(self.start_rss));
+        let flips: Vec<&str> = Effect::every().map(Effect::name).collect();
+        println!("soak flips each cycle: {}", flips.join(", "));
     }
 
     /// The first checkpoint of a cycle records the object count, the second compares.

@@ -19,7 +19,7 @@
 //! let color = Texture2D::borrowed(&ctx, hdr_texture, w, h, TextureFormat::Rgba16f)?;
 //! let screen = Framebuffer::borrowed(&ctx, 0, [0, 0, w as i32, h as i32])?;
 //! // Bloom, scattering, the flare and tone mapping, in one pass over the host's image.
-//! let mut post = PostChain::new(&ctx, (w, h), PostSettings::HIGH)?;
+//! let mut post = PostChain::new(&ctx, (w, h), PostSettings::default())?;
 //! post.apply(&PostInput { color: &color, depth: None, view_projection, eye, sun: None }, &screen)?;
 //! # Ok(())
 //! # }
@@ -52,6 +52,14 @@
 //! is embedded with `include_str!` and registered in the context's [`glfx_gl::ShaderLibrary`];
 //! when the context allows hot reload and this crate's `src/` folder exists at run time, the same
 //! files are read from disk and hot-reloaded.
+//!
+//! Every effect's `new`, `resize` and `apply` return `Result` (an invalid setting or a GL
+//! failure is an error, never a panic). The post chain's effects are also stages
+//! ([`post::Stage`], [`post::PostStage`]): `create(ctx, size, settings)`, `resize`, and one of
+//! `layer` (a texture folded into tone mapping) or `display` (a pass over the tone-mapped
+//! image); a new stage is one folder and one line in this file's `effects!` list
+//! (`docs/ADDING_AN_EFFECT.md`). Helpers that cannot fail ([`common::FullscreenTriangle`],
+//! [`flare::visibility::VisibilityRing`]) return their value directly.
 //!
 //! Where an effect departs from the shape, it is because its input is not one image:
 //! - [`shadow::ShadowMap::new`] takes no size: the map's resolution is a setting
@@ -94,34 +102,39 @@
 //! 0.003% of a 70 ms llvmpipe frame.
 #![warn(missing_docs)]
 
-pub mod bloom;
-pub mod common;
-pub mod debug;
+/// Declares the effect modules, [`SHADERS`] and the post chain's stage registry
+/// ([`post::STAGES`]) from one list: a post-chain stage is its folder plus one line under
+/// `stages` (`docs/ADDING_AN_EFFECT.md`).
+macro_rules! effects {
+    (modules: [$($m:ident),* $(,)?], stages: [$($s:ident :: $t:ident),* $(,)?] $(,)?) => {
+        $(pub mod $m;)*
+        $(pub mod $s;)*
+
+        /// Every module's GLSL files, by logical name (the path under `src/`).
+        pub const SHADERS: &[&[(&str, &str)]] = &[$($m::SHADERS,)* $($s::SHADERS,)*];
+
+        /// The post chain's stages in chain order: layer stages in the order their layers
+        /// apply, then display stages in the order they run.
+        pub(crate) const STAGE_ENTRIES: &[post::stage::StageEntry] = &[$(post::stage::entry::<$s::$t>(),)*];
+    };
+}
+
+effects! {
+    modules: [common, pbr, shadow, hdr, tonemap, debug],
+    stages: [
+        bloom::Bloom,
+        scattering::Scattering,
+        flare::Flare,
+        fxaa::Fxaa,
+    ],
+}
+
 pub mod error;
-pub mod flare;
-pub mod hdr;
-pub mod pbr;
 pub mod post;
-pub mod scattering;
-pub mod shadow;
-pub mod tonemap;
 
 pub use error::{EffectError, Result};
 
 use glfx_gl::{Context, Shader};
-
-/// Every module's GLSL files, by logical name (the path under `src/`).
-pub const SHADERS: &[&[(&str, &str)]] = &[
-    common::SHADERS,
-    pbr::SHADERS,
-    shadow::SHADERS,
-    hdr::SHADERS,
-    tonemap::SHADERS,
-    bloom::SHADERS,
-    scattering::SHADERS,
-    flare::SHADERS,
-    debug::SHADERS,
-];
 
 /// Registers this crate's shaders with the context's library and, when the context allows hot
 /// reload (`ContextConfig::hot_reload`, [`glfx_gl::AdoptOptions::hot_reload`]), this crate's source

@@ -5,7 +5,7 @@
 //! The projection maps view depth `-near..-far` to clip-space z/w `-1..1`
 //! (OpenGL default depth range).
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::f32::consts::PI;
 
 /// Pitch is kept within `±MAX_PITCH` radians so the view never flips or
@@ -32,6 +32,10 @@ pub struct Camera {
     pub near: f32,
     /// Far plane distance (> near).
     pub far: f32,
+    /// A sub-pixel offset of the image in normalized device units (`2 · pixels / viewport`),
+    /// added by [`Camera::projection`]: supersampling and temporal anti-aliasing move the
+    /// sample grid with it. Default zero; see [`Camera::jittered`].
+    pub jitter: Vec2,
 }
 
 impl Default for Camera {
@@ -52,7 +56,8 @@ fn finite_or(x: f32, fallback: f32) -> f32 {
 impl Camera {
     /// Creates a camera; `pitch` is clamped to `±MAX_PITCH`.
     pub fn new(position: Vec3, yaw: f32, pitch: f32, fov_y: f32, aspect: f32, near: f32, far: f32) -> Camera {
-        Camera { position, yaw, pitch: finite_or(pitch, 0.0).clamp(-MAX_PITCH, MAX_PITCH), fov_y, aspect, near, far }
+        let pitch = finite_or(pitch, 0.0).clamp(-MAX_PITCH, MAX_PITCH);
+        Camera { position, yaw, pitch, fov_y, aspect, near, far, jitter: Vec2::ZERO }
     }
 
     /// Creates a camera at `position` looking toward `target`.
@@ -121,9 +126,19 @@ impl Camera {
         Mat4::from_cols(
             Vec4::new(f / aspect, 0.0, 0.0, 0.0),
             Vec4::new(0.0, f, 0.0, 0.0),
-            Vec4::new(0.0, 0.0, (far + near) * nf, -1.0),
+            // The jitter: x_ndc += j.x for every depth (clip x += j.x · w, w = -z_view).
+            Vec4::new(-self.jitter.x, -self.jitter.y, (far + near) * nf, -1.0),
             Vec4::new(0.0, 0.0, 2.0 * far * near * nf, 0.0),
         )
+    }
+
+    /// This camera with its image moved by `pixels` (x right, y up) on a `viewport` of that
+    /// many pixels: the sample at pixel centre `c` then sees what `c - pixels` saw. A non-finite
+    /// offset or an empty viewport gives no jitter.
+    pub fn jittered(&self, pixels: Vec2, viewport: (u32, u32)) -> Camera {
+        let size = Vec2::new(viewport.0 as f32, viewport.1 as f32);
+        let j = 2.0 * pixels / size;
+        Camera { jitter: if j.is_finite() { j } else { Vec2::ZERO }, ..*self }
     }
 
     /// `projection() * view()`.

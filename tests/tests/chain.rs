@@ -9,7 +9,7 @@ use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
+use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth, Slot, STAGES};
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::tonemap::{TonemapSettings, View};
 
@@ -26,7 +26,7 @@ fn float_target(ctx: &Context, size: (u32, u32), format: TextureFormat, label: &
 }
 
 fn settings(tonemap: TonemapSettings) -> PostSettings {
-    PostSettings { scattering: ScatteringSettings::MEDIUM, tonemap, ..PostSettings::HIGH }
+    PostSettings { tonemap, ..PostSettings::default() }.with(ScatteringSettings::MEDIUM)
 }
 
 impl Chain {
@@ -156,8 +156,12 @@ fn every_stage_writes_only_finite_values() {
         chain.post.set_features(PostFeatures::NONE);
         let raw = markers(&chain.run(ctx, &input));
         assert!(raw > 100, "the hostile input itself must show markers ({raw})");
-        for bits in 1..8u32 {
-            let f = PostFeatures { bloom: bits & 1 != 0, scattering: bits & 2 != 0, flare: bits & 4 != 0 };
+        // The layer stages, whose output reaches the tone mapper (a display stage reads its
+        // 8-bit output: finite by construction).
+        let layers: Vec<&str> = STAGES.iter().filter(|e| e.info.slot == Slot::Layer).map(|e| e.info.name).collect();
+        for bits in 1..1u32 << layers.len() {
+            let on = |i: usize| bits >> i & 1 == 1;
+            let f = (layers.iter().enumerate()).fold(PostFeatures::NONE, |f, (i, n)| f.set(n, on(i)).unwrap());
             chain.post.set_features(f);
             let n = markers(&chain.run(ctx, &input));
             assert_eq!(n, 0, "{f:?}: {n} pixels reach the tone mapper non-finite or above the fp16 maximum");
@@ -170,9 +174,9 @@ fn every_stage_writes_only_finite_values() {
 /// mapper) must give the same 8-bit image up to the fp16 rounding of its intermediates.
 #[test]
 fn folded_chain_matches_the_unfolded_composites() {
-    use glfx_effects::bloom::Bloom;
+    use glfx_effects::bloom::{Bloom, BloomSettings};
     use glfx_effects::common::sun::sun_screen;
-    use glfx_effects::flare::Flare;
+    use glfx_effects::flare::{Flare, FlareSettings};
     use glfx_effects::scattering::Scattering;
     use glfx_effects::tonemap::Tonemap;
     with_gl(|ctx| {
@@ -197,12 +201,12 @@ fn folded_chain_matches_the_unfolded_composites() {
         let ping = [0, 1].map(|i| float_target(ctx, size, TextureFormat::Rgba16f, &format!("ping{i}")));
         let hdr = HdrTarget::new(ctx, size, HdrFormat::Rgba16f).unwrap();
         hdr.clear();
-        Bloom::new(ctx, size, s.bloom.clone()).unwrap().apply(&input, &ping[0]).unwrap();
-        Scattering::new(ctx, size, s.scattering.clone())
+        Bloom::new(ctx, size, s.get::<BloomSettings>().unwrap().clone()).unwrap().apply(&input, &ping[0]).unwrap();
+        Scattering::new(ctx, size, s.get::<ScatteringSettings>().unwrap().clone())
             .unwrap()
             .apply(ping[0].color(0), hdr.depth(), &screen, color, &ping[1])
             .unwrap();
-        let mut flare = Flare::new(ctx, size, s.flare.clone()).unwrap();
+        let mut flare = Flare::new(ctx, size, s.get::<FlareSettings>().unwrap().clone()).unwrap();
         flare.query_visibility(hdr.framebuffer(), &screen);
         flare.finish_queries();
         assert!(flare.is_visible(&screen), "the flare has something to draw");

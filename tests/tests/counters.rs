@@ -59,7 +59,7 @@ fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
         let hdr = HdrTarget::new(ctx, (w, h), HdrFormat::Rgba16f).unwrap();
         hdr.clear();
         let out = target(ctx, w, h, glfx_gl::TextureFormat::Rgba8);
-        let mut chain = PostChain::new(ctx, (w, h), PostSettings::HIGH).unwrap();
+        let mut chain = PostChain::new(ctx, (w, h), PostSettings::default()).unwrap();
         let cam = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
         let input = PostInput {
             color: hdr.color(),

@@ -11,6 +11,7 @@
 use glam::Vec3;
 use glfx_core::{Camera, Sun};
 use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
+use glfx_effects::scattering::ScatteringSettings;
 use glfx_gl::{gl, Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
@@ -47,9 +48,8 @@ fn frames(ctx: &Context, color: &Texture2D, depth: SceneDepth, out: &Framebuffer
         Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.2, 0.0), 1.0, W as f32 / H as f32, 0.1, 100.0);
     let sun = Sun::new(Vec3::new(0.1, -0.05, 1.0).normalize(), Vec3::ONE, 20.0);
     // A wide, bright sun disk, so that the rays show in 8 bits (as in examples/host-sdl).
-    let mut settings = PostSettings::HIGH;
-    settings.scattering.sun_radius = 0.03;
-    settings.scattering.sun_intensity = 0.6;
+    let scattering = ScatteringSettings { sun_radius: 0.03, sun_intensity: 0.6, ..ScatteringSettings::HIGH };
+    let settings = PostSettings::default().with(scattering);
     let mut post = PostChain::new(ctx, (W, H), settings).unwrap();
     let input = PostInput {
         color,

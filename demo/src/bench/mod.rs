@@ -19,9 +19,10 @@ use glfx_gl::{gl, timing::median, Context, PassTimer};
 use crate::app::{open_context, timing_mode};
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
-use glfx::cli::{Args, Named, PresetName};
-use glfx_effects::post::PostFeatures;
+use glfx::cli::{Aa, Args, Named, PresetName};
+use glfx_effects::post::{PostFeatures, Slot, STAGES};
 
+pub mod aa;
 mod geometry;
 mod lod;
 mod pareto;
@@ -47,12 +48,10 @@ pub struct Step {
 }
 
 fn steps() -> Vec<(&'static str, Features)> {
-    let none = PostFeatures { bloom: false, scattering: false, flare: false };
-    let base = Features { lighting: false, normal_maps: false, shadows: false, post: none };
+    let base = Features { lighting: false, normal_maps: false, shadows: false, post: PostFeatures::NONE };
     let pbr = Features { lighting: true, normal_maps: true, ..base.clone() };
     let shadows = Features { shadows: true, ..pbr.clone() };
-    let all = PostFeatures { bloom: true, scattering: true, flare: true };
-    let post = Features { post: all, ..shadows.clone() };
+    let post = Features { post: PostFeatures::defaults(), ..shadows.clone() };
     vec![("no effects", base), ("+PBR", pbr), ("+shadows", shadows), ("+post", post)]
 }
 
@@ -127,7 +126,7 @@ fn selected(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<
     let shadows = if args.static_shadows { "cached shadows" } else { "shadows redrawn" };
     let name =
         format!("selected: --effects {} ({shadows})", if list.is_empty() { "none".into() } else { list.join(",") });
-    let mut step = measure(ctx, args, scene, Features::from_effects(&args.effects), frames)?;
+    let mut step = measure(ctx, args, scene, Features::from_args(args), frames)?;
     step.name = name.clone();
     Ok(named(name, step))
 }
@@ -147,12 +146,21 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
             let step = measure(&ctx, &args, &scene, features, frames)?;
             rows.push(named(name, Step { name: name.into(), ..step }));
         }
-        // Irrelevant effects cost nothing: +post with scattering and flare off. When the sun is not
-        // in view this equals +post (those passes did not run); when it is, the gap is their cost.
-        let post = PostFeatures { bloom: true, scattering: false, flare: false };
+        // Irrelevant effects cost nothing: +post with the stages that need the sun (and depth)
+        // off. When the sun is not in view this equals +post (those passes did not run); when
+        // it is, the gap is their cost.
+        let sun_stages: Vec<&str> = PostFeatures::defaults().names().filter(|n| needs_depth(n)).collect();
+        let post = sun_stages.iter().fold(PostFeatures::defaults(), |f, n| f.set(n, false).expect("registered"));
         let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
-        let name = "+post without scattering and flare";
-        rows.push(named(name, Step { name: name.into(), ..step }));
+        let name = format!("+post without {}", sun_stages.join(" and "));
+        rows.push(named(&name, Step { name: name.clone(), ..step }));
+        // Each anti-aliasing method on top of +post.
+        for aa in Aa::every().filter(|a| a.0.is_some()) {
+            let post = PostFeatures::defaults().set(aa.name(), true).expect("registered");
+            let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
+            let name = format!("+post +{}", aa.name());
+            rows.push(named(&name, Step { name: name.clone(), ..step }));
+        }
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
@@ -213,10 +221,21 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     Ok(())
 }
 
+/// Whether the stage `name` needs the scene depth (the sun's stages: they draw nothing with the
+/// sun out of view).
+fn needs_depth(name: &str) -> bool {
+    STAGES.iter().any(|e| e.info.name == name && e.info.needs.depth)
+}
+
 /// P2: the post chain's passes in units of one copy pass (the +post row).
 fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
     let Some(post) = rows.iter().find(|r| r.name == "+post") else { return String::new() };
-    let post_passes = ["bloom", "scattering", "flare", "tonemap"];
+    let post_passes: Vec<&str> = STAGES
+        .iter()
+        .filter(|e| e.info.slot == Slot::Layer)
+        .flat_map(|e| e.info.passes.iter().copied())
+        .chain(["tonemap"])
+        .collect();
     let mut s = String::from(
         "\nP2, the post chain in copy passes (+post row, GPU ms / copy ms):\n\n| pass | ms | copies |\n|---|---|---|\n",
     );
@@ -226,8 +245,13 @@ fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
         let _ = writeln!(s, "| {name} | {gpu:.2} | {:.1} |", gpu / copy_ms.max(1e-9));
     }
     let _ = writeln!(s, "| whole chain | {total:.2} | {:.1} |", total / copy_ms.max(1e-9));
-    if !post.passes.iter().any(|p| p.0.starts_with("scattering")) {
-        s.push_str("\nThe sun is not in view, so scattering and flare drew nothing; face it with --camera for P2.\n");
+    let sun_stages: Vec<&str> = PostFeatures::defaults().names().filter(|n| needs_depth(n)).collect();
+    if !post.passes.iter().any(|p| sun_stages.iter().any(|n| p.0.starts_with(n))) {
+        let _ = writeln!(
+            s,
+            "\nThe sun is not in view, so {} drew nothing; face it with --camera for P2.",
+            sun_stages.join(" and ")
+        );
     }
     s
 }
@@ -241,8 +265,8 @@ fn markdown(header: &str, rows: &[Step]) -> String {
     for r in rows {
         let cost = match order.iter().position(|n| *n == r.name) {
             Some(i) if i > 0 => ms(order[i - 1]).map(|p| format!("{:+.2}", r.frame_ms - p)),
-            // Compared with +post: what scattering and flare cost in this view.
-            _ if r.name.starts_with("+post without") => ms("+post").map(|p| format!("{:+.2} vs +post", r.frame_ms - p)),
+            // Compared with +post: what the sun's stages, or an AA method, cost in this view.
+            _ if r.name.starts_with("+post ") => ms("+post").map(|p| format!("{:+.2} vs +post", r.frame_ms - p)),
             _ => None,
         };
         let cost = cost.unwrap_or_else(|| "–".into());
@@ -263,7 +287,7 @@ fn markdown(header: &str, rows: &[Step]) -> String {
 
 /// Median ms of one full-screen copy pass: the floor for any post effect, and the unit of the
 /// relative costs in docs/EFFECTS.md.
-fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
+pub(crate) fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
     let mk =
         |label: &str| glfx_gl::Framebuffer::color_target(ctx, size.0, size.1, glfx_gl::TextureFormat::Rgba16f, label);
     let (a, b) = (mk("copy-src")?, mk("copy-dst")?);
@@ -283,7 +307,7 @@ fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
 
 /// Every pass's median cost for each preset with all effects on, in ms and in copy passes.
 fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_ms: f64) -> Result<String> {
-    let all = Features { post: PostFeatures { bloom: true, scattering: true, flare: true }, ..steps()[2].1.clone() };
+    let all = Features { post: PostFeatures::defaults(), ..steps()[2].1.clone() };
     let mut s = String::from("\nPer-pass cost by preset, all effects on (median ms, and x one copy pass):\n\n| pass |");
     let mut columns = Vec::new();
     for &(n, preset) in PresetName::NAMES {

@@ -17,6 +17,7 @@ use super::lod::frame_with;
 use crate::presets::Preset;
 use crate::renderer::Features;
 use glfx::cli::{Args, PresetName};
+use glfx_effects::post::{Slot, StageInfo, STAGES};
 
 /// One point: `(series, label, ms of the passes the series changes, error)`.
 pub type Point = (&'static str, String, f64, ImageError);
@@ -34,23 +35,32 @@ fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
     let mut out = base.clone();
     match series {
         "shadows" => out.shadow = glfx_effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
-        "bloom" => out.post.bloom = p.post.bloom.clone(),
-        "scattering" => out.post.scattering = p.post.scattering.clone(),
-        "flare" => out.post.flare = p.post.flare.clone(),
         "hdr format" => out.hdr_format = p.hdr_format,
-        _ => {}
+        stage => {
+            out.post.take_stage(stage, &p.post);
+        }
     }
     out
 }
 
-/// The passes each series changes.
-fn series_passes(series: &str) -> &'static [&'static str] {
+/// The post stages with a series: the layer stages (an anti-aliasing method is measured against
+/// the supersampled frame instead, docs/effects/aa.md).
+fn stage_series() -> impl Iterator<Item = &'static StageInfo> {
+    STAGES.iter().map(|e| &e.info).filter(|i| i.slot == Slot::Layer)
+}
+
+/// The passes each series changes: a stage's own and the tone mapping it composites in.
+fn series_passes(series: &str) -> Vec<&'static str> {
+    if let Some(stage) = stage_series().find(|i| i.name == series) {
+        return stage.passes.iter().copied().chain(["tonemap"]).collect();
+    }
     match series {
-        "shadows" | "lod" => &["shadow", "lit"],
-        "bloom" => &["bloom", "tonemap"],
-        "scattering" => &["scattering", "tonemap"],
-        "flare" => &["flare", "tonemap"],
-        _ => &["clear", "lit", "sky", "bloom", "scattering", "flare", "tonemap"],
+        "shadows" | "lod" => vec!["shadow", "lit"],
+        _ => ["clear", "lit", "sky"]
+            .into_iter()
+            .chain(stage_series().flat_map(|i| i.passes.iter().copied()))
+            .chain(["tonemap"])
+            .collect(),
     }
 }
 
@@ -66,7 +76,8 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Resu
     let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
     let run = Run { ctx, args, scene, features: &features, frames, reference: &reference.pixels };
     let mut points: Vec<Point> = Vec::new();
-    for series in ["shadows", "bloom", "scattering", "flare", "hdr format"] {
+    let series_names = ["shadows"].into_iter().chain(stage_series().map(|i| i.name)).chain(["hdr format"]);
+    for series in series_names {
         let configs = PRESETS
             .iter()
             .map(|&(name, preset)| {
@@ -99,7 +110,7 @@ impl Run<'_> {
         for _ in 0..ROUNDS {
             for (i, (_, preset)) in configs.iter().enumerate() {
                 let m = frame_with(self.ctx, self.args, preset.clone(), self.scene, self.features, self.frames)?;
-                costs[i].push(m.passes_ms(series_passes(series)));
+                costs[i].push(m.passes_ms(&series_passes(series)));
                 errors[i].get_or_insert_with(|| image_error(&m.pixels, self.reference));
             }
         }

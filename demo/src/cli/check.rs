@@ -3,7 +3,7 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use super::{usage, Args, DebugView, Effect, Gamma, Mode, Named, UsageError, GAMMA_RANGE, MAX_SIZE};
+use super::{usage, Aa, Args, DebugView, Effect, Gamma, Mode, Named, UsageError, GAMMA_RANGE, MAX_SIZE};
 
 fn number<T: std::str::FromStr>(flag: &str, s: &str) -> Result<T, UsageError> {
     s.trim().parse().map_err(|_| usage!("{flag} '{s}': not a number"))
@@ -86,8 +86,27 @@ pub fn effects(s: &str) -> Result<Vec<Effect>, UsageError> {
     match s.trim() {
         "all" => Ok(super::all_effects()),
         "none" | "" => Ok(Vec::new()),
-        _ => list("--effects", s),
+        _ => {
+            let mut out = Vec::new();
+            for item in s.split(',') {
+                let e = Effect::from_name(item).ok_or_else(|| {
+                    let names: Vec<&str> = Effect::every().map(Effect::name).collect();
+                    usage!("--effects '{}': unknown effect, expected {}, all or none", item.trim(), names.join(", "))
+                })?;
+                if !out.contains(&e) {
+                    out.push(e);
+                }
+            }
+            Ok(out)
+        }
     }
+}
+
+/// `--aa`: `none` or an anti-aliasing stage's name.
+pub fn aa(s: &str) -> Result<Aa, UsageError> {
+    Aa::from_name(s).ok_or_else(|| {
+        usage!("--aa '{}': unknown anti-aliasing method, expected {}", s.trim(), Aa::choices().replace(" |", ","))
+    })
 }
 
 /// `--camera x,y,z,yaw,pitch`: five finite numbers.

@@ -9,7 +9,10 @@ mod check;
 mod names;
 
 pub use check::check_files;
-pub use names::{all_effects, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing, ToneMapper, GAMMA_RANGE};
+pub use names::{
+    all_effects, default_effects, Aa, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing, ToneMapper,
+    GAMMA_RANGE,
+};
 
 /// A usage error: one line naming the input and what is wrong with it.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -38,6 +41,8 @@ pub enum Mode {
     Bench,
     /// `glfx soak`: resizes, toggles and reloads for `--frames` frames, checking for leaks.
     Soak,
+    /// `glfx aa`: every anti-aliasing method against 4×4 supersampling.
+    Aa,
 }
 
 /// All options.
@@ -51,6 +56,8 @@ pub struct Args {
     pub model: Option<PathBuf>,
     pub preset: PresetName,
     pub effects: Vec<Effect>,
+    /// `--aa`: the anti-aliasing method (None: the preset's).
+    pub aa: Option<Aa>,
     pub tonemap: Option<ToneMapper>,
     pub exposure: f32,
     /// `--lod`: the level-of-detail error bound in pixels (None: the preset's; 0: full detail).
@@ -87,7 +94,8 @@ impl Default for Args {
             scene: SceneName::Default,
             model: None,
             preset: PresetName::High,
-            effects: all_effects(),
+            effects: default_effects(),
+            aa: None,
             tonemap: None,
             exposure: 1.0,
             lod: None,
@@ -131,6 +139,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
         match arg {
             Value(v) if a.mode == Mode::Run && v == "bench" => a.mode = Mode::Bench,
             Value(v) if a.mode == Mode::Run && v == "soak" => a.mode = Mode::Soak,
+            Value(v) if a.mode == Mode::Run && v == "aa" => a.mode = Mode::Aa,
             Value(v) => return Err(usage!("unexpected argument '{}' (see --help)", v.to_string_lossy())),
             Short('w') | Long("width") => a.width = check::size("--width", &text(&mut p, "--width")?)?,
             Short('h') | Long("height") => a.height = check::size("--height", &text(&mut p, "--height")?)?,
@@ -142,6 +151,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
                 a.effects = check::effects(&text(&mut p, "--effects")?)?;
                 a.effects_given = true;
             }
+            Long("aa") => a.aa = Some(check::aa(&text(&mut p, "--aa")?)?),
             Long("tonemap") => a.tonemap = Some(check::named("--tonemap", &text(&mut p, "--tonemap")?)?),
             Long("exposure") => a.exposure = check::exposure(&text(&mut p, "--exposure")?)?,
             Long("lod") => a.lod = Some(check::lod(&text(&mut p, "--lod")?)?),
@@ -184,6 +194,8 @@ USAGE:
     glfx [OPTIONS]            run the showcase (a window, or --headless)
     glfx bench [OPTIONS]      render headless and print the cost of each effect
     glfx soak --frames <N>    render headless, resizing, toggling and reloading; fail on leaks
+    glfx aa [OPTIONS]         measure every anti-aliasing method against 4x4 supersampling
+                              (the sun view; --json, --screenshot: a strip of edge crops)
 
 OPTIONS:
     -w, --width <N>           width in pixels (default 1280)
@@ -193,6 +205,9 @@ OPTIONS:
         --model <PATH.obj>    view any OBJ file, auto-framed, with the default lights
         --preset <P>          {presets} (default high)
         --effects <LIST>      comma list of {effects}; all; none
+                              (default: each one that is on by default)
+        --aa <METHOD>         anti-aliasing: {aa} (default: the preset's, unless
+                              --effects lists the whole set)
         --tonemap <OP>        {tonemaps}
         --exposure <X>        exposure multiplier (default 1)
         --lod <PX>            level-of-detail error bound in pixels (0: full detail; default: the preset's)
@@ -218,14 +233,22 @@ KEYS:
     wheel or +/- speed; Esc quits; F12 screenshot
     Alt+D overlay (FPS, passes, camera, scene); Ctrl+D vertex debug view; Ctrl+N TBN vectors
     Ctrl+B intermediate buffers; Ctrl+I NaN/Inf view
-    N normal maps, H shadows, B bloom, V light scattering, F lens flare, T next tone mapper",
+    N normal maps, H shadows, {keys}, X next anti-aliasing method, T next tone mapper",
         scenes = SceneName::choices(),
         presets = PresetName::choices(),
-        effects = Effect::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(","),
+        effects = Effect::choices(),
+        aa = Aa::choices(),
+        keys = stage_keys(),
         tonemaps = ToneMapper::choices(),
         timings = Timing::choices(),
         debug = DebugView::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(","),
     )
+}
+
+/// `B bloom, V light scattering, ...`: each post stage's declared toggle key.
+fn stage_keys() -> String {
+    let keys = glfx_effects::post::STAGES.iter().filter_map(|e| e.info.key.map(|k| (k, e.info.label)));
+    keys.map(|(k, label)| format!("{} {label}", k.to_ascii_uppercase())).collect::<Vec<_>>().join(", ")
 }
 
 #[cfg(test)]

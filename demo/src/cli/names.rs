@@ -1,6 +1,8 @@
 //! The named values of the command line. Each enum's names live in one table, [`Named::NAMES`],
 //! which both the parser and `--help` read: a name added there is parsed and listed.
 
+use glfx_effects::post::STAGES;
+
 /// An enum whose values have command-line names.
 pub trait Named: Copy + PartialEq + 'static {
     /// What a value is, for messages (`"preset"`).
@@ -76,17 +78,6 @@ named!(
 );
 
 named!(
-    /// One entry of `--effects`.
-    Effect, "effect" {
-        NormalMaps = "normal-maps",
-        Shadows = "shadows",
-        Bloom = "bloom",
-        Scattering = "scattering",
-        Flare = "flare",
-    }
-);
-
-named!(
     /// One entry of `--debug`.
     DebugView, "debug view" {
         Hud = "hud",
@@ -123,7 +114,93 @@ pub enum Gamma {
 /// The accepted `--gamma` numbers.
 pub const GAMMA_RANGE: std::ops::RangeInclusive<f32> = 1.0..=3.0;
 
-/// Every effect, the default of `--effects`.
+/// One entry of `--effects`: a feature of the demo's renderer, or a post-chain stage (any entry
+/// of `glfx_effects::post::STAGES`, by its registered name: the list is the chain's).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Effect {
+    /// Normal maps in the lit pass.
+    NormalMaps,
+    /// Sun shadows.
+    Shadows,
+    /// The post-chain stage of this index in `STAGES`.
+    Stage(usize),
+}
+
+impl Effect {
+    /// Every effect, in `--help` order: the renderer's, then the chain's stages.
+    pub fn every() -> impl Iterator<Item = Effect> {
+        [Effect::NormalMaps, Effect::Shadows].into_iter().chain((0..STAGES.len()).map(Effect::Stage))
+    }
+
+    /// The effect's name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::NormalMaps => "normal-maps",
+            Effect::Shadows => "shadows",
+            Effect::Stage(i) => STAGES[i].info.name,
+        }
+    }
+
+    /// The effect named `s` (ASCII case-insensitive).
+    pub fn from_name(s: &str) -> Option<Effect> {
+        Effect::every().find(|e| e.name().eq_ignore_ascii_case(s.trim()))
+    }
+
+    /// The chain stage's group (`"aa"`): its alternatives are chosen with `--aa`.
+    pub fn group(self) -> Option<&'static str> {
+        match self {
+            Effect::Stage(i) => STAGES[i].info.group,
+            _ => None,
+        }
+    }
+
+    /// `a,b,c`, for `--help`.
+    pub fn choices() -> String {
+        Effect::every().map(Effect::name).collect::<Vec<_>>().join(",")
+    }
+}
+
+/// `--effects all`: every effect that is not one of a group's alternatives (the anti-aliasing
+/// method is `--aa`'s).
 pub fn all_effects() -> Vec<Effect> {
-    Effect::NAMES.iter().map(|(_, e)| *e).collect()
+    Effect::every().filter(|e| e.group().is_none()).collect()
+}
+
+/// The default of `--effects`: the renderer's effects and the stages that are on by default.
+pub fn default_effects() -> Vec<Effect> {
+    let on = |e: &Effect| match *e {
+        Effect::Stage(i) => STAGES[i].info.on_by_default && STAGES[i].info.group.is_none(),
+        _ => true,
+    };
+    Effect::every().filter(on).collect()
+}
+
+/// `--aa`: `none` or one of the chain's anti-aliasing stages (its `"aa"` group), by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Aa(pub Option<usize>);
+
+impl Aa {
+    /// No anti-aliasing.
+    pub const NONE: Aa = Aa(None);
+
+    /// Every method, `none` first.
+    pub fn every() -> impl Iterator<Item = Aa> {
+        std::iter::once(Aa::NONE)
+            .chain((0..STAGES.len()).filter(|&i| STAGES[i].info.group == Some("aa")).map(|i| Aa(Some(i))))
+    }
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        self.0.map_or("none", |i| STAGES[i].info.name)
+    }
+
+    /// The method named `s` (ASCII case-insensitive).
+    pub fn from_name(s: &str) -> Option<Aa> {
+        Aa::every().find(|a| a.name().eq_ignore_ascii_case(s.trim()))
+    }
+
+    /// `a | b | c`, for `--help`.
+    pub fn choices() -> String {
+        Aa::every().map(Aa::name).collect::<Vec<_>>().join(" | ")
+    }
 }

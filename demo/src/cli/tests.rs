@@ -15,7 +15,9 @@ fn defaults_and_flags() {
     assert_eq!((a.width, a.height, a.tick_rate), (1280, 720, 60.0));
     let a = args("-w 640 -h 360 --tick-rate 120 --effects shadows,bloom --headless --frames 3").unwrap();
     assert_eq!((a.width, a.height, a.tick_rate, a.frames), (640, 360, 120.0, Some(3)));
-    assert_eq!(a.effects, [Effect::Shadows, Effect::Bloom]);
+    assert_eq!(a.effects, [Effect::Shadows, Effect::from_name("bloom").unwrap()]);
+    assert_eq!(args("--aa fxaa").unwrap().aa, Aa::from_name("fxaa"));
+    assert_eq!(args("--aa none").unwrap().aa, Some(Aa::NONE));
     assert_eq!(args("bench --scene spheres --json x.json").unwrap().mode, Mode::Bench);
     assert_eq!(args("-w 64 bench").unwrap().mode, Mode::Bench);
     assert_eq!(args("soak --frames 10").unwrap().mode, Mode::Soak);
@@ -58,7 +60,14 @@ fn every_name_round_trips_and_is_in_help() {
     check::<SceneName>(&h);
     check::<PresetName>(&h);
     check::<ToneMapper>(&h);
-    check::<Effect>(&h);
+    for e in Effect::every() {
+        assert_eq!(Effect::from_name(e.name()), Some(e));
+        assert!(h.contains(e.name()), "--help does not list effect '{}'", e.name());
+    }
+    for a in Aa::every() {
+        assert_eq!(Aa::from_name(a.name()), Some(a));
+        assert!(h.contains(a.name()), "--help does not list anti-aliasing method '{}'", a.name());
+    }
     check::<DebugView>(&h);
     check::<Timing>(&h);
 }
@@ -83,6 +92,7 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--preset extreme", "--preset 'extreme': unknown preset, expected low, medium, high or ultra"),
         ("--tonemap filmic", "--tonemap 'filmic': unknown tone mapper, expected exposure, reinhard, aces, agx"),
         ("--effects fog", "--effects 'fog': unknown effect, expected normal-maps"),
+        ("--aa msaa16", "--aa 'msaa16': unknown anti-aliasing method, expected none, fxaa"),
         ("--debug x", "--debug 'x': unknown debug view"),
         ("--timing later", "--timing 'later': unknown timing mode"),
         ("--frames 0", "--frames '0': must be at least 1"),

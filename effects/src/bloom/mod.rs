@@ -28,6 +28,7 @@
 
 pub mod kernels;
 mod settings;
+mod stage;
 
 mod chain;
 mod gaussian;
@@ -145,11 +146,15 @@ impl Bloom {
         &self.settings
     }
 
-    /// Validates and applies new settings, rebuilding programs and targets. On error the old
-    /// settings stay.
+    /// Validates and applies new settings, rebuilding programs and targets (only the strength
+    /// changed: a uniform, nothing is rebuilt). On error the old settings stay.
     pub fn set_settings(&mut self, settings: BloomSettings) -> Result<()> {
         let _state = self.ctx.guard();
         settings.validate()?;
+        if (BloomSettings { strength: settings.strength, ..self.settings.clone() }) == settings {
+            self.settings = settings;
+            return Ok(());
+        }
         let (pipeline, composite) = build(&self.ctx, &settings)?;
         self.pipeline = pipeline;
         self.composite = composite;

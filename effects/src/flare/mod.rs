@@ -31,6 +31,7 @@
 
 pub mod layout;
 mod settings;
+mod stage;
 pub mod textures;
 pub mod visibility;
 

@@ -1,44 +1,48 @@
 //! # The post-processing chain
 //!
-//! bloom → light scattering → lens flare → tone mapping and the display encode, assembled the
+//! A list of stages ([`STAGES`], see [`stage`]) around one tone-mapping pass, assembled the
 //! way a host wants it: hand [`PostChain::apply`] the scene's linear HDR colour (and depth, for
-//! the effects that need it) and an output framebuffer, your own or borrowed.
+//! the stages that need it) and an output framebuffer, your own or borrowed.
 //!
-//! **Folded composites.** Bloom renders its reduced-resolution bloom texture, scattering its
-//! reduced-resolution rays, the flare draws its sprites over black into its lens target (a clear
-//! and the sprites' own pixels); then one full-resolution pass adds all three to the input and
-//! tone maps the sum
-//! ([`crate::tonemap::Tonemap::apply_layers`]). The unfolded chain ran a full-resolution
-//! composite per effect and rounded each intermediate to fp16; this one has no intermediate HDR
-//! image at all. The math is the effects' own composites, in the same order.
+//! **Layer stages, folded.** Bloom renders its reduced-resolution bloom texture, scattering its
+//! reduced-resolution rays, the flare draws its sprites over black into its lens target; then
+//! one full-resolution pass adds all of them to the input and tone maps the sum
+//! ([`crate::tonemap::Tonemap::apply_layers`]): no intermediate HDR image, nothing rounded to
+//! fp16 in between. Each stage declares its own [`crate::tonemap::LayerOp`].
 //!
-//! Nothing is made before it is needed: each effect is created on the first frame that enables
-//! it, and an enabled effect with nothing to show (scattering or flare with the sun off screen
-//! or behind a wall) runs no pass and adds no shader code (each layer is a `#define`).
-//! Scattering and flare need the scene depth; without it they are skipped. A reverse-Z depth
-//! buffer works as well as GL's default one: [`SceneDepth::reversed`] says which value is the
-//! sky, and the frame is the same.
+//! **Display stages, ping-ponged.** A stage over the tone-mapped image (anti-aliasing) reads
+//! one of the chain's two LDR targets and writes the other, or the output when it is last; with
+//! none enabled the tone mapper writes the output directly and no LDR target exists.
+//!
+//! Nothing is made before it is needed: each stage is created on the first frame that enables
+//! it, and an enabled stage with nothing to show (scattering or flare with the sun off screen
+//! or behind a wall) runs no pass and adds no shader code (each layer is a `#define`). A stage
+//! that needs the scene depth is skipped without it. A reverse-Z depth buffer works as well as
+//! GL's default one: [`SceneDepth::reversed`] says which value is the sky, and the frame is the
+//! same.
 //!
 //! The whole chain runs under one [`glfx_gl::StateGuard`]: the host's GL state is recorded once
 //! and restored once per [`PostChain::apply`], however many passes run.
 
+mod registry;
 mod settings;
+pub mod stage;
 
 pub use crate::common::DepthConvention;
-pub use settings::{PostFeatures, PostSettings};
+pub use registry::STAGES;
+pub use settings::{PostFeatures, PostSettings, StageSettingsSet};
+pub use stage::{PostStage, Quality, Slot, Stage, StageInfo, StageSettings};
 
 use glfx_core::Sun;
 use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
 
-use crate::tonemap::{Layer, Layers};
+use crate::tonemap::Layers;
 use glam::{Mat4, Vec3};
 
-use crate::bloom::Bloom;
 use crate::common::sun::{sun_screen, SunScreen};
-use crate::flare::Flare;
-use crate::scattering::Scattering;
 use crate::tonemap::{Operator, Tonemap, View};
 use crate::Result;
+use stage::{DebugTexture, StageFrame, StageTimer};
 
 /// One frame's input to the chain.
 #[derive(Clone, Copy)]
@@ -83,55 +87,35 @@ pub struct PostChain {
     ctx: Context,
     size: (u32, u32),
     settings: PostSettings,
-    bloom: Option<Bloom>,
-    scattering: Option<Scattering>,
-    flare: Option<Flare>,
+    /// One slot per registered stage, created on first use.
+    stages: Vec<Option<Box<dyn Stage>>>,
     /// A depth-only FBO over the input depth texture (for the flare's query), by texture name.
     depth_fbo: Option<(u32, Framebuffer)>,
+    /// The LDR ping-pong targets, made when a display stage first runs.
+    ldr: Vec<Framebuffer>,
     tonemap: Tonemap,
 }
 
-/// Runs `f`, timed under `name` when a timer is given.
-fn timed<R>(timer: &mut Option<&mut PassTimer>, name: &str, f: impl FnOnce() -> R) -> R {
-    match timer {
-        Some(t) => t.time(name, f),
-        None => f(),
-    }
-}
-
 impl PostChain {
-    /// Validates the settings and builds the tone mapper; the other effects and the ping-pong
-    /// targets are created on first use. A zero dimension makes `apply` do nothing until resized.
+    /// Validates the settings and builds the tone mapper; the stages and the ping-pong targets
+    /// are created on first use. A zero dimension makes `apply` do nothing until resized.
     pub fn new(ctx: &Context, size: (u32, u32), settings: PostSettings) -> Result<PostChain> {
         let _state = ctx.guard();
         settings.validate()?;
         let tonemap = Tonemap::new(ctx, size, settings.tonemap.clone())?;
-        Ok(PostChain {
-            ctx: ctx.clone(),
-            size,
-            settings,
-            bloom: None,
-            scattering: None,
-            flare: None,
-            depth_fbo: None,
-            tonemap,
-        })
+        let stages = STAGES.iter().map(|_| None).collect();
+        Ok(PostChain { ctx: ctx.clone(), size, settings, stages, depth_fbo: None, ldr: Vec::new(), tonemap })
     }
 
-    /// Resizes every live effect.
+    /// Resizes every live stage.
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
         let _state = self.ctx.guard();
         self.size = size;
         self.depth_fbo = None;
+        self.ldr.clear();
         self.tonemap.resize(size)?;
-        if let Some(b) = &mut self.bloom {
-            b.resize(size)?;
-        }
-        if let Some(s) = &mut self.scattering {
+        for s in self.stages.iter_mut().flatten() {
             s.resize(size)?;
-        }
-        if let Some(f) = &mut self.flare {
-            f.resize(size)?;
         }
         Ok(())
     }
@@ -146,22 +130,22 @@ impl PostChain {
         &self.settings
     }
 
-    /// Turns effects on or off. Off costs nothing: no pass runs, and an effect never enabled was
+    /// Turns stages on or off. Off costs nothing: no pass runs, and a stage never enabled was
     /// never created.
     pub fn set_features(&mut self, features: PostFeatures) {
         self.settings.features = features;
     }
 
-    /// Bloom strength (mip chain: the mix factor; Gaussian: the additive weight), `[0, 1]` for
-    /// the mix. Applies to the live bloom, if any, and to one created later.
-    pub fn set_bloom_strength(&mut self, strength: f32) -> Result<()> {
-        let mut s = self.settings.bloom.clone();
-        s.strength = strength;
-        s.validate()?;
-        if let Some(b) = &mut self.bloom {
-            b.set_strength(strength)?;
+    /// Replaces one stage's settings (validated; on error nothing changes), for the live stage,
+    /// if any, and for one created later.
+    pub fn set_stage_settings<T: StageSettings>(&mut self, value: T) -> Result<()> {
+        let _state = self.ctx.guard();
+        StageSettings::check(&value)?;
+        let i = self.settings.index_of_type(std::any::TypeId::of::<T>());
+        if let Some(stage) = i.and_then(|i| self.stages[i].as_mut()) {
+            stage.update(&value)?;
         }
-        self.settings.bloom = s;
+        self.settings.set(value);
         Ok(())
     }
 
@@ -191,19 +175,15 @@ impl PostChain {
         Ok(self.settings.tonemap.view == View::NanInf)
     }
 
-    /// The bloom effect, once the chain has created it.
-    pub fn bloom(&self) -> Option<&Bloom> {
-        self.bloom.as_ref()
+    /// Stage `S`, once the chain has created it.
+    pub fn stage<S: PostStage>(&self) -> Option<&S> {
+        self.stages.iter().flatten().find_map(|s| s.as_any().downcast_ref::<S>())
     }
 
-    /// The light-scattering effect, once created.
-    pub fn scattering(&self) -> Option<&Scattering> {
-        self.scattering.as_ref()
-    }
-
-    /// The lens flare, once created.
-    pub fn flare(&self) -> Option<&Flare> {
-        self.flare.as_ref()
+    /// The live stages' intermediate textures, for a debug view.
+    pub fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
+        let on = self.stages.iter().enumerate().filter(|(i, _)| self.settings.features.has_index(*i));
+        on.filter_map(|(_, s)| s.as_ref()).flat_map(|s| s.debug_textures()).collect()
     }
 
     /// The tone mapper.
@@ -211,85 +191,93 @@ impl PostChain {
         &mut self.tonemap
     }
 
-    /// Runs the enabled effects on `input` and tone-maps the result into `output`.
+    /// Runs the enabled stages on `input`, tone maps, and writes the result into `output`.
     pub fn apply(&mut self, input: &PostInput, output: &Framebuffer) -> Result<()> {
         self.run(input, output, None)
     }
 
-    /// [`PostChain::apply`], timing each pass with `timer` ("bloom", "scattering",
-    /// "flare-query", "flare", "tonemap").
+    /// [`PostChain::apply`], timing each pass with `timer` (each stage's
+    /// [`StageInfo::passes`], and "tonemap").
     pub fn apply_timed(&mut self, input: &PostInput, output: &Framebuffer, timer: &mut PassTimer) -> Result<()> {
         self.run(input, output, Some(timer))
     }
 
+    /// Whether registered stage `i` runs on a frame with (or without) depth.
+    fn runs(&self, i: usize, has_depth: bool) -> bool {
+        let needs = STAGES[i].info.needs;
+        self.settings.features.has_index(i) && (has_depth || !(needs.depth || needs.depth_target))
+    }
+
     fn ensure(&mut self, depth: Option<SceneDepth>) -> Result<()> {
-        let (ctx, size, f) = (&self.ctx, self.size, self.settings.features);
-        if f.bloom && self.bloom.is_none() {
-            self.bloom = Some(Bloom::new(ctx, size, self.settings.bloom.clone())?);
+        let mut depth_target = false;
+        for (i, e) in STAGES.iter().enumerate() {
+            if self.runs(i, depth.is_some()) {
+                if self.stages[i].is_none() {
+                    self.stages[i] = Some((e.new)(&self.ctx, self.size, self.settings.stage_settings(i))?);
+                }
+                depth_target |= e.info.needs.depth_target;
+            }
         }
-        if f.scattering && self.scattering.is_none() {
-            self.scattering = Some(Scattering::new(ctx, size, self.settings.scattering.clone())?);
-        }
-        if f.flare && self.flare.is_none() {
-            self.flare = Some(Flare::new(ctx, size, self.settings.flare.clone())?);
-        }
-        if let (Some(s), Some(d)) = (self.scattering.as_mut(), depth) {
-            s.set_depth_convention(d.convention)?;
-        }
-        if let (Some(fl), Some(d)) = (self.flare.as_mut(), depth) {
-            fl.set_depth_convention(d.convention);
-        }
-        if let (true, Some(d)) = (f.flare, depth.map(|d| d.texture)) {
+        if let (true, Some(d)) = (depth_target, depth.map(|d| d.texture)) {
             if self.depth_fbo.as_ref().is_none_or(|(id, _)| *id != d.id()) {
                 let (w, h) = d.size();
-                let view = Texture2D::borrowed(ctx, d.id(), w, h, d.desc().format)?;
-                self.depth_fbo = Some((d.id(), Framebuffer::new(ctx, vec![], Some(view), "post-scene-depth")?));
+                let view = Texture2D::borrowed(&self.ctx, d.id(), w, h, d.desc().format)?;
+                let fbo = Framebuffer::new(&self.ctx, vec![], Some(view), "post-scene-depth")?;
+                self.depth_fbo = Some((d.id(), fbo));
             }
+        }
+        let displays =
+            (0..STAGES.len()).filter(|&i| STAGES[i].info.slot == Slot::Display && self.runs(i, depth.is_some()));
+        let needed = displays.count().min(2);
+        while self.ldr.len() < needed {
+            let (w, h) = self.size;
+            let label = if self.ldr.is_empty() { "post-ldr-a" } else { "post-ldr-b" };
+            self.ldr.push(Framebuffer::color_target(&self.ctx, w, h, TextureFormat::Rgba8, label)?);
         }
         Ok(())
     }
 
-    fn run(&mut self, input: &PostInput, output: &Framebuffer, mut timer: Option<&mut PassTimer>) -> Result<()> {
+    fn run(&mut self, input: &PostInput, output: &Framebuffer, timer: Option<&mut PassTimer>) -> Result<()> {
         let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
             return Ok(());
         }
         check_input(input, self.size)?;
         self.ensure(input.depth)?;
-        let f = self.settings.features;
         let sun = input.sun.filter(|s| s.is_above_horizon());
-        let screen =
-            sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN);
-        let sun_color = sun.map(|s| s.color * s.intensity).unwrap_or_default();
-        let bloom = match (f.bloom, self.bloom.as_mut()) {
-            (true, Some(b)) => {
-                let blend = b.blend();
-                timed(&mut timer, "bloom", || b.render(input.color)).map(|t| (t, blend))
-            }
-            _ => None,
+        let frame = StageFrame {
+            color: input.color,
+            depth: input.depth,
+            depth_target: self.depth_fbo.as_ref().map(|(_, fb)| fb),
+            view_projection: input.view_projection,
+            eye: input.eye,
+            sun: sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN),
+            sun_color: sun.map(|s| s.color * s.intensity).unwrap_or_default(),
         };
-        let rays = match (f.scattering, self.scattering.as_mut(), input.depth.map(|d| d.texture)) {
-            (true, Some(s), Some(depth)) if s.is_visible(&screen) => {
-                timed(&mut timer, "scattering", || s.render_rays(depth, &screen, sun_color))
-            }
-            _ => None,
-        };
-        let lens = match (f.flare, self.flare.as_mut(), self.depth_fbo.as_ref()) {
-            (true, Some(fl), Some((_, depth_fb))) => {
-                timed(&mut timer, "flare-query", || fl.query_visibility(depth_fb, &screen));
-                if fl.is_visible(&screen) {
-                    timed(&mut timer, "flare", || fl.render_lens(&screen, sun_color))?
-                } else {
-                    None
+        let mut timer = StageTimer(timer);
+        let has_depth = input.depth.is_some();
+        let on: Vec<bool> = (0..STAGES.len()).map(|i| self.runs(i, has_depth)).collect();
+        let displays: Vec<usize> =
+            (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == Slot::Display).collect();
+        {
+            let mut layers = Vec::new();
+            for (i, s) in self.stages.iter_mut().enumerate() {
+                if let (true, Slot::Layer, Some(s)) = (on[i], STAGES[i].info.slot, s.as_mut()) {
+                    layers.extend(s.layer(&frame, &mut timer)?);
                 }
             }
-            _ => None,
-        };
-        let rays = rays.map(|t| (t, Scattering::LAYER));
-        let lens = lens.map(|t| (t, Flare::LAYER));
-        let layers = Layers::new([bloom, rays, lens].into_iter().flatten().map(|(texture, op)| Layer { texture, op }))?;
-        let tonemap = &mut self.tonemap;
-        timed(&mut timer, "tonemap", || tonemap.apply_layers(input.color, &layers, output))
+            let layers = Layers::new(layers)?;
+            let tonemapped = if displays.is_empty() { output } else { &self.ldr[0] };
+            let tonemap = &mut self.tonemap;
+            timer.time("tonemap", || tonemap.apply_layers(input.color, &layers, tonemapped))?;
+        }
+        for (n, &i) in displays.iter().enumerate() {
+            let src = &self.ldr[n % 2];
+            let dst = if n + 1 == displays.len() { output } else { &self.ldr[(n + 1) % 2] };
+            let stage = self.stages[i].as_mut().expect("created by ensure");
+            timer.time(STAGES[i].info.passes[0], || stage.display(&frame, src.color(0), dst))?;
+        }
+        Ok(())
     }
 }
 

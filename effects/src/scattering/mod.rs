@@ -29,6 +29,7 @@
 //! 0.84, weight 5.65, N = 100); the project's `REFERENCES.md`, "Light scattering".
 
 mod settings;
+mod stage;
 
 pub use settings::{ScatteringSettings, MAX_SAMPLES, REFERENCE_SAMPLES};
 

@@ -9,6 +9,7 @@ use std::cell::RefCell;
 
 use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::bloom::{Bloom, BloomSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
 use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
@@ -59,8 +60,7 @@ pub fn init(ctx: Context) -> Result<(), String> {
     let err = |e: glfx_effects::EffectError| e.to_string();
     let gpu = GpuScene::new(&ctx, &scene).map_err(err)?;
     let pbr = Pbr::new(&ctx, PbrSettings { shadows: false, ..PbrSettings::HIGH }).map_err(err)?;
-    let settings =
-        PostSettings { features: PostFeatures { bloom: true, scattering: false, flare: false }, ..PostSettings::HIGH };
+    let settings = PostSettings { features: PostFeatures::NONE.with::<Bloom>(), ..PostSettings::default() };
     let post = PostChain::new(&ctx, (0, 0), settings).map_err(err)?;
     VIEW.with(|v| *v.borrow_mut() = Some(GlfxView { ctx, scene, gpu, pbr, hdr: None, post }));
     Ok(())
@@ -92,8 +92,10 @@ impl GlfxView {
         if tm.exposure != exposure {
             self.post.set_tonemap(glfx_effects::tonemap::TonemapSettings { exposure, ..tm })?;
         }
-        if self.post.settings().bloom.strength != bloom {
-            self.post.set_bloom_strength(bloom)?;
+        let b = self.post.settings().get::<BloomSettings>().cloned().unwrap_or_default();
+        if b.strength != bloom {
+            // Only the strength: a uniform, nothing is rebuilt.
+            self.post.set_stage_settings(BloomSettings { strength: bloom, ..b })?;
         }
         let cam = &mut self.scene.camera;
         cam.position = Vec3::new(4.5 * (0.2 * t).sin(), 1.6, 4.5 * (0.2 * t).cos());

@@ -16,7 +16,9 @@ mod scene;
 
 use glam::{Mat4, Vec3};
 use glfx_core::Sun;
+use glfx_effects::flare::Flare;
 use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
+use glfx_effects::scattering::ScatteringSettings;
 use glfx_gl::{AdoptOptions, Context, Framebuffer, Texture2D, TextureFormat};
 use sdl2::video::GLProfile;
 
@@ -116,11 +118,10 @@ fn run(args: &Args) -> Result<(), String> {
     let color = Texture2D::borrowed(&ctx, host.color, w, h, TextureFormat::Rgba16f).map_err(|e| e.to_string())?;
     let depth = Texture2D::borrowed(&ctx, host.depth, w, h, TextureFormat::Depth32f).map_err(|e| e.to_string())?;
     let window_fb = Framebuffer::borrowed(&ctx, 0, [0, 0, w as i32, h as i32]).map_err(|e| e.to_string())?;
-    let mut settings =
-        PostSettings { features: PostFeatures { flare: false, ..PostFeatures::ALL }, ..PostSettings::HIGH };
     // A wide, bright source so the shafts between the pillars read.
-    settings.scattering.sun_radius = 0.03;
-    settings.scattering.sun_intensity = 0.6;
+    let scattering = ScatteringSettings { sun_radius: 0.03, sun_intensity: 0.6, ..ScatteringSettings::HIGH };
+    let features = PostFeatures::defaults().without::<Flare>();
+    let settings = PostSettings { features, ..PostSettings::default() }.with(scattering);
     let mut post = PostChain::new(&ctx, args.size, settings).map_err(|e| e.to_string())?;
 
     let sun = Sun::new(Vec3::new(0.0, -0.12, 1.0), Vec3::new(1.0, 0.95, 0.85), 4.0);

@@ -164,3 +164,19 @@ fn bad_parameters_stay_finite() {
     assert!(c.view_projection().is_finite());
     assert!(c.forward().is_finite() && c.up().is_finite());
 }
+
+#[test]
+fn jitter_moves_every_depth_by_the_same_sub_pixel_offset() {
+    let c = cam(Vec3::new(0.0, 1.0, 5.0), 0.3, -0.2);
+    let j = c.jittered(glam::Vec2::new(0.25, -0.5), (200, 100));
+    for p in [Vec3::new(0.0, 0.0, 0.0), Vec3::new(1.0, 2.0, -20.0), Vec3::new(-3.0, 0.5, -200.0)] {
+        let a = c.view_projection().project_point3(p);
+        let b = j.view_projection().project_point3(p);
+        // 0.25 px of 200 and -0.5 px of 100 in NDC (2 units across the viewport); depth unchanged.
+        assert!((b.x - a.x - 0.0025).abs() < 1e-5, "{p}: dx {}", b.x - a.x);
+        assert!((b.y - a.y + 0.01).abs() < 1e-5, "{p}: dy {}", b.y - a.y);
+        assert!((b.z - a.z).abs() < 1e-6);
+    }
+    assert_eq!(c.jittered(glam::Vec2::ONE, (0, 0)).jitter, glam::Vec2::ZERO, "an empty viewport gives no jitter");
+    assert_eq!(c.jitter, glam::Vec2::ZERO);
+}

@@ -152,21 +152,26 @@ fn tonemap_plain_and_auto_exposure() {
     });
 }
 
+/// The chain's input: the colour, the HDR target's depth, the test camera and sun.
+fn chain_input<'a>(input: &'a Texture2D, hdr: &'a HdrTarget) -> PostInput<'a> {
+    let cam = camera();
+    PostInput {
+        color: input,
+        depth: Some(SceneDepth::standard(hdr.depth())),
+        view_projection: cam.view_projection(),
+        eye: cam.position,
+        sun: Some(sun()),
+    }
+}
+
 #[test]
 fn post_chain() {
     with_gl(|ctx| {
         let (input, hdr) = scene_input(ctx);
         let out = target(ctx, W, H, TextureFormat::Rgba8);
-        let settings = PostSettings { scattering: ScatteringSettings::MEDIUM, ..PostSettings::HIGH };
+        let settings = PostSettings::default().with(ScatteringSettings::MEDIUM);
         let mut chain = PostChain::new(ctx, (W, H), settings).unwrap();
-        let cam = camera();
-        let frame = PostInput {
-            color: &input,
-            depth: Some(SceneDepth::standard(hdr.depth())),
-            view_projection: cam.view_projection(),
-            eye: cam.position,
-            sun: Some(sun()),
-        };
+        let frame = chain_input(&input, &hdr);
         let records = ctx.state_records();
         chain.apply(&frame, &out).unwrap();
         assert_eq!(ctx.state_records() - records, 1, "the chain records the host state once, not per effect");
@@ -175,7 +180,29 @@ fn post_chain() {
             chain.apply(&frame, &out).unwrap();
             out.read_rgba_f32(0)
         });
-        assert!(chain.flare().is_some_and(|f| f.visibility() > 0.99), "the flare ran");
+        assert!(chain.stage::<Flare>().is_some_and(|f| f.visibility() > 0.99), "the flare ran");
+    });
+}
+
+/// Every registered stage, alone in the chain (a new stage is covered by registering it): it
+/// compiles, runs, and leaves the host's state as found.
+#[test]
+fn every_registered_stage() {
+    use glfx_effects::post::{PostFeatures, STAGES};
+    with_gl(|ctx| {
+        let (input, hdr) = scene_input(ctx);
+        let out = target(ctx, W, H, TextureFormat::Rgba8);
+        let frame = chain_input(&input, &hdr);
+        for e in STAGES {
+            let features = PostFeatures::NONE.set(e.info.name, true).unwrap();
+            let mut chain = PostChain::new(ctx, (W, H), PostSettings { features, ..PostSettings::default() }).unwrap();
+            chain.apply(&frame, &out).unwrap();
+            unsafe { glfx_gl::gl::Finish() };
+            check(e.info.name, &out, || {
+                chain.apply(&frame, &out).unwrap();
+                out.read_rgba_f32(0)
+            });
+        }
     });
 }
 
@@ -237,11 +264,11 @@ fn constructors_and_resizes() {
             let _ = Tonemap::new(ctx, (W, H), TonemapSettings::AUTO).unwrap();
             let _ = ShadowMap::new(ctx, ShadowSettings::HIGH).unwrap();
             let _ = GpuScene::new(ctx, &lit_scene()).unwrap();
-            let _ = PostChain::new(ctx, (W, H), PostSettings::HIGH).unwrap();
+            let _ = PostChain::new(ctx, (W, H), PostSettings::default()).unwrap();
             let _ = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
         });
         let mut bloom = Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap();
-        let mut chain = PostChain::new(ctx, (W, H), PostSettings::HIGH).unwrap();
+        let mut chain = PostChain::new(ctx, (W, H), PostSettings::default()).unwrap();
         check_state("resize", || {
             bloom.resize((W / 2, H / 2)).unwrap();
             chain.resize((W / 2, H / 2)).unwrap();

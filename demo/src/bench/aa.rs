@@ -1,0 +1,280 @@
+//! `glfx aa`: every anti-aliasing method at every preset against the ground truth, on one
+//! frame (the default scene's sun view unless `--camera` is given).
+//!
+//! **The ground truth.** The frame with anti-aliasing off, rendered 16 times with the
+//! projection moved to the 16 sample positions of a 4×4 ordered grid inside each pixel
+//! ([`glfx_core::Camera::jittered`]); each render is tone-mapped and display-encoded, decoded
+//! back to linear display light, the 16 are averaged, and the mean is encoded. That is 4×4
+//! supersampling of everything geometric (edges, shadow edges, thin features) resolved after
+//! tone mapping, without a target larger than the frame; textures are filtered at the frame's
+//! own footprint, as in the frame being judged. Bloom, scattering and the flare are off: each
+//! of them would be the same blur of a different image.
+//!
+//! **Per method and preset:** the mean error in 8-bit codes over all pixels and channels; the
+//! mean over the edge pixels (those where the no-AA frame is more than 8 codes off the truth
+//! in some channel); and the cost of its passes in copy passes (one full-screen RGBA16F copy
+//! of the same size, timed the same way).
+
+use std::fmt::Write as _;
+
+use anyhow::{Context as _, Result};
+use glam::Vec2;
+use glfx_core::Scene;
+use glfx_effects::post::{PostFeatures, STAGES};
+use glfx_gl::{Context, PassTimer};
+
+use super::{copy_cost, WARMUP};
+use crate::app::{open_context, timing_mode};
+use crate::presets::Preset;
+use crate::renderer::{Features, Renderer};
+use glfx::cli::{Aa, Args, Named, PresetName};
+
+/// The edge threshold: a pixel whose no-AA value is more than this many codes off the truth.
+pub const EDGE_CODES: u8 = 8;
+
+/// One measured method at one preset.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AaPoint {
+    /// `none` or the stage's name.
+    pub method: String,
+    /// The preset its settings came from.
+    pub preset: String,
+    /// Mean |error| over all pixels and channels, 8-bit codes.
+    pub mean: f64,
+    /// Mean |error| over the edge pixels' channels.
+    pub edge_mean: f64,
+    /// Median ms of the method's passes.
+    pub ms: f64,
+    /// `ms` in copy passes.
+    pub copies: f64,
+}
+
+/// The whole measurement.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct AaReport {
+    /// The CPU it ran on.
+    pub cpu: String,
+    /// Frame size.
+    pub size: (u32, u32),
+    /// Pixels counted as edges.
+    pub edge_pixels: usize,
+    /// Median ms of one copy pass.
+    pub copy_ms: f64,
+    /// Every point, `none` first.
+    pub points: Vec<AaPoint>,
+}
+
+/// The features of the measured frame: lit, normal maps, shadows; no layer stage.
+fn lit_only() -> Features {
+    Features { lighting: true, normal_maps: true, shadows: true, post: PostFeatures::NONE }
+}
+
+/// Renders `frames` frames of `camera` after the warm-up; returns the renderer and the last
+/// frame's RGBA8 pixels.
+fn render(
+    ctx: &Context,
+    args: &Args,
+    scene: &Scene,
+    config: (Features, Preset),
+    jitter: Vec2,
+) -> Result<(Renderer, Vec<u8>)> {
+    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+    let size = (args.width, args.height);
+    let mut r = Renderer::new(ctx, scene, size, config.0, config.1, timer)?;
+    let camera = scene.camera.jittered(jitter, size);
+    let frames = args.frames.unwrap_or(10) as usize;
+    for i in 0..WARMUP + frames {
+        if i == WARMUP {
+            r.timer.reset();
+        }
+        r.render(scene, &camera)?;
+    }
+    let px = r.read_frame().2;
+    Ok((r, px))
+}
+
+fn decode(c: u8) -> f64 {
+    let c = c as f64 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn encode(l: f64) -> u8 {
+    let l = l.clamp(0.0, 1.0);
+    let c = if l <= 0.003_130_8 { 12.92 * l } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 };
+    (c * 255.0).round() as u8
+}
+
+/// The 4×4 supersampled frame (see the module documentation).
+pub fn ground_truth(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<u8>> {
+    let mut sum: Vec<f64> = Vec::new();
+    for j in 0..16 {
+        // Sample (i + 0.5) / 4 of the pixel: the image moves the other way.
+        let o = Vec2::new((j % 4) as f32 + 0.5, (j / 4) as f32 + 0.5) / 4.0 - Vec2::splat(0.5);
+        let one = Args { frames: Some(1), ..args.clone() };
+        let (_, px) = render(ctx, &one, scene, (lit_only(), Preset::from_args(args)), -o)?;
+        sum.resize(px.len(), 0.0);
+        for (s, &c) in sum.iter_mut().zip(&px) {
+            *s += decode(c);
+        }
+    }
+    Ok(sum.iter().enumerate().map(|(i, s)| if i % 4 == 3 { 255 } else { encode(s / 16.0) }).collect())
+}
+
+/// The edge mask: pixels where `frame` is more than [`EDGE_CODES`] off `truth` in a channel.
+pub fn edges(frame: &[u8], truth: &[u8]) -> Vec<bool> {
+    let px = frame.chunks_exact(4).zip(truth.chunks_exact(4));
+    px.map(|(a, b)| (0..3).any(|c| a[c].abs_diff(b[c]) > EDGE_CODES)).collect()
+}
+
+/// Mean |error| of `frame` against `truth` over all pixels, and over the `edge` ones.
+pub fn errors(frame: &[u8], truth: &[u8], edge: &[bool]) -> (f64, f64) {
+    let (mut all, mut on_edges, mut n_edges) = (0u64, 0u64, 0usize);
+    for ((a, b), &e) in frame.chunks_exact(4).zip(truth.chunks_exact(4)).zip(edge) {
+        let d: u64 = (0..3).map(|c| a[c].abs_diff(b[c]) as u64).sum();
+        all += d;
+        if e {
+            on_edges += d;
+            n_edges += 1;
+        }
+    }
+    let n = (frame.len() / 4).max(1) as f64;
+    (all as f64 / (3.0 * n), on_edges as f64 / (3.0 * n_edges.max(1) as f64))
+}
+
+/// Runs the measurement and prints the table; `--json` writes the report, `--screenshot` a
+/// PNG of the densest edge crop under every method.
+pub fn run(args: &Args, mut scene: Scene) -> Result<()> {
+    let args = Args { headless: true, ..args.clone() };
+    if args.camera.is_none() && args.scene == glfx::cli::SceneName::Default && args.model.is_none() {
+        // The sun view (docs/PERFORMANCE.md): the house's eaves, the panel and the dragon.
+        let c = &mut scene.camera;
+        c.position = glam::Vec3::new(0.3, 1.6, -9.5);
+        (c.yaw, c.pitch) = ((-128f32).to_radians(), 4f32.to_radians());
+    }
+    let ctx = open_context(&args)?;
+    let truth = ground_truth(&ctx, &args, &scene)?;
+    let base = Preset::from_args(&args);
+    let (_, none) = render(&ctx, &args, &scene, (lit_only(), base.clone()), Vec2::ZERO)?;
+    let edge = edges(&none, &truth);
+    let copy_ms = copy_cost(&ctx, (args.width, args.height), args.frames.unwrap_or(10) as usize)?;
+    let (mean, edge_mean) = errors(&none, &truth, &edge);
+    let mut points = vec![AaPoint { method: "none".into(), preset: "-".into(), mean, edge_mean, ms: 0.0, copies: 0.0 }];
+    let mut crops = vec![("truth".to_string(), truth.clone()), ("none".to_string(), none.clone())];
+    for aa in Aa::every().filter(|a| a.0.is_some()) {
+        let stage = &STAGES[aa.0.expect("filtered")].info;
+        for &(preset_name, preset) in PresetName::NAMES {
+            // Only the method's settings change with the preset; the frame is the truth's.
+            let mut p = base.clone();
+            p.post.take_stage(stage.name, &Preset::named(preset).post);
+            let features =
+                Features { post: PostFeatures::NONE.set(stage.name, true).expect("registered"), ..lit_only() };
+            let (r, px) = render(&ctx, &args, &scene, (features, p), Vec2::ZERO)?;
+            let times: Vec<f64> = stage.passes.iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).collect();
+            let ms = times.iter().sum::<f64>();
+            let (mean, edge_mean) = errors(&px, &truth, &edge);
+            eprintln!("{} {preset_name}: mean {mean:.3}, edges {edge_mean:.2} codes, {ms:.3} ms", stage.name);
+            let copies = ms / copy_ms.max(1e-9);
+            points.push(AaPoint { method: stage.name.into(), preset: preset_name.into(), mean, edge_mean, ms, copies });
+            crops.push((format!("{} {preset_name}", stage.name), px));
+        }
+    }
+    let edge_pixels = edge.iter().filter(|e| **e).count();
+    let report = AaReport {
+        cpu: crate::cpu::CpuInfo::detect().summary(),
+        size: (args.width, args.height),
+        edge_pixels,
+        copy_ms,
+        points,
+    };
+    println!("{}", table(&report));
+    if let Some(path) = &args.json {
+        let json = serde_json::to_string_pretty(&report)?;
+        std::fs::write(path, json).with_context(|| format!("writing --json {}", path.display()))?;
+    }
+    if let Some(path) = &args.screenshot {
+        write_crops(path, (args.width, args.height), &edge, &crops)?;
+    }
+    Ok(())
+}
+
+/// The markdown table.
+pub fn table(r: &AaReport) -> String {
+    let mut s = format!(
+        "Anti-aliasing against 4x4 supersampling, {}x{}, {} edge pixels (> {EDGE_CODES} codes off without AA); {}:\n\n\
+         | method | preset | mean codes | edge mean codes | ms | copies |\n|---|---|---|---|---|---|\n",
+        r.size.0, r.size.1, r.edge_pixels, r.cpu
+    );
+    for p in &r.points {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.2} | {:.3} | {:.2} |",
+            p.method, p.preset, p.mean, p.edge_mean, p.ms, p.copies
+        );
+    }
+    s
+}
+
+/// A strip of the 32×32 crop with the most edge pixels, 4× enlarged, one tile per frame.
+fn write_crops(path: &std::path::Path, (w, h): (u32, u32), edge: &[bool], frames: &[(String, Vec<u8>)]) -> Result<()> {
+    const C: u32 = 32;
+    const ZOOM: u32 = 4;
+    let count = |x0: u32, y0: u32| {
+        (y0..y0 + C)
+            .flat_map(|y| (x0..x0 + C).map(move |x| (x, y)))
+            .filter(|&(x, y)| edge[(y * w + x) as usize])
+            .count()
+    };
+    let (mut best, mut at) = (0, (0, 0));
+    for y0 in (0..h.saturating_sub(C)).step_by(8) {
+        for x0 in (0..w.saturating_sub(C)).step_by(8) {
+            let n = count(x0, y0);
+            if n > best {
+                (best, at) = (n, (x0, y0));
+            }
+        }
+    }
+    let tile = C * ZOOM;
+    let mut img = image::RgbaImage::new(tile * frames.len() as u32, tile);
+    for (k, (_, px)) in frames.iter().enumerate() {
+        for y in 0..tile {
+            for x in 0..tile {
+                let (sx, sy) = ((at.0 + x / ZOOM).min(w - 1), (at.1 + y / ZOOM).min(h - 1));
+                let i = ((sy * w + sx) * 4) as usize;
+                img.put_pixel(k as u32 * tile + x, y, image::Rgba([px[i], px[i + 1], px[i + 2], 255]));
+            }
+        }
+    }
+    img.save(path).with_context(|| format!("writing --screenshot {}", path.display()))?;
+    let names: Vec<&str> = frames.iter().map(|(n, _)| n.as_str()).collect();
+    eprintln!("wrote {} (crop at {:?}, left to right: {})", path.display(), at, names.join(", "));
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{decode, edges, encode, errors};
+
+    #[test]
+    fn srgb_round_trips_every_code() {
+        for c in 0..=255u8 {
+            assert_eq!(encode(decode(c)), c);
+        }
+    }
+
+    #[test]
+    fn edge_error_counts_only_the_edge_pixels() {
+        let truth = vec![100u8; 4 * 4];
+        let mut frame = truth.clone();
+        frame[0] = 120; // pixel 0: 20 codes off in one channel
+        frame[4] = 103; // pixel 1: 3 codes off, not an edge
+        let e = edges(&frame, &truth);
+        assert_eq!(e, [true, false, false, false]);
+        let (all, on_edges) = errors(&frame, &truth, &e);
+        assert!((all - 23.0 / 12.0).abs() < 1e-12);
+        assert!((on_edges - 20.0 / 3.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,53 @@
+//! Every registered post-chain stage reaches the demo's lists without being named in the
+//! demo: `--help` (and so `--effects`), a `bench` row's passes and the soak's flips. A stage
+//! added by its registry line alone is covered here.
+
+use std::process::Command;
+
+use glfx_effects::post::STAGES;
+
+fn glfx(args: &[&str]) -> (String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_glfx")).args(args).env("SDL_VIDEODRIVER", "offscreen").output().unwrap();
+    let (stdout, stderr) =
+        (String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned());
+    assert!(out.status.success(), "glfx {args:?} failed:\n{stdout}\n{stderr}");
+    (stdout, stderr)
+}
+
+#[test]
+fn every_stage_is_in_help_bench_and_soak() {
+    let (help, _) = glfx(&["--help"]);
+    let names: Vec<&str> = STAGES.iter().map(|e| e.info.name).collect();
+    for n in &names {
+        assert!(help.contains(n), "--help does not list stage {n}");
+    }
+    // One group member at a time (a group holds one): the layer stages plus each alternative.
+    let plain: Vec<&str> = STAGES.iter().filter(|e| e.info.group.is_none()).map(|e| e.info.name).collect();
+    for e in STAGES.iter().filter(|e| e.info.group.is_some()).chain(STAGES.iter().take(1)) {
+        let list = plain.iter().copied().chain([e.info.name]).collect::<Vec<_>>().join(",");
+        // The default scene toward the sun, so the sun's stages run.
+        let (bench, _) = glfx(&[
+            "bench",
+            "-w",
+            "64",
+            "-h",
+            "64",
+            "--frames",
+            "1",
+            "--only-selected",
+            "--camera",
+            "0.3,1.6,-9.5,-128,4",
+            "--effects",
+            &list,
+        ]);
+        for s in STAGES.iter().filter(|s| list.split(',').any(|n| n == s.info.name)) {
+            let row = format!("| {} |", s.info.passes[0]);
+            assert!(bench.contains(&row), "bench --effects {list}: no pass row {row}\n{bench}");
+        }
+    }
+    let (soak, _) = glfx(&["soak", "--frames", "2", "-w", "32", "-h", "32", "--preset", "low"]);
+    let flips = soak.lines().find(|l| l.starts_with("soak flips each cycle:")).expect("the soak lists its flips");
+    for n in &names {
+        assert!(flips.split([':', ',']).any(|f| f.trim() == *n), "the soak does not flip {n}: {flips}");
+    }
+}

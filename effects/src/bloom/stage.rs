@@ -1,0 +1,54 @@
+//! Bloom as a post-chain stage: a layer, mixed or added by [`Bloom::blend`].
+
+use std::any::Any;
+
+use glfx_gl::Context;
+
+use super::{Bloom, BloomSettings};
+use crate::debug::OverlayMode;
+use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
+use crate::post::{PostStage, Slot, Stage};
+use crate::tonemap::Layer;
+use crate::Result;
+
+crate::stage_settings!(BloomSettings);
+
+impl Stage for Bloom {
+    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        Bloom::resize(self, size)
+    }
+    fn update(&mut self, settings: &dyn Any) -> Result<()> {
+        self.set_settings(settings_of(Self::INFO.name, settings)?)
+    }
+    fn layer(&mut self, frame: &StageFrame, timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
+        let op = self.blend();
+        Ok(timer.time("bloom", || self.render(frame.color)).map(|texture| Layer { texture, op }))
+    }
+    fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
+        let bright = self.bright_texture().map(|t| ("bright pass", t, 1.0));
+        let mip = self.mip_textures().get(2).copied().map(|t| ("bloom mip 2", t, 4.0));
+        let shown = bright.into_iter().chain(mip);
+        shown.map(|(name, texture, scale)| DebugTexture { name, texture, mode: OverlayMode::Color { scale } }).collect()
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+impl PostStage for Bloom {
+    type Settings = BloomSettings;
+    const INFO: StageInfo = StageInfo {
+        name: "bloom",
+        about: "bloom (bright pass or mip chain, folded into tone mapping)",
+        slot: Slot::Layer,
+        needs: Needs { depth: false, depth_target: false, history: false },
+        passes: &["bloom"],
+        group: None,
+        key: Some('b'),
+        label: "bloom",
+        on_by_default: true,
+    };
+    fn create(ctx: &Context, size: (u32, u32), settings: BloomSettings) -> Result<Self> {
+        Bloom::new(ctx, size, settings)
+    }
+}

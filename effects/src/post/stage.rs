@@ -1,0 +1,264 @@
+//! The chain's one door for effects: a stage is a type implementing [`Stage`] (what it does
+//! each frame) and [`PostStage`] (what it is: its name, slot, needs and settings), living in
+//! one folder under `src/`, registered by one line in [`super::registry`]. The chain, the
+//! settings, the feature set and the demo's lists (`--effects`, presets, bench rows, the
+//! Pareto series, the soak's toggles) all read that registry; see `docs/ADDING_AN_EFFECT.md`.
+
+use std::any::{Any, TypeId};
+use std::fmt::Debug;
+
+use glam::{Mat4, Vec3};
+use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D};
+
+use super::SceneDepth;
+use crate::common::sun::SunScreen;
+use crate::debug::OverlayMode;
+use crate::tonemap::Layer;
+use crate::Result;
+
+/// Where in the chain a stage runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// Renders a texture that is folded into the tone-mapping pass ([`Layer`]): bloom, rays,
+    /// the flare. Layer stages run in registration order and their layers apply in that order.
+    Layer,
+    /// A pass over the tone-mapped, display-encoded image (anti-aliasing). Display stages run
+    /// after tone mapping in registration order, ping-ponging between the chain's LDR targets;
+    /// the last one writes the chain's output.
+    Display,
+}
+
+/// What a stage reads besides the HDR colour. A stage whose needs the frame cannot meet is
+/// skipped for that frame (no pass).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Needs {
+    /// The scene depth ([`super::PostInput::depth`]).
+    pub depth: bool,
+    /// The scene depth attached to a framebuffer (for an occlusion query against it).
+    pub depth_target: bool,
+    /// The previous frame's camera (reprojection).
+    pub history: bool,
+}
+
+/// Quality level of a preset: each stage's settings type maps it to its named preset const.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Quality {
+    /// The cheapest preset.
+    Low,
+    /// Between low and high.
+    Medium,
+    /// The default.
+    High,
+    /// The most accurate preset.
+    Ultra,
+}
+
+impl Quality {
+    /// Every level, cheapest first.
+    pub const ALL: [Quality; 4] = [Quality::Low, Quality::Medium, Quality::High, Quality::Ultra];
+}
+
+/// A stage's settings: a plain struct with a validation of its documented ranges and one preset
+/// per [`Quality`].
+pub trait StageSettings: Any + Clone + Debug + Send + Sync {
+    /// Checks every field against its documented range.
+    fn check(&self) -> Result<()>;
+    /// The named preset of `quality`.
+    fn preset(quality: Quality) -> Self;
+}
+
+/// Implements [`StageSettings`] for a settings struct with the `LOW`..`ULTRA` preset consts
+/// and an inherent `validate`.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! stage_settings {
+    ($t:ty) => {
+        impl $crate::post::StageSettings for $t {
+            fn check(&self) -> $crate::Result<()> {
+                self.validate()
+            }
+            fn preset(q: $crate::post::Quality) -> Self {
+                match q {
+                    $crate::post::Quality::Low => <$t>::LOW,
+                    $crate::post::Quality::Medium => <$t>::MEDIUM,
+                    $crate::post::Quality::High => <$t>::HIGH,
+                    $crate::post::Quality::Ultra => <$t>::ULTRA,
+                }
+            }
+        }
+    };
+}
+
+/// What a stage is, read by the chain and by every list derived from the registry.
+#[derive(Clone, Copy, Debug)]
+pub struct StageInfo {
+    /// The stage's name in `--effects`, bench rows and the soak (lowercase, `-` separated).
+    pub name: &'static str,
+    /// One line on what it does, for `--help`.
+    pub about: &'static str,
+    /// Where it runs.
+    pub slot: Slot,
+    /// What it reads.
+    pub needs: Needs,
+    /// The names its passes are timed under (the first is its bench row's).
+    pub passes: &'static [&'static str],
+    /// Stages sharing a group are alternatives: enabling one disables the others (`"aa"`).
+    pub group: Option<&'static str>,
+    /// On in [`super::PostFeatures::default`].
+    pub on_by_default: bool,
+    /// A showcase's toggle key for it (lowercase letter), if it has one.
+    pub key: Option<char>,
+    /// Its name in key help (`"light scattering"`).
+    pub label: &'static str,
+}
+
+/// One frame as a stage sees it.
+pub struct StageFrame<'a> {
+    /// The scene's linear HDR colour.
+    pub color: &'a Texture2D,
+    /// The scene depth and its convention, when the host gave one.
+    pub depth: Option<SceneDepth<'a>>,
+    /// The depth attached to a depth-only framebuffer, when an enabled stage needs it.
+    pub depth_target: Option<&'a Framebuffer>,
+    /// The camera's world → clip matrix.
+    pub view_projection: Mat4,
+    /// The camera position.
+    pub eye: Vec3,
+    /// The sun on screen ([`SunScreen::HIDDEN`] when there is none or it is below the horizon).
+    pub sun: SunScreen,
+    /// The sun's linear colour times its intensity (zero without a sun).
+    pub sun_color: Vec3,
+}
+
+/// Times a stage's passes under their names when the chain runs timed.
+pub struct StageTimer<'a>(pub(super) Option<&'a mut PassTimer>);
+
+impl StageTimer<'_> {
+    /// Runs `f`, timed under `name` when the chain is timed.
+    pub fn time<R>(&mut self, name: &str, f: impl FnOnce() -> R) -> R {
+        match &mut self.0 {
+            Some(t) => t.time(name, f),
+            None => f(),
+        }
+    }
+}
+
+/// An intermediate texture a stage shows in the demo's buffer view.
+pub struct DebugTexture<'a> {
+    /// Its label.
+    pub name: &'static str,
+    /// The texture.
+    pub texture: &'a Texture2D,
+    /// How to show it.
+    pub mode: OverlayMode,
+}
+
+/// What a live stage does each frame. Each method runs under the chain's state guard.
+pub trait Stage: Any {
+    /// Follows the chain's size.
+    fn resize(&mut self, size: (u32, u32)) -> Result<()>;
+    /// Takes new settings, of the stage's [`PostStage::Settings`] type (validated already).
+    fn update(&mut self, settings: &dyn Any) -> Result<()>;
+    /// ([`Slot::Layer`]) Renders this frame's layer; `None` when there is nothing to add (then
+    /// no pass ran).
+    fn layer(&mut self, _frame: &StageFrame, _timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
+        Ok(None)
+    }
+    /// ([`Slot::Display`]) Filters the display-encoded `input` into `output`.
+    fn display(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {
+        Ok(())
+    }
+    /// Intermediate textures worth showing.
+    fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
+        Vec::new()
+    }
+    /// The concrete stage, for [`super::PostChain::stage`].
+    fn as_any(&self) -> &dyn Any;
+}
+
+/// The static half of a stage: what it is and how it is made.
+pub trait PostStage: Stage + Sized {
+    /// Its settings.
+    type Settings: StageSettings;
+    /// Its name, slot and needs.
+    const INFO: StageInfo;
+    /// Builds it (the one shape: `new(ctx, size, settings)`).
+    fn create(ctx: &Context, size: (u32, u32), settings: Self::Settings) -> Result<Self>;
+}
+
+/// A type-erased stage constructor.
+type NewStage = fn(&Context, (u32, u32), &dyn AnySettings) -> Result<Box<dyn Stage>>;
+
+/// A registered stage: its info and type-erased constructors. Made by [`entry`].
+#[derive(Clone, Copy)]
+pub struct StageEntry {
+    /// What it is.
+    pub info: StageInfo,
+    pub(super) settings_type: fn() -> TypeId,
+    pub(super) preset: fn(Quality) -> Box<dyn AnySettings>,
+    pub(super) new: NewStage,
+}
+
+/// The registry line of stage `S`.
+pub const fn entry<S: PostStage>() -> StageEntry {
+    StageEntry {
+        info: S::INFO,
+        settings_type: TypeId::of::<S::Settings>,
+        preset: preset_of::<S::Settings>,
+        new: new_boxed::<S>,
+    }
+}
+
+fn preset_of<T: StageSettings>(q: Quality) -> Box<dyn AnySettings> {
+    Box::new(T::preset(q))
+}
+
+fn new_boxed<S: PostStage>(ctx: &Context, size: (u32, u32), s: &dyn AnySettings) -> Result<Box<dyn Stage>> {
+    let settings =
+        s.as_any().downcast_ref::<S::Settings>().cloned().unwrap_or_else(|| S::Settings::preset(Quality::High));
+    Ok(Box::new(S::create(ctx, size, settings)?))
+}
+
+/// A [`StageSettings`] behind a pointer.
+pub trait AnySettings: Debug + Send + Sync {
+    /// [`StageSettings::check`].
+    fn check(&self) -> Result<()>;
+    /// A boxed copy.
+    fn clone_box(&self) -> Box<dyn AnySettings>;
+    /// The concrete settings.
+    fn as_any(&self) -> &dyn Any;
+    /// The concrete settings, mutably.
+    fn as_any_mut(&mut self) -> &mut dyn Any;
+}
+
+impl<T: StageSettings> AnySettings for T {
+    fn check(&self) -> Result<()> {
+        StageSettings::check(self)
+    }
+    fn clone_box(&self) -> Box<dyn AnySettings> {
+        Box::new(self.clone())
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+    fn as_any_mut(&mut self) -> &mut dyn Any {
+        self
+    }
+}
+
+impl Clone for Box<dyn AnySettings> {
+    fn clone(&self) -> Self {
+        self.clone_box()
+    }
+}
+
+/// Downcasts `settings` to `T` for [`Stage::update`]; a wrong type is an error naming the stage.
+pub fn settings_of<T: StageSettings>(stage: &'static str, settings: &dyn Any) -> Result<T> {
+    settings.downcast_ref::<T>().cloned().ok_or_else(|| {
+        glfx_gl::GlError::Invalid {
+            what: format!("{stage} settings"),
+            message: format!("expected {}", std::any::type_name::<T>()),
+        }
+        .into()
+    })
+}

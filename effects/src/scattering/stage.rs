@@ -1,0 +1,58 @@
+//! Light scattering as a post-chain stage: a layer of rays, added ([`Scattering::LAYER`]).
+
+use std::any::Any;
+
+use glfx_gl::Context;
+
+use super::{Scattering, ScatteringSettings};
+use crate::debug::OverlayMode;
+use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
+use crate::post::{PostStage, Slot, Stage};
+use crate::tonemap::Layer;
+use crate::Result;
+
+crate::stage_settings!(ScatteringSettings);
+
+impl Stage for Scattering {
+    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        Scattering::resize(self, size)
+    }
+    fn update(&mut self, settings: &dyn Any) -> Result<()> {
+        self.set_settings(settings_of(Self::INFO.name, settings)?)
+    }
+    fn layer(&mut self, frame: &StageFrame, timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
+        let Some(depth) = frame.depth.filter(|_| self.is_visible(&frame.sun)) else { return Ok(None) };
+        self.set_depth_convention(depth.convention)?;
+        let rays = timer.time("scattering", || self.render_rays(depth.texture, &frame.sun, frame.sun_color));
+        Ok(rays.map(|texture| Layer { texture, op: Scattering::LAYER }))
+    }
+    fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
+        let shown = self.occlusion_texture().map(|texture| DebugTexture {
+            name: "light / occlusion",
+            texture,
+            mode: OverlayMode::Color { scale: 1.0 },
+        });
+        shown.into_iter().collect()
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+impl PostStage for Scattering {
+    type Settings = ScatteringSettings;
+    const INFO: StageInfo = StageInfo {
+        name: "scattering",
+        about: "volumetric light scattering from the sun (needs depth)",
+        slot: Slot::Layer,
+        needs: Needs { depth: true, depth_target: false, history: false },
+        passes: &["scattering"],
+        group: None,
+        key: Some('v'),
+        label: "light scattering",
+        on_by_default: true,
+    };
+    fn create(ctx: &Context, size: (u32, u32), settings: ScatteringSettings) -> Result<Self> {
+        Scattering::new(ctx, size, settings)
+    }
+}
