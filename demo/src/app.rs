@@ -72,7 +72,7 @@ impl FixedTick {
 }
 
 /// The `cube` scene's rotation, advanced per tick.
-fn spin_cube(scene: &mut glfx_core::Scene, angle: &mut f32, dt: f32) {
+pub(crate) fn spin_cube(scene: &mut glfx_core::Scene, angle: &mut f32, dt: f32) {
     *angle += dt * 0.8;
     scene.items[0].transform = Mat4::from_rotation_y(*angle) * Mat4::from_rotation_x(*angle * 0.5);
 }

@@ -27,10 +27,11 @@ pub struct Preset {
     pub aa: Aa,
 }
 
-/// Each preset's anti-aliasing method, by name (low, medium, high, ultra): FXAA halves the edge
-/// error at every preset (docs/effects/aa.md); low keeps none, as FXAA would add 40% to its
-/// llvmpipe frame (3.1 copy passes at 1280x720).
-const AA: [&str; 4] = ["none", "fxaa", "fxaa", "fxaa"];
+/// Each preset's anti-aliasing method, by name (low, medium, high, ultra), as measured in
+/// docs/effects/aa.md: TAA has the lowest edge error still, moving and on the spinning cube,
+/// FXAA costs less and halves the edge error, and low keeps none (FXAA would add about 40% to
+/// its llvmpipe frame).
+const AA: [&str; 4] = ["none", "fxaa", "taa", "taa"];
 
 impl Preset {
     /// The named preset with the default tone mapping (ACES, exact sRGB).

@@ -6,6 +6,7 @@ use glfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, Textu
 
 use glfx_effects::debug::OverlayMode;
 use glfx_effects::hdr::HdrTarget;
+use glfx_effects::motion::{MotionCameras, MotionVectors};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use glfx_effects::shadow::ShadowMap;
 
@@ -109,6 +110,15 @@ pub struct Renderer {
     pub debug: DebugViews,
     /// Extra overlay lines from the app (FPS, camera).
     pub hud: Vec<String>,
+    /// Frames rendered: the index of TAA's jitter sequence.
+    frame: u64,
+    /// Moving objects' motion for TAA, made when something first moves under it.
+    motion: Option<MotionVectors>,
+    /// Whether TAA gets moving objects' motion vectors (off: everything reprojects with the
+    /// camera, for the ghosting comparison of `glfx aa`).
+    pub motion_vectors: bool,
+    /// Each item's model matrix and the unjittered view-projection of the previous frame.
+    previous: Option<(Vec<glam::Mat4>, glam::Mat4)>,
 }
 
 /// The displayed frame: RGBA8 (the tone mapper encodes) with a depth buffer for debug lines.
@@ -153,6 +163,10 @@ impl Renderer {
             features,
             debug,
             hud: Vec::new(),
+            frame: 0,
+            motion: None,
+            motion_vectors: true,
+            previous: None,
         })
     }
 
@@ -177,6 +191,9 @@ impl Renderer {
         }
         self.hdr.resize(size)?;
         self.post.resize(size)?;
+        if let Some(m) = &mut self.motion {
+            m.resize(size)?;
+        }
         self.ldr = ldr_target(&self.ctx, size)?;
         Ok(())
     }
@@ -223,12 +240,18 @@ impl Renderer {
             return Ok(());
         }
         self.pbr.set_settings(self.pbr_settings())?;
+        self.post.set_features(self.features.post);
+        // TAA's sub-pixel jitter moves the lit and sky passes; the shadow fit, the level of
+        // detail and the chain's camera stay unjittered.
+        let jitter = self.post.jitter(self.frame);
+        self.frame += 1;
+        let jittered = if jitter == glam::Vec2::ZERO { *camera } else { camera.jittered(jitter, self.size) };
         self.gpu.select_lod(scene, camera, self.size.1, self.preset.lod_error_px);
         let display = self.display_output();
         self.pbr.set_display_output(display.as_ref())?;
         let shadows = self.shadow_pass(scene, camera)?;
         let shadow = self.shadow.as_ref().filter(|_| shadows).map(|s| s as &dyn ShadowSource);
-        let frame = Frame { scene, camera, shadow };
+        let frame = Frame { scene, camera: &jittered, shadow };
         let sun = scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting);
         let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);
         if let Some(t) = &display {
@@ -237,17 +260,19 @@ impl Renderer {
             let ldr = &self.ldr;
             self.timer.time("clear", || ldr.clear([0.0, 0.0, 0.0, 1.0]));
             self.timer.time("lit", || pbr.render(gpu, &frame, ldr))?;
-            self.timer.time("sky", || sky.draw(ldr, camera, sun, Some(t)))?;
+            self.timer.time("sky", || sky.draw(ldr, &jittered, sun, Some(t)))?;
         } else {
             let hdr = &self.hdr;
             self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));
             self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
-            self.timer.time("sky", || sky.draw(hdr.framebuffer(), camera, sun, None))?;
-            self.post.set_features(self.features.post);
+            self.timer.time("sky", || sky.draw(hdr.framebuffer(), &jittered, sun, None))?;
+            let motion = self.motion_pass(scene, camera, &jittered)?;
             let input = PostInput {
                 color: self.hdr.color(),
                 depth: Some(SceneDepth::standard(self.hdr.depth())),
                 view_projection: camera.view_projection(),
+                jitter,
+                motion: motion.then(|| self.motion.as_ref().and_then(|m| m.texture())).flatten(),
                 eye: camera.position,
                 sun: scene.sun,
             };
@@ -259,6 +284,34 @@ impl Renderer {
         self.timer.time("present", || blit(ldr, 0, (w, h), gl::COLOR_BUFFER_BIT, gl::LINEAR));
         self.timer.end_frame();
         Ok(())
+    }
+
+    /// The motion of the items that moved since the previous frame, for TAA (a jittered frame):
+    /// true when the motion target holds this frame's. Nothing moved, or no TAA: no pass.
+    fn motion_pass(&mut self, scene: &Scene, camera: &Camera, jittered: &Camera) -> Result<bool> {
+        let models: Vec<glam::Mat4> = scene.items.iter().map(|i| i.transform).collect();
+        let current = camera.view_projection();
+        let previous = self.previous.replace((models, current));
+        let taa = jittered.jitter != glam::Vec2::ZERO && self.motion_vectors;
+        let Some((models, previous_vp)) = previous.filter(|_| taa) else {
+            return Ok(false);
+        };
+        let moved: Vec<(usize, glam::Mat4)> = scene
+            .items
+            .iter()
+            .enumerate()
+            .filter(|(i, it)| models.get(*i).is_some_and(|m| *m != it.transform))
+            .map(|(i, _)| (i, models[i]))
+            .collect();
+        if moved.is_empty() {
+            return Ok(false);
+        }
+        if self.motion.is_none() {
+            self.motion = Some(MotionVectors::new(&self.ctx, self.size)?);
+        }
+        let cameras = MotionCameras { jittered: jittered.view_projection(), current, previous: previous_vp };
+        let (m, gpu, depth) = (self.motion.as_mut().expect("made above"), &self.gpu, self.hdr.depth());
+        Ok(self.timer.time("motion", || m.render(gpu, depth, &cameras, &moved))?.is_some())
     }
 
     fn debug_pass(&mut self, scene: &Scene, camera: &Camera, shadows: bool) -> Result<()> {

@@ -1,14 +1,36 @@
 //! `glfx aa` on the default scene's sun view at 128×128: each anti-aliasing method against
-//! 4×4 supersampling. The figures quoted in docs/effects/aa.md are asserted here within 10×,
-//! and the order the issue asks for within tighter bounds: every method beats `none` on the
-//! edge pixels by at least a third, and no method makes the whole frame worse.
+//! 4×4 supersampling, still, moving and on the spinning cube. The figures quoted in
+//! docs/effects/aa.md are asserted here within 10×, and the order the issue asks for within
+//! tighter bounds: every method beats `none` on the edge pixels by a third, no method makes
+//! the still frame worse, TAA damps the jitter's flicker and keeps its edge gain while the
+//! camera moves, and the cube's motion vectors are what keep a spinning object sharp.
 
 use std::process::Command;
 
-/// docs/effects/aa.md, 128×128: mean codes over all pixels / over the edge pixels.
-const NONE: (f64, f64) = (0.832, 35.78);
-const FXAA: [(&str, f64, f64); 4] =
-    [("low", 0.742, 20.56), ("medium", 0.724, 18.19), ("high", 0.740, 18.01), ("ultra", 0.740, 18.01)];
+use serde_json::Value;
+
+/// docs/effects/aa.md, 128×128: (method, preset, mean codes, edge mean codes).
+const STILL: [(&str, &str, f64, f64); 9] = [
+    ("none", "-", 0.832, 35.78),
+    ("fxaa", "low", 0.742, 20.56),
+    ("fxaa", "medium", 0.724, 18.19),
+    ("fxaa", "high", 0.740, 18.01),
+    ("fxaa", "ultra", 0.740, 18.01),
+    ("taa", "low", 0.471, 9.09),
+    ("taa", "medium", 0.471, 9.09),
+    ("taa", "high", 0.470, 9.15),
+    ("taa", "ultra", 0.470, 9.15),
+];
+/// (method, preset, flicker, moving mean, moving edge mean).
+const TEMPORAL: [(&str, &str, f64, f64, f64); 3] =
+    [("none", "-", 2.377, 0.866, 35.77), ("fxaa", "high", 2.131, 0.797, 20.18), ("taa", "high", 0.177, 0.737, 9.83)];
+/// (method, mean, edge mean) on the spinning cube.
+const SPINNING: [(&str, f64, f64); 4] = [
+    ("none", 0.198, 18.51),
+    ("fxaa", 0.157, 10.78),
+    ("taa", 0.232, 6.07),
+    ("taa without motion vectors", 0.343, 11.90),
+];
 
 fn within_10x(what: &str, got: f64, quoted: f64) {
     assert!(
@@ -17,8 +39,17 @@ fn within_10x(what: &str, got: f64, quoted: f64) {
     );
 }
 
+fn find<'a>(list: &'a Value, keys: &[(&str, &str)]) -> &'a Value {
+    let hit = list.as_array().unwrap().iter().find(|p| keys.iter().all(|(k, v)| p[*k] == *v));
+    hit.unwrap_or_else(|| panic!("no entry {keys:?}"))
+}
+
+fn f(v: &Value, key: &str) -> f64 {
+    v[key].as_f64().unwrap_or_else(|| panic!("no number {key} in {v}"))
+}
+
 #[test]
-fn every_method_beats_none_on_edges_as_quoted() {
+fn every_method_beats_none_as_quoted() {
     let json = std::env::temp_dir().join(format!("glfx-aa-{}.json", std::process::id()));
     let out = Command::new(env!("CARGO_BIN_EXE_glfx"))
         .args(["aa", "-w", "128", "-h", "128", "--frames", "2", "--json"])
@@ -29,29 +60,47 @@ fn every_method_beats_none_on_edges_as_quoted() {
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "glfx aa failed:\n{stdout}\n{stderr}");
     println!("{stdout}");
-    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let report: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
     let _ = std::fs::remove_file(&json);
-    let points = report["points"].as_array().unwrap();
-    let get = |method: &str, preset: &str| {
-        let p = points
-            .iter()
-            .find(|p| p["method"] == method && p["preset"] == preset)
-            .unwrap_or_else(|| panic!("no {method} {preset}"));
-        (p["mean"].as_f64().unwrap(), p["edge_mean"].as_f64().unwrap())
-    };
     assert!(report["edge_pixels"].as_u64().unwrap() > 100, "the sun view has edges at 128x128");
-    let none = get("none", "-");
-    within_10x("none mean", none.0, NONE.0);
-    within_10x("none edge mean", none.1, NONE.1);
-    for (preset, mean, edge) in FXAA {
-        let got = get("fxaa", preset);
-        within_10x(&format!("fxaa {preset} mean"), got.0, mean);
-        within_10x(&format!("fxaa {preset} edge mean"), got.1, edge);
-        assert!(got.1 < none.1 * 2.0 / 3.0, "fxaa {preset}: edge error {:.2} against none's {:.2}", got.1, none.1);
-        assert!(got.0 <= none.0, "fxaa {preset}: mean error {:.3} above none's {:.3}", got.0, none.0);
+
+    let points = &report["points"];
+    let none = find(points, &[("method", "none")]);
+    for (method, preset, mean, edge) in STILL {
+        let p = find(points, &[("method", method), ("preset", preset)]);
+        within_10x(&format!("{method} {preset} mean"), f(p, "mean"), mean);
+        within_10x(&format!("{method} {preset} edge mean"), f(p, "edge_mean"), edge);
+        if method != "none" {
+            assert!(f(p, "edge_mean") < f(none, "edge_mean") * 2.0 / 3.0, "{method} {preset}: edges {p}");
+            assert!(f(p, "mean") <= f(none, "mean"), "{method} {preset}: mean {p}");
+        }
     }
+    let temporal = &report["temporal"];
+    for (method, preset, flicker, mean, edge) in TEMPORAL {
+        let p = find(temporal, &[("method", method), ("preset", preset)]);
+        within_10x(&format!("{method} flicker"), f(p, "flicker"), flicker);
+        within_10x(&format!("{method} moving mean"), f(p, "moving_mean"), mean);
+        within_10x(&format!("{method} moving edge mean"), f(p, "moving_edge_mean"), edge);
+    }
+    let (t_none, taa) =
+        (find(temporal, &[("method", "none")]), find(temporal, &[("method", "taa"), ("preset", "high")]));
+    assert!(f(taa, "flicker") < f(t_none, "flicker") / 4.0, "TAA flickers: {taa} against {t_none}");
+    assert!(f(taa, "moving_edge_mean") < f(t_none, "moving_edge_mean") / 2.0, "TAA moving: {taa}");
+    assert!(f(taa, "moving_mean") <= f(t_none, "moving_mean") * 1.1, "TAA smears the moving frame: {taa}");
+
+    let spinning: Vec<(String, f64, f64)> = serde_json::from_value(report["spinning"].clone()).unwrap();
+    let get = |m: &str| spinning.iter().find(|s| s.0 == m).unwrap_or_else(|| panic!("no spinning {m}")).clone();
+    for (method, mean, edge) in SPINNING {
+        let s = get(method);
+        within_10x(&format!("spinning {method} mean"), s.1, mean);
+        within_10x(&format!("spinning {method} edge mean"), s.2, edge);
+    }
+    let (with, without) = (get("taa"), get("taa without motion vectors"));
+    assert!(with.2 < without.2 * 0.75, "motion vectors do not help the spinning cube: {with:?} vs {without:?}");
+    assert!(with.2 < get("none").2 / 2.0, "TAA on the spinning cube: {with:?}");
+
     // Every method in the report is one the chain registers (the report is derived, not listed).
-    for p in points {
+    for p in points.as_array().unwrap() {
         let m = p["method"].as_str().unwrap();
         assert!(
             m == "none" || glfx_effects::post::STAGES.iter().any(|e| e.info.name == m && e.info.group == Some("aa"))

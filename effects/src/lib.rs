@@ -20,7 +20,7 @@
 //! let screen = Framebuffer::borrowed(&ctx, 0, [0, 0, w as i32, h as i32])?;
 //! // Bloom, scattering, the flare and tone mapping, in one pass over the host's image.
 //! let mut post = PostChain::new(&ctx, (w, h), PostSettings::default())?;
-//! post.apply(&PostInput { color: &color, depth: None, view_projection, eye, sun: None }, &screen)?;
+//! post.apply(&PostInput::new(&color, view_projection, eye), &screen)?;
 //! # Ok(())
 //! # }
 //! ```
@@ -120,12 +120,13 @@ macro_rules! effects {
 }
 
 effects! {
-    modules: [common, pbr, shadow, hdr, tonemap, debug],
+    modules: [common, pbr, shadow, hdr, tonemap, debug, motion],
     stages: [
         bloom::Bloom,
         scattering::Scattering,
         flare::Flare,
         fxaa::Fxaa,
+        taa::Taa,
     ],
 }
 

@@ -47,6 +47,8 @@ impl Chain {
             color: input,
             depth: Some(SceneDepth::standard(self.hdr.depth())),
             view_projection: camera.view_projection(),
+            jitter: glam::Vec2::ZERO,
+            motion: None,
             eye: camera.position,
             sun: Some(sun),
         };
@@ -126,6 +128,8 @@ fn resizing_to_zero_and_back_keeps_working() {
                 color: &input,
                 depth: None,
                 view_projection: glam::Mat4::IDENTITY,
+                jitter: glam::Vec2::ZERO,
+                motion: None,
                 eye: Vec3::ZERO,
                 sun: None,
             };

@@ -65,6 +65,8 @@ fn the_post_chain_issues_a_bounded_call_list_and_the_guard_its_share() {
             color: hdr.color(),
             depth: Some(SceneDepth::standard(hdr.depth())),
             view_projection: cam.view_projection(),
+            jitter: glam::Vec2::ZERO,
+            motion: None,
             eye: cam.position,
             sun: Some(Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 20.0)),
         };

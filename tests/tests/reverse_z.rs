@@ -20,25 +20,8 @@ const H: u32 = 64;
 
 /// A depth texture: `far` everywhere but a vertical bar (columns 44..52) at 0.5.
 fn depth(ctx: &Context, far: f32, label: &str) -> Texture2D {
-    let t = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Depth32f, label)).unwrap();
     let texels: Vec<f32> = (0..W * H).map(|i| if (44..52).contains(&(i % W)) { 0.5 } else { far }).collect();
-    t.bind(0);
-    unsafe {
-        gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
-        gl::TexSubImage2D(
-            gl::TEXTURE_2D,
-            0,
-            0,
-            0,
-            W as i32,
-            H as i32,
-            gl::DEPTH_COMPONENT,
-            gl::FLOAT,
-            texels.as_ptr().cast(),
-        );
-        gl::BindTexture(gl::TEXTURE_2D, 0);
-    }
-    t
+    depth_from(ctx, &texels, label)
 }
 
 /// Runs the chain for a few frames (the flare's query result lands frames later) with the sun
@@ -55,6 +38,8 @@ fn frames(ctx: &Context, color: &Texture2D, depth: SceneDepth, out: &Framebuffer
         color,
         depth: Some(depth),
         view_projection: camera.view_projection(),
+        jitter: glam::Vec2::ZERO,
+        motion: None,
         eye: camera.position,
         sun: Some(sun),
     };
@@ -106,5 +91,99 @@ fn reversed_depth_gives_the_standard_frame() {
         assert!(lost > (W * H) as usize / 20, "reverse-Z read as standard changed only {lost} values");
         assert!(sum(&misread) < sum(&standard), "misread frame is not darker: no rays or flare were lost");
         println!("reverse-Z: 0 values differ; read as standard, {lost} of {} differ", standard.len());
+    });
+}
+
+/// A depth texture of `W`×`H` from `texels` (one float a texel).
+fn depth_from(ctx: &Context, texels: &[f32], label: &str) -> Texture2D {
+    let t = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Depth32f, label)).unwrap();
+    t.bind(0);
+    unsafe {
+        gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
+        gl::TexSubImage2D(
+            gl::TEXTURE_2D,
+            0,
+            0,
+            0,
+            W as i32,
+            H as i32,
+            gl::DEPTH_COMPONENT,
+            gl::FLOAT,
+            texels.as_ptr().cast(),
+        );
+        gl::BindTexture(gl::TEXTURE_2D, 0);
+    }
+    t
+}
+
+/// Six frames of TAA alone with the camera sliding right: each reprojects the previous one
+/// through the depth, so a misread depth moves the history to the wrong place.
+fn taa_frames(ctx: &Context, color: &Texture2D, depth: &Texture2D, reversed: bool, read_as_reversed: bool) -> Vec<u8> {
+    use glfx_effects::post::PostFeatures;
+    use glfx_effects::taa::Taa;
+    let out = Framebuffer::color_target(ctx, W, H, TextureFormat::Rgba8, "taa-out").unwrap();
+    let settings = PostSettings { features: PostFeatures::NONE.with::<Taa>(), ..PostSettings::default() };
+    let mut post = PostChain::new(ctx, (W, H), settings).unwrap();
+    // Reverse-Z with a finite far plane: z' = (1 - z) / 2 of GL's NDC z (near 1, far 0).
+    let flip = glam::Mat4::from_cols(
+        glam::Vec4::X,
+        glam::Vec4::Y,
+        glam::Vec4::new(0.0, 0.0, -0.5, 0.0),
+        glam::Vec4::new(0.0, 0.0, 0.5, 1.0),
+    );
+    for k in 0..6 {
+        let camera = Camera::looking_at(
+            Vec3::new(0.05 * k as f32, 1.0, 5.0),
+            Vec3::new(0.05 * k as f32, 1.0, 0.0),
+            1.0,
+            W as f32 / H as f32,
+            0.1,
+            100.0,
+        );
+        let vp = if reversed { flip * camera.view_projection() } else { camera.view_projection() };
+        let texture = depth;
+        let depth = if read_as_reversed { SceneDepth::reversed(texture) } else { SceneDepth::standard(texture) };
+        let input =
+            PostInput { depth: Some(depth), jitter: post.jitter(k), ..PostInput::new(color, vp, camera.position) };
+        post.apply(&input, &out).unwrap();
+    }
+    ctx.assert_no_gl_errors();
+    out.read_rgba8(0)
+}
+
+#[test]
+fn taa_reprojects_reversed_depth_as_the_standard_one() {
+    with_gl(|ctx| {
+        // Stripes, so a history moved to the wrong place shows.
+        let px: Vec<f32> = (0..W * H)
+            .flat_map(|i| if (i % W / 3).is_multiple_of(2) { [0.9, 0.8, 0.7, 1.0] } else { [0.05, 0.1, 0.2, 1.0] })
+            .collect();
+        let color = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Rgba32f, "stripes")).unwrap();
+        color.upload_f32(0, &px);
+        // Standard depth of a wall 1.5 m away on the left half and 20 m on the right; the reversed
+        // texture holds the same points under the flipped projection: 1 - d.
+        let standard: Vec<f32> = (0..W * H)
+            .map(|i| {
+                let z = if i % W < W / 2 { 1.5f32 } else { 20.0 };
+                let (n, f) = (0.1f32, 100.0f32);
+                let ndc = ((f + n) * -z + 2.0 * f * n) / ((n - f) * z); // (A z + B) / -z for z = -dist
+                0.5 * ndc + 0.5
+            })
+            .collect();
+        let reversed: Vec<f32> = standard.iter().map(|d| 1.0 - d).collect();
+        let (sd, rd) = (depth_from(ctx, &standard, "taa-std"), depth_from(ctx, &reversed, "taa-rev"));
+        let a = taa_frames(ctx, &color, &sd, false, false);
+        host_reverse_z(ctx, true);
+        let b = taa_frames(ctx, &color, &rd, true, true);
+        let misread = taa_frames(ctx, &color, &rd, true, false);
+        host_reverse_z(ctx, false);
+        let differ = |x: &[u8], y: &[u8], tol: u8| x.iter().zip(y).filter(|(p, q)| p.abs_diff(**q) > tol).count();
+        assert_eq!(differ(&a, &b, 1), 0, "TAA from reversed depth differs from the standard frame");
+        let lost = differ(&a, &misread, 2);
+        assert!(lost > (W * H) as usize / 50, "reversed depth read as standard changed only {lost} values");
+        println!(
+            "TAA reverse-Z: {} values differ by one code; read as standard, {lost} differ by > 2",
+            differ(&a, &b, 0)
+        );
     });
 }

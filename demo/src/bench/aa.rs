@@ -62,10 +62,14 @@ pub struct AaReport {
     pub copy_ms: f64,
     /// Every point, `none` first.
     pub points: Vec<AaPoint>,
+    /// Flicker and the moving camera, per method at the preset's settings.
+    pub temporal: Vec<super::aa_temporal::TemporalPoint>,
+    /// The spinning cube: `(method, mean, edge mean)` codes against each frame's truth.
+    pub spinning: Vec<(String, f64, f64)>,
 }
 
 /// The features of the measured frame: lit, normal maps, shadows; no layer stage.
-fn lit_only() -> Features {
+pub(super) fn lit_only() -> Features {
     Features { lighting: true, normal_maps: true, shadows: true, post: PostFeatures::NONE }
 }
 
@@ -78,13 +82,25 @@ fn render(
     config: (Features, Preset),
     jitter: Vec2,
 ) -> Result<(Renderer, Vec<u8>)> {
+    render_after(ctx, args, scene, config, jitter, WARMUP)
+}
+
+/// [`render`] with `warmup` frames before the timed ones (a temporal method converges in them).
+fn render_after(
+    ctx: &Context,
+    args: &Args,
+    scene: &Scene,
+    config: (Features, Preset),
+    jitter: Vec2,
+    warmup: usize,
+) -> Result<(Renderer, Vec<u8>)> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
     let size = (args.width, args.height);
     let mut r = Renderer::new(ctx, scene, size, config.0, config.1, timer)?;
     let camera = scene.camera.jittered(jitter, size);
     let frames = args.frames.unwrap_or(10) as usize;
-    for i in 0..WARMUP + frames {
-        if i == WARMUP {
+    for i in 0..warmup + frames {
+        if i == warmup {
             r.timer.reset();
         }
         r.render(scene, &camera)?;
@@ -93,7 +109,7 @@ fn render(
     Ok((r, px))
 }
 
-fn decode(c: u8) -> f64 {
+pub(super) fn decode(c: u8) -> f64 {
     let c = c as f64 / 255.0;
     if c <= 0.04045 {
         c / 12.92
@@ -102,7 +118,7 @@ fn decode(c: u8) -> f64 {
     }
 }
 
-fn encode(l: f64) -> u8 {
+pub(super) fn encode(l: f64) -> u8 {
     let l = l.clamp(0.0, 1.0);
     let c = if l <= 0.003_130_8 { 12.92 * l } else { 1.055 * l.powf(1.0 / 2.4) - 0.055 };
     (c * 255.0).round() as u8
@@ -172,7 +188,9 @@ pub fn run(args: &Args, mut scene: Scene) -> Result<()> {
             p.post.take_stage(stage.name, &Preset::named(preset).post);
             let features =
                 Features { post: PostFeatures::NONE.set(stage.name, true).expect("registered"), ..lit_only() };
-            let (r, px) = render(&ctx, &args, &scene, (features, p), Vec2::ZERO)?;
+            // A temporal method gets 64 frames to converge before the timed ones.
+            let warmup = if stage.needs.history { 64 } else { WARMUP };
+            let (r, px) = render_after(&ctx, &args, &scene, (features, p), Vec2::ZERO, warmup)?;
             let times: Vec<f64> = stage.passes.iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).collect();
             let ms = times.iter().sum::<f64>();
             let (mean, edge_mean) = errors(&px, &truth, &edge);
@@ -183,14 +201,19 @@ pub fn run(args: &Args, mut scene: Scene) -> Result<()> {
         }
     }
     let edge_pixels = edge.iter().filter(|e| **e).count();
+    let temporal = super::aa_temporal::measure(&ctx, &args, &scene)?;
+    let spinning = super::aa_temporal::spinning(&ctx, &args)?;
     let report = AaReport {
         cpu: crate::cpu::CpuInfo::detect().summary(),
         size: (args.width, args.height),
         edge_pixels,
         copy_ms,
         points,
+        temporal,
+        spinning,
     };
     println!("{}", table(&report));
+    println!("{}", super::aa_temporal::table(&report.temporal, &report.spinning));
     if let Some(path) = &args.json {
         let json = serde_json::to_string_pretty(&report)?;
         std::fs::write(path, json).with_context(|| format!("writing --json {}", path.display()))?;

@@ -23,6 +23,7 @@ use glfx::cli::{Aa, Args, Named, PresetName};
 use glfx_effects::post::{PostFeatures, Slot, STAGES};
 
 pub mod aa;
+mod aa_temporal;
 mod geometry;
 mod lod;
 mod pareto;

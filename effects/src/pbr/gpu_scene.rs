@@ -305,11 +305,22 @@ impl GpuScene {
     /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object` and reads the object buffer
     /// as the SSBO at binding 0).
     pub fn draw_naive(&self, program: &glfx_gl::Program, mut per_object: impl FnMut(usize)) {
+        self.draw_items(program, |item| {
+            per_object(item);
+            true
+        });
+    }
+
+    /// [`GpuScene::draw_naive`] of the items for which `per_item(item)` (which sets that item's
+    /// uniforms) returns true; the others are skipped.
+    pub fn draw_items(&self, program: &glfx_gl::Program, mut per_item: impl FnMut(usize) -> bool) {
         self.bind();
         self.objects.bind_base(0);
         let loc = program.location("u_object");
         for (c, &item) in self.commands.iter().zip(&self.order) {
-            per_object(item);
+            if !per_item(item) {
+                continue;
+            }
             unsafe {
                 gl::Uniform1ui(loc, c.base_instance);
                 gl::DrawElementsBaseVertex(

@@ -37,7 +37,7 @@ use glfx_core::Sun;
 use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};
 
 use crate::tonemap::Layers;
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
 use crate::common::sun::{sun_screen, SunScreen};
 use crate::tonemap::{Operator, Tonemap, View};
@@ -52,12 +52,27 @@ pub struct PostInput<'a> {
     /// The scene depth of the same size and its convention, for light scattering and the
     /// flare's occlusion query. `None` skips both.
     pub depth: Option<SceneDepth<'a>>,
-    /// The camera's world → clip matrix.
+    /// The camera's world → clip matrix, without the jitter.
     pub view_projection: Mat4,
+    /// The sub-pixel jitter the frame was rendered with, in pixels (x right, y up; zero for
+    /// none): what [`PostChain::jitter`] returned for it.
+    pub jitter: Vec2,
+    /// Moving objects' screen motion for TAA, or `None` (everything moves with the camera): an
+    /// `RG16F`/`RGBA16F` texture of the chain's size, `rg = uv_prev - uv_curr` (unjittered), and
+    /// `a = 1` where written.
+    pub motion: Option<&'a Texture2D>,
     /// The camera position in world space.
     pub eye: Vec3,
     /// The sun. `None`, or a sun on or below the horizon, shows no rays and no flare.
     pub sun: Option<Sun>,
+}
+
+impl<'a> PostInput<'a> {
+    /// The colour and camera alone: no depth (no scattering, flare or TAA), no sun, no jitter,
+    /// no motion vectors. Set the other fields with struct update syntax.
+    pub fn new(color: &'a Texture2D, view_projection: Mat4, eye: Vec3) -> PostInput<'a> {
+        PostInput { color, depth: None, view_projection, jitter: Vec2::ZERO, motion: None, eye, sun: None }
+    }
 }
 
 /// A host's scene depth: a `Depth24`/`Depth32f` texture (compare mode off) and which way its
@@ -175,6 +190,21 @@ impl PostChain {
         Ok(self.settings.tonemap.view == View::NanInf)
     }
 
+    /// The sub-pixel jitter (pixels, x right, y up) to render frame `frame` with: nonzero only
+    /// while a stage that accumulates jittered frames (TAA) is enabled. Apply it with
+    /// [`glfx_core::Camera::jittered`] and pass it back in [`PostInput::jitter`].
+    pub fn jitter(&self, frame: u64) -> Vec2 {
+        let mut on = (0..STAGES.len()).filter(|&i| self.settings.features.has_index(i));
+        on.find_map(|i| self.settings.stage_settings(i).jitter(frame)).unwrap_or(Vec2::ZERO)
+    }
+
+    /// Drops every stage's history (TAA's): call after a camera cut.
+    pub fn reset_history(&mut self) {
+        for s in self.stages.iter_mut().flatten() {
+            s.idle();
+        }
+    }
+
     /// Stage `S`, once the chain has created it.
     pub fn stage<S: PostStage>(&self) -> Option<&S> {
         self.stages.iter().flatten().find_map(|s| s.as_any().downcast_ref::<S>())
@@ -250,6 +280,9 @@ impl PostChain {
             depth: input.depth,
             depth_target: self.depth_fbo.as_ref().map(|(_, fb)| fb),
             view_projection: input.view_projection,
+            jitter: input.jitter,
+            motion: input.motion,
+            encode: self.settings.tonemap.encode,
             eye: input.eye,
             sun: sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN),
             sun_color: sun.map(|s| s.color * s.intensity).unwrap_or_default(),
@@ -257,6 +290,11 @@ impl PostChain {
         let mut timer = StageTimer(timer);
         let has_depth = input.depth.is_some();
         let on: Vec<bool> = (0..STAGES.len()).map(|i| self.runs(i, has_depth)).collect();
+        for (i, s) in self.stages.iter_mut().enumerate() {
+            if let (false, Some(s)) = (on[i], s.as_mut()) {
+                s.idle();
+            }
+        }
         let displays: Vec<usize> =
             (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == Slot::Display).collect();
         {

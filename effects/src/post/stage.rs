@@ -7,7 +7,7 @@
 use std::any::{Any, TypeId};
 use std::fmt::Debug;
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D};
 
 use super::SceneDepth;
@@ -65,6 +65,11 @@ pub trait StageSettings: Any + Clone + Debug + Send + Sync {
     fn check(&self) -> Result<()>;
     /// The named preset of `quality`.
     fn preset(quality: Quality) -> Self;
+    /// For a stage that accumulates jittered frames (TAA): the sub-pixel jitter, in pixels,
+    /// the host should render frame `frame` with. `None` (the default): no jitter.
+    fn jitter(&self, _frame: u64) -> Option<Vec2> {
+        None
+    }
 }
 
 /// Implements [`StageSettings`] for a settings struct with the `LOW`..`ULTRA` preset consts
@@ -120,8 +125,14 @@ pub struct StageFrame<'a> {
     pub depth: Option<SceneDepth<'a>>,
     /// The depth attached to a depth-only framebuffer, when an enabled stage needs it.
     pub depth_target: Option<&'a Framebuffer>,
-    /// The camera's world → clip matrix.
+    /// The camera's world → clip matrix, without the jitter.
     pub view_projection: Mat4,
+    /// The sub-pixel jitter this frame was rendered with, in pixels (x right, y up).
+    pub jitter: Vec2,
+    /// Moving objects' screen motion, when the host gave it ([`super::PostInput::motion`]).
+    pub motion: Option<&'a Texture2D>,
+    /// The display encode of the tone-mapped image a display stage reads.
+    pub encode: crate::tonemap::Encode,
     /// The camera position.
     pub eye: Vec3,
     /// The sun on screen ([`SunScreen::HIDDEN`] when there is none or it is below the horizon).
@@ -168,6 +179,9 @@ pub trait Stage: Any {
     fn display(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {
         Ok(())
     }
+    /// Called on a frame this live stage does not run (disabled, or its needs unmet): a stage
+    /// with history drops it, since the next frame it runs does not follow this one.
+    fn idle(&mut self) {}
     /// Intermediate textures worth showing.
     fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
         Vec::new()
@@ -223,6 +237,8 @@ fn new_boxed<S: PostStage>(ctx: &Context, size: (u32, u32), s: &dyn AnySettings)
 pub trait AnySettings: Debug + Send + Sync {
     /// [`StageSettings::check`].
     fn check(&self) -> Result<()>;
+    /// [`StageSettings::jitter`].
+    fn jitter(&self, frame: u64) -> Option<Vec2>;
     /// A boxed copy.
     fn clone_box(&self) -> Box<dyn AnySettings>;
     /// The concrete settings.
@@ -234,6 +250,9 @@ pub trait AnySettings: Debug + Send + Sync {
 impl<T: StageSettings> AnySettings for T {
     fn check(&self) -> Result<()> {
         StageSettings::check(self)
+    }
+    fn jitter(&self, frame: u64) -> Option<Vec2> {
+        StageSettings::jitter(self, frame)
     }
     fn clone_box(&self) -> Box<dyn AnySettings> {
         Box::new(self.clone())

@@ -110,6 +110,8 @@ impl GlfxView {
             color: hdr.color(),
             depth: Some(SceneDepth::standard(hdr.depth())),
             view_projection: cam.view_projection(),
+            jitter: glam::Vec2::ZERO,
+            motion: None,
             eye: cam.position,
             sun: self.scene.sun,
         };

@@ -139,6 +139,8 @@ fn run(args: &Args) -> Result<(), String> {
             color: &color,
             depth: Some(SceneDepth::standard(&depth)),
             view_projection: view_proj,
+            jitter: glam::Vec2::ZERO,
+            motion: None,
             eye,
             sun: Some(sun),
         };

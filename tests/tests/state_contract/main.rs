@@ -159,6 +159,8 @@ fn chain_input<'a>(input: &'a Texture2D, hdr: &'a HdrTarget) -> PostInput<'a> {
         color: input,
         depth: Some(SceneDepth::standard(hdr.depth())),
         view_projection: cam.view_projection(),
+        jitter: glam::Vec2::ZERO,
+        motion: None,
         eye: cam.position,
         sun: Some(sun()),
     }
@@ -199,6 +201,8 @@ fn every_registered_stage() {
             chain.apply(&frame, &out).unwrap();
             unsafe { glfx_gl::gl::Finish() };
             check(e.info.name, &out, || {
+                // A stage with history (TAA) starts over each time: the same input and state.
+                chain.reset_history();
                 chain.apply(&frame, &out).unwrap();
                 out.read_rgba_f32(0)
             });

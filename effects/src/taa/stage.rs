@@ -1,0 +1,79 @@
+//! TAA as a post-chain stage: a display pass of the "aa" group that needs the depth and the
+//! previous frame.
+
+use std::any::Any;
+
+use glam::Vec2;
+use glfx_gl::{Context, Framebuffer, Texture2D};
+
+use super::{Taa, TaaFrame, TaaSettings};
+use crate::debug::OverlayMode;
+use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo};
+use crate::post::{PostStage, Slot, Stage, StageSettings};
+use crate::tonemap::Encode;
+use crate::Result;
+
+impl StageSettings for TaaSettings {
+    fn check(&self) -> Result<()> {
+        self.validate()
+    }
+    fn preset(q: crate::post::Quality) -> Self {
+        use crate::post::Quality;
+        match q {
+            Quality::Low => TaaSettings::LOW,
+            Quality::Medium => TaaSettings::MEDIUM,
+            Quality::High => TaaSettings::HIGH,
+            Quality::Ultra => TaaSettings::ULTRA,
+        }
+    }
+    fn jitter(&self, frame: u64) -> Option<Vec2> {
+        Some(TaaSettings::jitter(self, frame))
+    }
+}
+
+impl Stage for Taa {
+    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        Taa::resize(self, size)
+    }
+    fn update(&mut self, settings: &dyn Any) -> Result<()> {
+        self.set_settings(settings_of(Self::INFO.name, settings)?)
+    }
+    fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
+        let Some(depth) = frame.depth else { return Ok(()) };
+        let gamma = match frame.encode {
+            Encode::Srgb => None,
+            Encode::Gamma(g) => Some(g),
+        };
+        let (motion, view_projection, jitter) = (frame.motion, frame.view_projection, frame.jitter);
+        let taa = TaaFrame { depth, motion, view_projection, jitter, gamma };
+        self.apply(input, &taa, output)
+    }
+    fn idle(&mut self) {
+        self.reset();
+    }
+    fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
+        let h = self.history_texture().map(|texture| DebugTexture { name: "taa history", texture, mode: OverlayMode::Color { scale: 1.0 } });
+        h.into_iter().collect()
+    }
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
+impl PostStage for Taa {
+    type Settings = TaaSettings;
+    const INFO: StageInfo = StageInfo {
+        name: "taa",
+        about: "temporal anti-aliasing: jittered frames reprojected and accumulated (needs depth)",
+        slot: Slot::Display,
+        needs: Needs { depth: true, depth_target: false, history: true },
+        passes: &["taa"],
+        group: Some("aa"),
+        on_by_default: false,
+        key: None,
+        label: "TAA",
+    };
+    fn create(ctx: &Context, size: (u32, u32), settings: TaaSettings) -> Result<Self> {
+        Taa::new(ctx, size, settings)
+    }
+}
