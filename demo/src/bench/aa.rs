@@ -161,6 +161,52 @@ pub fn errors(frame: &[u8], truth: &[u8], edge: &[bool]) -> (f64, f64) {
     (all as f64 / (3.0 * n), on_edges as f64 / (3.0 * n_edges.max(1) as f64))
 }
 
+/// The still-frame sweep: the truth, its edge mask, the copy pass's ms, and every method at
+/// every preset with its frame (`none` first).
+pub struct Still {
+    /// The 4×4 supersampled frame.
+    pub truth: Vec<u8>,
+    /// Where the no-AA frame is more than [`EDGE_CODES`] off it.
+    pub edge: Vec<bool>,
+    /// Median ms of one copy pass.
+    pub copy_ms: f64,
+    /// Each point and its frame.
+    pub points: Vec<(AaPoint, Vec<u8>)>,
+}
+
+/// Measures every method at every preset on `scene`'s camera (see the module documentation).
+pub fn still_points(ctx: &Context, args: &Args, scene: &Scene) -> Result<Still> {
+    let truth = ground_truth(ctx, args, scene)?;
+    let base = Preset::from_args(args);
+    let (_, none) = render(ctx, args, scene, (lit_only(), base.clone()), Vec2::ZERO)?;
+    let edge = edges(&none, &truth);
+    let copy_ms = copy_cost(ctx, (args.width, args.height), args.frames.unwrap_or(10) as usize)?;
+    let (mean, edge_mean) = errors(&none, &truth, &edge);
+    let none_point = AaPoint { method: "none".into(), preset: "-".into(), mean, edge_mean, ms: 0.0, copies: 0.0 };
+    let mut points = vec![(none_point, none)];
+    for aa in Aa::every().filter(|a| a.0.is_some()) {
+        let stage = &STAGES[aa.0.expect("filtered")].info;
+        for &(preset_name, preset) in PresetName::NAMES {
+            // Only the method's settings change with the preset; the frame is the truth's.
+            let mut p = base.clone();
+            p.post.take_stage(stage.name, &Preset::named(preset).post);
+            let features =
+                Features { post: PostFeatures::NONE.set(stage.name, true).expect("registered"), ..lit_only() };
+            // A temporal method gets 64 frames to converge before the timed ones.
+            let warmup = if stage.needs.history { 64 } else { WARMUP };
+            let (r, px) = render_after(ctx, args, scene, (features, p), Vec2::ZERO, warmup)?;
+            let times: Vec<f64> = stage.passes.iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).collect();
+            let ms = times.iter().sum::<f64>();
+            let (mean, edge_mean) = errors(&px, &truth, &edge);
+            eprintln!("{} {preset_name}: mean {mean:.3}, edges {edge_mean:.2} codes, {ms:.3} ms", stage.name);
+            let copies = ms / copy_ms.max(1e-9);
+            let (method, preset) = (stage.name.into(), preset_name.into());
+            points.push((AaPoint { method, preset, mean, edge_mean, ms, copies }, px));
+        }
+    }
+    Ok(Still { truth, edge, copy_ms, points })
+}
+
 /// Runs the measurement and prints the table; `--json` writes the report, `--screenshot` a
 /// PNG of the densest edge crop under every method.
 pub fn run(args: &Args, mut scene: Scene) -> Result<()> {
@@ -172,33 +218,13 @@ pub fn run(args: &Args, mut scene: Scene) -> Result<()> {
         (c.yaw, c.pitch) = ((-128f32).to_radians(), 4f32.to_radians());
     }
     let ctx = open_context(&args)?;
-    let truth = ground_truth(&ctx, &args, &scene)?;
-    let base = Preset::from_args(&args);
-    let (_, none) = render(&ctx, &args, &scene, (lit_only(), base.clone()), Vec2::ZERO)?;
-    let edge = edges(&none, &truth);
-    let copy_ms = copy_cost(&ctx, (args.width, args.height), args.frames.unwrap_or(10) as usize)?;
-    let (mean, edge_mean) = errors(&none, &truth, &edge);
-    let mut points = vec![AaPoint { method: "none".into(), preset: "-".into(), mean, edge_mean, ms: 0.0, copies: 0.0 }];
-    let mut crops = vec![("truth".to_string(), truth.clone()), ("none".to_string(), none.clone())];
-    for aa in Aa::every().filter(|a| a.0.is_some()) {
-        let stage = &STAGES[aa.0.expect("filtered")].info;
-        for &(preset_name, preset) in PresetName::NAMES {
-            // Only the method's settings change with the preset; the frame is the truth's.
-            let mut p = base.clone();
-            p.post.take_stage(stage.name, &Preset::named(preset).post);
-            let features =
-                Features { post: PostFeatures::NONE.set(stage.name, true).expect("registered"), ..lit_only() };
-            // A temporal method gets 64 frames to converge before the timed ones.
-            let warmup = if stage.needs.history { 64 } else { WARMUP };
-            let (r, px) = render_after(&ctx, &args, &scene, (features, p), Vec2::ZERO, warmup)?;
-            let times: Vec<f64> = stage.passes.iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).collect();
-            let ms = times.iter().sum::<f64>();
-            let (mean, edge_mean) = errors(&px, &truth, &edge);
-            eprintln!("{} {preset_name}: mean {mean:.3}, edges {edge_mean:.2} codes, {ms:.3} ms", stage.name);
-            let copies = ms / copy_ms.max(1e-9);
-            points.push(AaPoint { method: stage.name.into(), preset: preset_name.into(), mean, edge_mean, ms, copies });
-            crops.push((format!("{} {preset_name}", stage.name), px));
-        }
+    let still = still_points(&ctx, &args, &scene)?;
+    let (truth, edge, copy_ms) = (still.truth, still.edge, still.copy_ms);
+    let mut crops = vec![("truth".to_string(), truth.clone())];
+    let mut points = Vec::new();
+    for (p, px) in still.points {
+        crops.push((if p.method == "none" { "none".to_string() } else { format!("{} {}", p.method, p.preset) }, px));
+        points.push(p);
     }
     let edge_pixels = edge.iter().filter(|e| **e).count();
     let temporal = super::aa_temporal::measure(&ctx, &args, &scene)?;

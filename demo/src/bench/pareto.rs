@@ -89,6 +89,14 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Resu
     }
     let lods = super::lod::BOUNDS.iter().map(|&b| (format!("{b} px"), Preset { lod_error_px: b, ..base.clone() }));
     points.extend(run.series("lod", lods.collect())?);
+    // Anti-aliasing: error against the 4x4 supersampled frame, not the all-ultra one (every
+    // method would be "wrong" against a frame without AA); one round.
+    let still = super::aa::still_points(ctx, &Args { frames: Some(frames as u64), ..args.clone() }, scene)?;
+    for (p, px) in still.points {
+        let label = if p.method == "none" { "none".to_string() } else { format!("{} {}", p.method, p.preset) };
+        eprintln!("pareto aa {label}: {:.2} ms, mean error {:.3} codes", p.ms, p.mean);
+        points.push(("aa (vs 4x4 supersampling)", label, p.ms, image_error(&px, &still.truth)));
+    }
     Ok(points)
 }
 
@@ -129,7 +137,8 @@ pub fn table(points: &[Point], copy_ms: f64) -> String {
     let mut s = String::from(
         "\nSpeed against accuracy: one effect's preset varied, the rest at ultra (shadows redrawn every frame);\n\
          cost = the passes the effect changes (shadows, lod: shadow + lit; bloom, scattering, flare: their passes +\n\
-         tonemap, where they composite; hdr format: every pass); error against the all-ultra frame:\n\n\
+         tonemap, where they composite; hdr format: every pass; aa: the method's passes); error against the all-ultra\n\
+         frame (aa: against the 4x4 supersampled frame, lit and shadowed, no layer stage):\n\n\
          | effect | preset | passes ms | copies | mean codes | pixels > 5 codes | PSNR dB |\n|---|---|---|---|---|---|---|\n",
     );
     for (series, label, ms, e) in points {
