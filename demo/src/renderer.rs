@@ -5,7 +5,7 @@ use glfx_core::{Camera, Scene};
 use glfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
 
 use glfx_effects::debug::OverlayMode;
-use glfx_effects::hdr::HdrTarget;
+use glfx_effects::hdr::{HdrTarget, MsaaResolve, MsaaTarget};
 use glfx_effects::motion::{MotionCameras, MotionVectors};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use glfx_effects::shadow::ShadowMap;
@@ -29,6 +29,8 @@ pub struct Features {
     pub shadows: bool,
     /// The post chain's stages.
     pub post: PostFeatures,
+    /// Samples per pixel of the lit pass (1: no MSAA).
+    pub msaa: u32,
 }
 
 impl Features {
@@ -39,14 +41,14 @@ impl Features {
         for (i, e) in STAGES.iter().enumerate() {
             post = post.set(e.info.name, has(Effect::Stage(i))).expect("a registered name");
         }
-        Features { lighting: true, normal_maps: has(Effect::NormalMaps), shadows: has(Effect::Shadows), post }
+        Features { lighting: true, normal_maps: has(Effect::NormalMaps), shadows: has(Effect::Shadows), post, msaa: 1 }
     }
 
     /// From `--effects` with the anti-aliasing method `aa` (replacing any in the list).
     pub fn from_effects_and_aa(list: &[Effect], aa: Aa) -> Features {
         let list: Vec<Effect> =
-            list.iter().copied().filter(|e| e.group() != Some("aa")).chain(aa.0.map(Effect::Stage)).collect();
-        Features::from_effects(&list)
+            list.iter().copied().filter(|e| e.group() != Some("aa")).chain(aa.stage.map(Effect::Stage)).collect();
+        Features { msaa: aa.msaa, ..Features::from_effects(&list) }
     }
 
     /// From the command line: `--effects`, with `--aa`'s method. Without `--aa`, an explicit
@@ -65,15 +67,19 @@ impl Features {
     /// Switches to the next anti-aliasing method (`none`, then each of the chain's); returns it.
     pub fn next_aa(&mut self) -> Aa {
         let all: Vec<Aa> = Aa::every().collect();
-        let now =
-            all.iter().position(|a| a.0.is_some_and(|i| self.post.has_name(STAGES[i].info.name))).map_or(0, |i| i);
+        let on = |a: &Aa| match a.stage {
+            Some(i) => self.post.has_name(STAGES[i].info.name),
+            None => a.msaa == self.msaa && a.msaa > 1,
+        };
+        let now = all.iter().position(on).unwrap_or(0);
         let next = all[(now + 1) % all.len()];
-        for a in &all[1..] {
-            self.post = self.post.set(a.name(), false).expect("a registered name");
+        for i in all.iter().filter_map(|a| a.stage) {
+            self.post = self.post.set(STAGES[i].info.name, false).expect("a registered name");
         }
-        if next.0.is_some() {
-            self.post = self.post.set(next.name(), true).expect("a registered name");
+        if let Some(i) = next.stage {
+            self.post = self.post.set(STAGES[i].info.name, true).expect("a registered name");
         }
+        self.msaa = next.msaa;
         next
     }
 
@@ -89,6 +95,12 @@ impl Features {
         }
     }
 }
+
+/// The HDR target's clear colour (the sky shader draws over it).
+const SKY_CLEAR: [f32; 4] = [0.45, 0.6, 0.85, 1.0];
+
+/// How MSAA resolves by default: the order docs/effects/aa.md measured better.
+pub const MSAA_RESOLVE: MsaaResolve = MsaaResolve::Tonemapped;
 
 /// The frame's GPU resources and passes.
 pub struct Renderer {
@@ -114,6 +126,10 @@ pub struct Renderer {
     frame: u64,
     /// Moving objects' motion for TAA, made when something first moves under it.
     motion: Option<MotionVectors>,
+    /// The lit pass's multisampled target while `features.msaa > 1`.
+    msaa: Option<MsaaTarget>,
+    /// How MSAA samples resolve (docs/effects/aa.md measures both).
+    pub msaa_resolve: MsaaResolve,
     /// Whether TAA gets moving objects' motion vectors (off: everything reprojects with the
     /// camera, for the ghosting comparison of `glfx aa`).
     pub motion_vectors: bool,
@@ -165,6 +181,8 @@ impl Renderer {
             hud: Vec::new(),
             frame: 0,
             motion: None,
+            msaa: None,
+            msaa_resolve: MSAA_RESOLVE,
             motion_vectors: true,
             previous: None,
         })
@@ -194,6 +212,9 @@ impl Renderer {
         if let Some(m) = &mut self.motion {
             m.resize(size)?;
         }
+        if let Some(m) = &mut self.msaa {
+            m.resize(size)?;
+        }
         self.ldr = ldr_target(&self.ctx, size)?;
         Ok(())
     }
@@ -210,7 +231,7 @@ impl Renderer {
     /// the HDR target and the tone-mapping pass.
     fn display_output(&mut self) -> Option<glfx_effects::tonemap::TonemapSettings> {
         let f = self.features.post;
-        if f.any() || self.debug.buffers || self.debug.vertex.is_some() {
+        if f.any() || self.features.msaa > 1 || self.debug.buffers || self.debug.vertex.is_some() {
             return None;
         }
         let t = self.post.tonemap().settings().clone();
@@ -241,6 +262,7 @@ impl Renderer {
         }
         self.pbr.set_settings(self.pbr_settings())?;
         self.post.set_features(self.features.post);
+        self.ensure_msaa()?;
         // TAA's sub-pixel jitter moves the lit and sky passes; the shadow fit, the level of
         // detail and the chain's camera stay unjittered.
         let jitter = self.post.jitter(self.frame);
@@ -263,9 +285,19 @@ impl Renderer {
             self.timer.time("sky", || sky.draw(ldr, &jittered, sun, Some(t)))?;
         } else {
             let hdr = &self.hdr;
-            self.timer.time("clear", || hdr.clear_to([0.45, 0.6, 0.85, 1.0]));
-            self.timer.time("lit", || pbr.render(gpu, &frame, hdr.framebuffer()))?;
-            self.timer.time("sky", || sky.draw(hdr.framebuffer(), &jittered, sun, None))?;
+            let msaa = self.msaa.as_ref();
+            // The scene's target: the multisampled one under MSAA, resolved into `hdr` below.
+            let (scene_fb, clear): (&Framebuffer, &dyn Fn()) = match msaa {
+                Some(m) => (m.framebuffer(), &|| m.clear_to(SKY_CLEAR)),
+                None => (hdr.framebuffer(), &|| hdr.clear_to(SKY_CLEAR)),
+            };
+            self.timer.time("clear", clear);
+            self.timer.time("lit", || pbr.render(gpu, &frame, scene_fb))?;
+            self.timer.time("sky", || sky.draw(scene_fb, &jittered, sun, None))?;
+            if let Some(m) = self.msaa.as_mut() {
+                let (mode, exposure) = (self.msaa_resolve, self.post.settings().tonemap.exposure);
+                self.timer.time("msaa-resolve", || m.resolve(&self.hdr, mode, exposure))?;
+            }
             let motion = self.motion_pass(scene, camera, &jittered)?;
             let input = PostInput {
                 color: self.hdr.color(),
@@ -283,6 +315,18 @@ impl Renderer {
         let ldr = &self.ldr;
         self.timer.time("present", || blit(ldr, 0, (w, h), gl::COLOR_BUFFER_BIT, gl::LINEAR));
         self.timer.end_frame();
+        Ok(())
+    }
+
+    /// The multisampled target when MSAA is on (made, or remade for a new sample count, here);
+    /// `None` frees it.
+    fn ensure_msaa(&mut self) -> Result<()> {
+        let samples = self.features.msaa;
+        if samples <= 1 {
+            self.msaa = None;
+        } else if self.msaa.as_ref().is_none_or(|m| m.samples() != samples) {
+            self.msaa = Some(MsaaTarget::new(&self.ctx, self.size, self.preset.hdr_format, samples)?);
+        }
         Ok(())
     }
 

@@ -10,8 +10,12 @@ use std::process::Command;
 use serde_json::Value;
 
 /// docs/effects/aa.md, 128×128: (method, preset, mean codes, edge mean codes).
-const STILL: [(&str, &str, f64, f64); 9] = [
+const STILL: [(&str, &str, f64, f64); 13] = [
     ("none", "-", 0.832, 35.78),
+    ("msaa2", "hdr resolve", 0.603, 18.33),
+    ("msaa2", "tone-mapped resolve", 0.529, 12.67),
+    ("msaa4", "hdr resolve", 0.603, 18.33),
+    ("msaa4", "tone-mapped resolve", 0.529, 12.67),
     ("fxaa", "low", 0.742, 20.56),
     ("fxaa", "medium", 0.724, 18.19),
     ("fxaa", "high", 0.740, 18.01),
@@ -22,8 +26,12 @@ const STILL: [(&str, &str, f64, f64); 9] = [
     ("taa", "ultra", 0.470, 9.15),
 ];
 /// (method, preset, flicker, moving mean, moving edge mean).
-const TEMPORAL: [(&str, &str, f64, f64, f64); 3] =
-    [("none", "-", 2.377, 0.866, 35.77), ("fxaa", "high", 2.131, 0.797, 20.18), ("taa", "high", 0.177, 0.737, 9.83)];
+const TEMPORAL: [(&str, &str, f64, f64, f64); 4] = [
+    ("none", "-", 2.377, 0.866, 35.77),
+    ("fxaa", "high", 2.131, 0.797, 20.18),
+    ("taa", "high", 0.177, 0.737, 9.83),
+    ("msaa4", "-", 2.360, 0.539, 11.27),
+];
 /// (method, mean, edge mean) on the spinning cube.
 const SPINNING: [(&str, f64, f64); 4] = [
     ("none", 0.198, 18.51),
@@ -75,6 +83,14 @@ fn every_method_beats_none_as_quoted() {
             assert!(f(p, "mean") <= f(none, "mean"), "{method} {preset}: mean {p}");
         }
     }
+    // Of MSAA's two resolve orders, the tone-mapped one (the renderer's) is the better.
+    for m in ["msaa2", "msaa4"] {
+        let (hdr, tm) = (
+            find(points, &[("method", m), ("preset", "hdr resolve")]),
+            find(points, &[("method", m), ("preset", "tone-mapped resolve")]),
+        );
+        assert!(f(tm, "edge_mean") < f(hdr, "edge_mean"), "{m}: the tone-mapped resolve {tm} is not better than {hdr}");
+    }
     let temporal = &report["temporal"];
     for (method, preset, flicker, mean, edge) in TEMPORAL {
         let p = find(temporal, &[("method", method), ("preset", preset)]);
@@ -99,11 +115,14 @@ fn every_method_beats_none_as_quoted() {
     assert!(with.2 < without.2 * 0.75, "motion vectors do not help the spinning cube: {with:?} vs {without:?}");
     assert!(with.2 < get("none").2 / 2.0, "TAA on the spinning cube: {with:?}");
 
-    // Every method in the report is one the chain registers (the report is derived, not listed).
-    for p in points.as_array().unwrap() {
-        let m = p["method"].as_str().unwrap();
-        assert!(
-            m == "none" || glfx_effects::post::STAGES.iter().any(|e| e.info.name == m && e.info.group == Some("aa"))
-        );
+    // Every method in the report is `none`, MSAA or one the chain registers (the report is
+    // derived, not listed), and every registered method is in it.
+    let methods: Vec<&str> = points.as_array().unwrap().iter().map(|p| p["method"].as_str().unwrap()).collect();
+    for m in &methods {
+        let registered = glfx_effects::post::STAGES.iter().any(|e| e.info.name == *m && e.info.group == Some("aa"));
+        assert!(*m == "none" || m.starts_with("msaa") || registered, "unexpected method {m}");
+    }
+    for e in glfx_effects::post::STAGES.iter().filter(|e| e.info.group == Some("aa")) {
+        assert!(methods.contains(&e.info.name), "{} is not measured", e.info.name);
     }
 }

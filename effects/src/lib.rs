@@ -78,7 +78,7 @@
 //! Every public pass and constructor (`new`, `resize`, `set_settings`, `apply`, `render`,
 //! `query_visibility`, the chain's `apply`) leaves the GL state exactly as it found it: bindings
 //! (framebuffers, program, VAO, buffers including indexed uniform/storage bindings 0-1, the 2-D
-//! texture and sampler of units 0-7, the active unit), enables (scissor, stencil, blend, depth,
+//! texture and sampler of units 0-7, unit 0's multisample texture, the active unit), enables (scissor, stencil, blend, depth,
 //! cull, depth clamp, polygon offset, logic op, rasterizer discard, primitive restart, alpha to
 //! coverage, sample mask, clip distances, `GL_FRAMEBUFFER_SRGB`), funcs and modes (depth, blend,
 //! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box,
@@ -89,9 +89,9 @@
 //! guard, [`glfx_gl::StateGuard`]; `tests/tests/state_contract` sets about 45 pieces of state,
 //! runs every pass, reads each piece back with `glGet*` and compares the output bit for bit.
 //!
-//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 88
-//! `glGet*`/`glIsEnabled` queries at the start of the outermost public call (86 where the
-//! context has no `glClipControl`), sets the baseline and writes the state back at the end: 230
+//! **Cost, and why it is recorded once.** The guard reads the host state with one burst of 89
+//! `glGet*`/`glIsEnabled` queries at the start of the outermost public call (87 where the
+//! context has no `glClipControl`), sets the baseline and writes the state back at the end: 232
 //! GL calls in all (`tests/tests/counters.rs` counts
 //! them); nested guards (each effect inside [`post::PostChain::apply`]) cost nothing.
 //! On a driver with a command thread the first `glGet` waits for that thread to drain; doing all

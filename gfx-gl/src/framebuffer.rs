@@ -50,10 +50,10 @@ impl Framebuffer {
         let fb = Framebuffer { ctx: ctx.clone(), id, colors, depth, viewport, label: label.into(), owned: true };
         unsafe {
             for (i, c) in fb.colors.iter().enumerate() {
-                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0 + i as u32, gl::TEXTURE_2D, c.id(), 0);
+                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0 + i as u32, c.gl_target(), c.id(), 0);
             }
             if let Some(d) = &fb.depth {
-                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, gl::TEXTURE_2D, d.id(), 0);
+                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, d.gl_target(), d.id(), 0);
             }
             let bufs: Vec<GLenum> = (0..fb.colors.len() as u32).map(|i| gl::COLOR_ATTACHMENT0 + i).collect();
             if bufs.is_empty() {

@@ -13,7 +13,8 @@
 //! enables above, depth/blend/cull/polygon funcs and modes, the depth range, colour and depth
 //! masks, clear values, program, VAO, the generic and indexed (0..[`SAVED_BUFFER_INDICES`]) uniform and
 //! storage buffer bindings, pixel-store state, the active unit, the 2-D texture and sampler
-//! on units 0..[`SAVED_UNITS`], and the clip origin and depth mode where they exist.
+//! on units 0..[`SAVED_UNITS`], unit 0's multisample texture, and the clip origin and depth mode
+//! where they exist.
 //!
 //! **Record once.** Guards nest: only the outermost one of a context records and restores, so a
 //! post chain of four effects costs one record and one restore, not four. Recording is one
@@ -104,6 +105,8 @@ pub struct Saved {
     depth_range: [f64; 2],
     polygon_offset: [GLfloat; 2],
     units: Vec<(GLint, GLint)>,
+    /// Unit 0's `GL_TEXTURE_2D_MULTISAMPLE` binding (glfx binds multisample textures there only).
+    multisample0: GLint,
     /// (target, index) -> (buffer, start, size)
     indexed: Vec<(GLenum, GLuint, [GLint; 3])>,
     /// `GL_CLIP_ORIGIN` and `GL_CLIP_DEPTH_MODE`, where the context has `glClipControl`.
@@ -254,6 +257,9 @@ impl Saved {
             for u in 0..SAVED_UNITS {
                 gl::ActiveTexture(gl::TEXTURE0 + u);
                 s.units.push((get_i(gl::TEXTURE_BINDING_2D), get_i(gl::SAMPLER_BINDING)));
+                if u == 0 {
+                    s.multisample0 = get_i(gl::TEXTURE_BINDING_2D_MULTISAMPLE);
+                }
             }
             let active = s.ints[INTS.len() - 1];
             gl::ActiveTexture(active as GLenum);
@@ -298,6 +304,9 @@ impl Saved {
                 *v = 0;
             }
         }
+        if kind == Kind::Texture && self.multisample0 == id {
+            self.multisample0 = 0;
+        }
         for (tex, sampler) in &mut self.units {
             let slot = if kind == Kind::Texture { tex } else { sampler };
             if matches!(kind, Kind::Texture | Kind::Sampler) && *slot == id {
@@ -335,6 +344,9 @@ impl Saved {
             for (u, &(tex, sampler)) in self.units.iter().enumerate() {
                 gl::ActiveTexture(gl::TEXTURE0 + u as u32);
                 gl::BindTexture(gl::TEXTURE_2D, tex as GLuint);
+                if u == 0 {
+                    gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, self.multisample0 as GLuint);
+                }
                 gl::BindSampler(u as u32, sampler as GLuint);
             }
             gl::DepthRange(self.depth_range[0], self.depth_range[1]);

@@ -136,6 +136,8 @@ pub struct Texture2D {
     id: GLuint,
     desc: TextureDesc,
     owned: bool,
+    /// Samples per texel: 1, or 2..=8 for a `GL_TEXTURE_2D_MULTISAMPLE` ([`Texture2D::multisample`]).
+    samples: u32,
 }
 
 /// A linear, clamped, non-mipmapped sampler for borrowed textures, so that whatever filter or
@@ -188,9 +190,80 @@ impl Texture2D {
         debug::label(gl::TEXTURE, id, &desc.label);
         ctx.track(1);
         let desc = TextureDesc { mip_levels: levels, ..desc.clone() };
-        let t = Texture2D { ctx: ctx.clone(), id, desc, owned: true };
+        let t = Texture2D { ctx: ctx.clone(), id, desc, owned: true, samples: 1 };
         t.apply_sampling();
         Ok(t)
+    }
+
+    /// A multisampled render target (`GL_TEXTURE_2D_MULTISAMPLE`, fixed sample locations) of
+    /// `samples` samples a texel: attach it to a [`crate::Framebuffer`], resolve it with
+    /// `glBlitFramebuffer` or read it as a `sampler2DMS` ([`Texture2D::bind`] binds it to the
+    /// multisample target). It has no mips, no sampler state and no CPU upload or read-back.
+    /// A sample count the driver does not allow for `format` is an error naming the limit.
+    pub fn multisample(
+        ctx: &Context,
+        width: u32,
+        height: u32,
+        format: TextureFormat,
+        samples: u32,
+        label: &str,
+    ) -> Result<Texture2D> {
+        let what = format!("multisample texture '{label}'");
+        let desc = TextureDesc { mip_levels: 1, ..TextureDesc::target(width, height, format, label) };
+        if width == 0 || height == 0 || width > 16384 || height > 16384 {
+            return Err(GlError::Invalid { what, message: format!("size {width}x{height} outside 1..=16384") });
+        }
+        let depth = matches!(format, TextureFormat::Depth24 | TextureFormat::Depth32f);
+        let (limit_name, limit) = if depth {
+            ("GL_MAX_DEPTH_TEXTURE_SAMPLES", gl::MAX_DEPTH_TEXTURE_SAMPLES)
+        } else {
+            ("GL_MAX_COLOR_TEXTURE_SAMPLES", gl::MAX_COLOR_TEXTURE_SAMPLES)
+        };
+        let mut max = 0;
+        unsafe { gl::GetIntegerv(limit, &mut max) };
+        if !(2..=8).contains(&samples) || samples as i32 > max {
+            return Err(GlError::Invalid {
+                what,
+                message: format!("{samples} samples: the driver allows 2 to {max} ({limit_name})"),
+            });
+        }
+        let _guard = ctx.guard();
+        let mut id = 0;
+        let (internal, _, _) = format.gl();
+        unsafe {
+            gl::GenTextures(1, &mut id);
+            gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, id);
+            gl::TexStorage2DMultisample(
+                gl::TEXTURE_2D_MULTISAMPLE,
+                samples as i32,
+                internal,
+                width as i32,
+                height as i32,
+                gl::TRUE,
+            );
+        }
+        // The driver may give more samples than asked (llvmpipe makes 4 of 2).
+        let mut actual = samples as i32;
+        unsafe { gl::GetTexLevelParameteriv(gl::TEXTURE_2D_MULTISAMPLE, 0, gl::TEXTURE_SAMPLES, &mut actual) };
+        let samples = (actual.max(samples as i32)) as u32;
+        debug::label(gl::TEXTURE, id, label);
+        ctx.track(1);
+        Ok(Texture2D { ctx: ctx.clone(), id, desc, owned: true, samples })
+    }
+
+    /// Samples per texel (1 for an ordinary texture; for a multisample one, what the driver
+    /// allocated, which may exceed the count asked for).
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// The GL target: `GL_TEXTURE_2D`, or `GL_TEXTURE_2D_MULTISAMPLE` for a multisample one.
+    pub fn gl_target(&self) -> gl::types::GLenum {
+        if self.samples > 1 {
+            gl::TEXTURE_2D_MULTISAMPLE
+        } else {
+            gl::TEXTURE_2D
+        }
     }
 
     /// Wraps a 2-D texture the host owns: GL name `id`, level 0 of `width` x `height` in
@@ -233,7 +306,7 @@ impl Texture2D {
             return fail(format!("has internal format {found}, expected {format:?}"));
         }
         let desc = TextureDesc { mip_levels: 1, ..TextureDesc::target(w, h, format, &what) };
-        Ok(Texture2D { ctx: ctx.clone(), id, desc, owned: false })
+        Ok(Texture2D { ctx: ctx.clone(), id, desc, owned: false, samples: 1 })
     }
 
     /// True for a texture glfx allocated (and deletes); false for a borrowed one.
@@ -422,6 +495,15 @@ impl Texture2D {
     /// state.
     pub fn bind(&self, unit: u32) {
         debug_assert!(unit < crate::state::SAVED_UNITS, "texture unit {unit} is not covered by the state guard");
+        if self.samples > 1 {
+            // The guard records unit 0's multisample binding only.
+            debug_assert_eq!(unit, 0, "a multisample texture is bound on unit 0");
+            unsafe {
+                gl::ActiveTexture(gl::TEXTURE0 + unit);
+                gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, self.id);
+            }
+            return;
+        }
         unsafe {
             gl::ActiveTexture(gl::TEXTURE0 + unit);
             gl::BindTexture(gl::TEXTURE_2D, self.id);

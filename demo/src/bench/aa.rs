@@ -28,6 +28,7 @@ use crate::app::{open_context, timing_mode};
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
 use glfx::cli::{Aa, Args, Named, PresetName};
+use glfx_effects::hdr::MsaaResolve;
 
 /// The edge threshold: a pixel whose no-AA value is more than this many codes off the truth.
 pub const EDGE_CODES: u8 = 8;
@@ -70,7 +71,7 @@ pub struct AaReport {
 
 /// The features of the measured frame: lit, normal maps, shadows; no layer stage.
 pub(super) fn lit_only() -> Features {
-    Features { lighting: true, normal_maps: true, shadows: true, post: PostFeatures::NONE }
+    Features { lighting: true, normal_maps: true, shadows: true, post: PostFeatures::NONE, msaa: 1 }
 }
 
 /// Renders `frames` frames of `camera` after the warm-up; returns the renderer and the last
@@ -178,14 +179,21 @@ pub struct Still {
 pub fn still_points(ctx: &Context, args: &Args, scene: &Scene) -> Result<Still> {
     let truth = ground_truth(ctx, args, scene)?;
     let base = Preset::from_args(args);
-    let (_, none) = render(ctx, args, scene, (lit_only(), base.clone()), Vec2::ZERO)?;
+    let (r, none) = render(ctx, args, scene, (lit_only(), base.clone()), Vec2::ZERO)?;
+    let none_ms = scene_ms(&r);
     let edge = edges(&none, &truth);
     let copy_ms = copy_cost(ctx, (args.width, args.height), args.frames.unwrap_or(10) as usize)?;
     let (mean, edge_mean) = errors(&none, &truth, &edge);
     let none_point = AaPoint { method: "none".into(), preset: "-".into(), mean, edge_mean, ms: 0.0, copies: 0.0 };
     let mut points = vec![(none_point, none)];
-    for aa in Aa::every().filter(|a| a.0.is_some()) {
-        let stage = &STAGES[aa.0.expect("filtered")].info;
+    for aa in supported(ctx).filter(|a| a.msaa > 1) {
+        for resolve in [MsaaResolve::Hdr, MsaaResolve::Tonemapped] {
+            let (point, px) = msaa_point(ctx, args, scene, (&base, aa, resolve), (&truth, &edge, copy_ms, none_ms))?;
+            points.push((point, px));
+        }
+    }
+    for aa in Aa::every().filter(|a| a.stage.is_some()) {
+        let stage = &STAGES[aa.stage.expect("filtered")].info;
         for &(preset_name, preset) in PresetName::NAMES {
             // Only the method's settings change with the preset; the frame is the truth's.
             let mut p = base.clone();
@@ -205,6 +213,53 @@ pub fn still_points(ctx: &Context, args: &Args, scene: &Scene) -> Result<Still> 
         }
     }
     Ok(Still { truth, edge, copy_ms, points })
+}
+
+/// The methods this context can run: MSAA up to its sample limit (llvmpipe: 4); the others
+/// are reported once and skipped.
+pub fn supported(ctx: &Context) -> impl Iterator<Item = Aa> {
+    let max = glfx_effects::hdr::MsaaTarget::max_samples(ctx);
+    for aa in Aa::every().filter(|a| a.msaa > max) {
+        eprintln!("{}: skipped, the driver allows at most {max} samples", aa.name());
+    }
+    Aa::every().filter(move |a| a.msaa <= max)
+}
+
+/// Median ms of the scene passes that MSAA changes (lit and sky, and the resolve).
+fn scene_ms(r: &Renderer) -> f64 {
+    ["lit", "sky", "msaa-resolve"].iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).sum()
+}
+
+/// MSAA with `resolve`: its cost is what its scene passes and resolve add to `none`'s.
+fn msaa_point(
+    ctx: &Context,
+    args: &Args,
+    scene: &Scene,
+    (base, aa, resolve): (&Preset, Aa, MsaaResolve),
+    (truth, edge, copy_ms, none_ms): (&[u8], &[bool], f64, f64),
+) -> Result<(AaPoint, Vec<u8>)> {
+    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+    let features = Features { msaa: aa.msaa, ..lit_only() };
+    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, base.clone(), timer)?;
+    r.msaa_resolve = resolve;
+    let frames = args.frames.unwrap_or(10) as usize;
+    for i in 0..WARMUP + frames {
+        if i == WARMUP {
+            r.timer.reset();
+        }
+        r.render(scene, &scene.camera)?;
+    }
+    let px = r.read_frame().2;
+    let ms = (scene_ms(&r) - none_ms).max(0.0);
+    let (mean, edge_mean) = errors(&px, truth, edge);
+    let preset = match resolve {
+        MsaaResolve::Hdr => "hdr resolve",
+        MsaaResolve::Tonemapped => "tone-mapped resolve",
+    };
+    eprintln!("{} {preset}: mean {mean:.3}, edges {edge_mean:.2} codes, +{ms:.3} ms", aa.name());
+    let point =
+        AaPoint { method: aa.name(), preset: preset.into(), mean, edge_mean, ms, copies: ms / copy_ms.max(1e-9) };
+    Ok((point, px))
 }
 
 /// Runs the measurement and prints the table; `--json` writes the report, `--screenshot` a

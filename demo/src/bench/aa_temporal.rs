@@ -94,13 +94,14 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
     let jitter = TaaSettings::HIGH;
     let mut out = Vec::new();
     let base = Preset::from_args(args);
-    let configs = Aa::every().flat_map(|aa| {
+    let configs = super::aa::supported(ctx).flat_map(|aa| {
         let presets: &[(&str, PresetName)] =
-            if aa.0.is_some() { PresetName::NAMES } else { &[("-", PresetName::High)] };
+            if aa.stage.is_some() { PresetName::NAMES } else { &[("-", PresetName::High)] };
         presets.iter().map(move |&(n, p)| (aa, n, p))
     });
     for (aa, preset_name, preset) in configs {
-        let stage = aa.0.map(|i| &STAGES[i].info);
+        let name = aa.name();
+        let stage = aa.stage.map(|i| &STAGES[i].info);
         // Only the method's settings change with the preset.
         let mut p = base.clone();
         if let Some(s) = stage {
@@ -108,7 +109,7 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
         }
         let temporal = stage.is_some_and(|s| s.needs.history);
         let post = stage.map_or(PostFeatures::NONE, |s| PostFeatures::NONE.set(s.name, true).expect("registered"));
-        let mut r = renderer(ctx, args, scene, Features { post, ..lit_only() }, p.clone())?;
+        let mut r = renderer(ctx, args, scene, Features { post, msaa: aa.msaa, ..lit_only() }, p.clone())?;
         // A still camera: converge, then 16 frames. The renderer jitters a temporal method's frames
         // itself; the others get the same sequence from here.
         let still =
@@ -122,7 +123,7 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
         }
         let flicker = frames.windows(2).map(|w| mean_change(&w[0], &w[1])).sum::<f64>() / 16.0;
         // The moving path, from a fresh history.
-        let mut r = renderer(ctx, args, scene, Features { post, ..lit_only() }, p)?;
+        let mut r = renderer(ctx, args, scene, Features { post, msaa: aa.msaa, ..lit_only() }, p)?;
         let (mut mean, mut edge_mean) = (0.0, 0.0);
         for k in 0..PATH_FRAMES {
             r.render(scene, &path_camera(&scene.camera, k))?;
@@ -132,11 +133,8 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
                 (mean, edge_mean) = (mean + m / MEASURED.len() as f64, edge_mean + e / MEASURED.len() as f64);
             }
         }
-        eprintln!(
-            "{} {preset_name}: flicker {flicker:.3}, moving mean {mean:.3}, edges {edge_mean:.2} codes",
-            aa.name()
-        );
-        let (method, preset) = (aa.name().into(), preset_name.into());
+        eprintln!("{name} {preset_name}: flicker {flicker:.3}, moving mean {mean:.3}, edges {edge_mean:.2} codes");
+        let (method, preset) = (name, preset_name.into());
         out.push(TemporalPoint { method, preset, flicker, moving_mean: mean, moving_edge_mean: edge_mean });
     }
     Ok(out)
@@ -171,8 +169,9 @@ pub fn spinning(ctx: &Context, args: &Args) -> Result<Vec<(String, f64, f64)>> {
         ("taa", Aa::from_name("taa").unwrap_or(Aa::NONE), true),
         ("taa without motion vectors", Aa::from_name("taa").unwrap_or(Aa::NONE), false),
     ] {
-        let post =
-            aa.0.map_or(PostFeatures::NONE, |i| PostFeatures::NONE.set(STAGES[i].info.name, true).expect("registered"));
+        let post = aa
+            .stage
+            .map_or(PostFeatures::NONE, |i| PostFeatures::NONE.set(STAGES[i].info.name, true).expect("registered"));
         let mut r = renderer(ctx, args, &scene, Features { post, ..lit_only() }, Preset::from_args(args))?;
         r.motion_vectors = vectors;
         let (mut angle, mut mean, mut edge_mean) = (0.0, 0.0, 0.0);

@@ -49,7 +49,7 @@ pub struct Step {
 }
 
 fn steps() -> Vec<(&'static str, Features)> {
-    let base = Features { lighting: false, normal_maps: false, shadows: false, post: PostFeatures::NONE };
+    let base = Features { lighting: false, normal_maps: false, shadows: false, post: PostFeatures::NONE, msaa: 1 };
     let pbr = Features { lighting: true, normal_maps: true, ..base.clone() };
     let shadows = Features { shadows: true, ..pbr.clone() };
     let post = Features { post: PostFeatures::defaults(), ..shadows.clone() };
@@ -156,9 +156,12 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         let name = format!("+post without {}", sun_stages.join(" and "));
         rows.push(named(&name, Step { name: name.clone(), ..step }));
         // Each anti-aliasing method on top of +post.
-        for aa in Aa::every().filter(|a| a.0.is_some()) {
-            let post = PostFeatures::defaults().set(aa.name(), true).expect("registered");
-            let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
+        for aa in aa::supported(&ctx).filter(|a| *a != Aa::NONE) {
+            let post = match aa.stage {
+                Some(i) => PostFeatures::defaults().set(STAGES[i].info.name, true).expect("registered"),
+                None => PostFeatures::defaults(),
+            };
+            let step = measure(&ctx, &args, &scene, Features { post, msaa: aa.msaa, ..steps()[3].1.clone() }, frames)?;
             let name = format!("+post +{}", aa.name());
             rows.push(named(&name, Step { name: name.clone(), ..step }));
         }

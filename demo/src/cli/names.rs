@@ -175,23 +175,37 @@ pub fn default_effects() -> Vec<Effect> {
     Effect::every().filter(on).collect()
 }
 
-/// `--aa`: `none` or one of the chain's anti-aliasing stages (its `"aa"` group), by name.
+/// `--aa`: `none`, one of the chain's anti-aliasing stages (its `"aa"` group) by name, or
+/// `msaa2`, `msaa4`, `msaa8` (a multisampled lit pass, a target option rather than a stage).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Aa(pub Option<usize>);
+pub struct Aa {
+    /// The stage's index in `STAGES`.
+    pub stage: Option<usize>,
+    /// Samples per pixel of the lit pass (1: no MSAA).
+    pub msaa: u32,
+}
 
 impl Aa {
     /// No anti-aliasing.
-    pub const NONE: Aa = Aa(None);
+    pub const NONE: Aa = Aa { stage: None, msaa: 1 };
+    /// The MSAA sample counts offered.
+    pub const MSAA: [u32; 3] = [2, 4, 8];
 
-    /// Every method, `none` first.
+    /// Every method: `none`, each of the chain's, then MSAA 2×, 4×, 8×.
     pub fn every() -> impl Iterator<Item = Aa> {
+        let stages = (0..STAGES.len()).filter(|&i| STAGES[i].info.group == Some("aa"));
         std::iter::once(Aa::NONE)
-            .chain((0..STAGES.len()).filter(|&i| STAGES[i].info.group == Some("aa")).map(|i| Aa(Some(i))))
+            .chain(stages.map(|i| Aa { stage: Some(i), msaa: 1 }))
+            .chain(Aa::MSAA.into_iter().map(|msaa| Aa { stage: None, msaa }))
     }
 
     /// Its name.
-    pub fn name(self) -> &'static str {
-        self.0.map_or("none", |i| STAGES[i].info.name)
+    pub fn name(self) -> String {
+        match (self.stage, self.msaa) {
+            (Some(i), _) => STAGES[i].info.name.to_string(),
+            (None, 1) => "none".into(),
+            (None, n) => format!("msaa{n}"),
+        }
     }
 
     /// The method named `s` (ASCII case-insensitive).

@@ -65,8 +65,8 @@ fn every_name_round_trips_and_is_in_help() {
         assert!(h.contains(e.name()), "--help does not list effect '{}'", e.name());
     }
     for a in Aa::every() {
-        assert_eq!(Aa::from_name(a.name()), Some(a));
-        assert!(h.contains(a.name()), "--help does not list anti-aliasing method '{}'", a.name());
+        assert_eq!(Aa::from_name(&a.name()), Some(a));
+        assert!(h.contains(&a.name()), "--help does not list anti-aliasing method '{}'", a.name());
     }
     check::<DebugView>(&h);
     check::<Timing>(&h);
@@ -92,7 +92,7 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--preset extreme", "--preset 'extreme': unknown preset, expected low, medium, high or ultra"),
         ("--tonemap filmic", "--tonemap 'filmic': unknown tone mapper, expected exposure, reinhard, aces, agx"),
         ("--effects fog", "--effects 'fog': unknown effect, expected normal-maps"),
-        ("--aa msaa16", "--aa 'msaa16': unknown anti-aliasing method, expected none, fxaa"),
+        ("--aa msaa16", "--aa 'msaa16': unknown anti-aliasing method, expected none, fxaa, taa, msaa2, msaa4, msaa8"),
         ("--debug x", "--debug 'x': unknown debug view"),
         ("--timing later", "--timing 'later': unknown timing mode"),
         ("--frames 0", "--frames '0': must be at least 1"),

@@ -11,15 +11,23 @@
 //! A zero-sized target (minimised window) keeps a 1x1 placeholder, so binding and clearing it
 //! stays valid; [`HdrTarget::size`] reports the requested size.
 //!
+//! [`MsaaTarget`] is the lit pass's multisampled variant (2, 4 or 8 samples), resolved into an
+//! `HdrTarget` before the post chain: the mean of the HDR samples, or Karis' tone-mapped-weighted
+//! mean ([`MsaaResolve`]); `docs/effects/aa.md` measures both.
+//!
 //! References: the thesis (section 2.5.4, "HDR kadro buferis"); Khronos, OpenGL 4.3 core
 //! specification, section 2.3.4 (unsigned 11- and 10-bit floats).
+
+mod msaa;
+
+pub use msaa::{MsaaResolve, MsaaTarget};
 
 use glfx_gl::{Context, DebugGroup, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 
 use crate::error::Result;
 
 /// GLSL files of this module, by logical name.
-pub(crate) const SHADERS: &[(&str, &str)] = &[];
+pub(crate) const SHADERS: &[(&str, &str)] = &[("hdr/resolve.glsl", include_str!("resolve.glsl"))];
 
 /// The depth format of every [`HdrTarget`].
 pub const DEPTH_FORMAT: TextureFormat = TextureFormat::Depth32f;

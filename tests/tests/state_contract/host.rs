@@ -13,6 +13,8 @@ pub struct Host {
     vao: GLuint,
     buffers: [GLuint; 3],
     program: GLuint,
+    /// A multisample texture the host keeps bound on unit 0 (glfx's MSAA resolve binds one there).
+    multisample: GLuint,
 }
 
 fn shader(kind: GLenum, src: &str) -> GLuint {
@@ -28,8 +30,20 @@ fn shader(kind: GLenum, src: &str) -> GLuint {
 impl Host {
     /// Creates the host's objects (which leaves GL state changed; call [`Host::set`] after).
     pub fn new() -> Host {
-        let mut h = Host { fbos: [0; 2], textures: vec![0; 10], samplers: [0; 2], vao: 0, buffers: [0; 3], program: 0 };
+        let mut h = Host {
+            fbos: [0; 2],
+            textures: vec![0; 10],
+            samplers: [0; 2],
+            vao: 0,
+            buffers: [0; 3],
+            program: 0,
+            multisample: 0,
+        };
         unsafe {
+            gl::GenTextures(1, &mut h.multisample);
+            gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, h.multisample);
+            gl::TexStorage2DMultisample(gl::TEXTURE_2D_MULTISAMPLE, 4, gl::RGBA8, 16, 16, gl::TRUE);
+            gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, 0);
             gl::GenTextures(10, h.textures.as_mut_ptr());
             for &t in &h.textures {
                 gl::BindTexture(gl::TEXTURE_2D, t);
@@ -99,6 +113,8 @@ impl Host {
                 gl::ActiveTexture(gl::TEXTURE0 + u);
                 gl::BindTexture(gl::TEXTURE_2D, self.textures[u as usize]);
             }
+            gl::ActiveTexture(gl::TEXTURE0);
+            gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, self.multisample);
             gl::BindSampler(0, self.samplers[0]);
             gl::BindSampler(4, self.samplers[1]);
             gl::ActiveTexture(gl::TEXTURE5);
@@ -129,6 +145,7 @@ impl Host {
                 gl::BindSampler(u, 0);
             }
             gl::ActiveTexture(gl::TEXTURE0);
+            gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, 0);
             gl::PixelStorei(gl::UNPACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::PACK_ALIGNMENT, 4);
             gl::PixelStorei(gl::UNPACK_ROW_LENGTH, 0);
@@ -166,6 +183,7 @@ impl Drop for Host {
             gl::DeleteVertexArrays(1, &self.vao);
             gl::DeleteBuffers(3, self.buffers.as_ptr());
             gl::DeleteProgram(self.program);
+            gl::DeleteTextures(1, &self.multisample);
         }
     }
 }
@@ -271,6 +289,11 @@ fn units_and_indexed(out: &mut Vec<(String, Vec<f64>)>) {
             gl::GetIntegerv(gl::SAMPLER_BINDING, &mut s);
             out.push((format!("unit {u} texture"), vec![t as f64]));
             out.push((format!("unit {u} sampler"), vec![s as f64]));
+            if u == 0 {
+                let mut m = 0;
+                gl::GetIntegerv(gl::TEXTURE_BINDING_2D_MULTISAMPLE, &mut m);
+                out.push(("unit 0 multisample texture".into(), vec![m as f64]));
+            }
         }
         gl::ActiveTexture(active as GLenum);
         for (name, e) in [("uniform", gl::UNIFORM_BUFFER_BINDING), ("storage", gl::SHADER_STORAGE_BUFFER_BINDING)] {

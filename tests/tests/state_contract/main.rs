@@ -186,6 +186,24 @@ fn post_chain() {
     });
 }
 
+/// The MSAA target's clear and both resolves (the tone-mapped one binds a multisample texture
+/// on unit 0, which the host also uses).
+#[test]
+fn msaa_resolve() {
+    use glfx_effects::hdr::{MsaaResolve, MsaaTarget};
+    with_gl(|ctx| {
+        let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        let mut msaa = MsaaTarget::new(ctx, (W, H), HdrFormat::Rgba16f, 4).unwrap();
+        for mode in [MsaaResolve::Hdr, MsaaResolve::Tonemapped] {
+            check(&format!("MsaaTarget::resolve {mode:?}"), hdr.framebuffer(), || {
+                msaa.clear_to([2.0, 0.5, 0.25, 1.0]);
+                msaa.resolve(&hdr, mode, 1.0).unwrap();
+                hdr.framebuffer().read_rgba_f32(0)
+            });
+        }
+    });
+}
+
 /// Every registered stage, alone in the chain (a new stage is covered by registering it): it
 /// compiles, runs, and leaves the host's state as found.
 #[test]
