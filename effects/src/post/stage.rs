@@ -1,8 +1,9 @@
 //! The chain's one door for effects: a stage is a type implementing [`Stage`] (what it does
 //! each frame) and [`PostStage`] (what it is: its name, slot, needs and settings), living in
-//! one folder under `src/`, registered by one line in [`super::registry`]. The chain, the
-//! settings, the feature set and the demo's lists (`--effects`, presets, bench rows, the
-//! Pareto series, the soak's toggles) all read that registry; see `docs/ADDING_AN_EFFECT.md`.
+//! one folder under `src/`, registered by one line in the `effects!` list of `lib.rs`
+//! ([`super::STAGES`]). The chain, the settings, the feature set and the demo's lists
+//! (`--effects`, presets, bench rows, the Pareto series, the soak's toggles) all read that
+//! registry; see `docs/ADDING_AN_EFFECT.md`.
 
 use std::any::{Any, TypeId};
 use std::fmt::Debug;
