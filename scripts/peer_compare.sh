@@ -14,8 +14,8 @@
 #                        peer's work (2048² map, one cascade, PCF; full detail; no post)
 #   P1 glfx static       the same with the map kept (shadow caching)
 #   P1b glfx default     the default preset (high) with everything it does by default:
-#                        LOD 0.5 px, cached shadows, normal maps, bloom, scattering, flare
-#   glfx medium default  --preset medium with its defaults (LOD 1 px, all effects)
+#                        LOD 0.5 px, cached shadows, normal maps, bloom, scattering, flare, TAA
+#   glfx medium default  --preset medium with its defaults (LOD 1 px, all effects, FXAA)
 #   three-d, glfx's allocator   the peer with the allocator setting the demo makes for itself
 #                        (MALLOC_TRIM_THRESHOLD_, demo/src/allocator.rs), so that the ratio
 #                        does not rest on it: on this machine it does not speed three-d up

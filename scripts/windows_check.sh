@@ -28,6 +28,11 @@ W=640 H=360
 # (0.13%) differ, by at most 2/255 (PAE 0.0078), RMSE 1e-4. Allowed: at most 1% of the pixels
 # differ at all, and none by more than 4/255 of full scale.
 MAX_DIFF_PERMILLE=10
+# The compared frames use FXAA, not the default preset's TAA: TAA's frame is five frames of
+# history, reprojected through matrices whose last bits come from each libm, so those rounding
+# steps spread over its edges and gradients (measured: 9,416 pixels, peak 39/255). FXAA's frame
+# depends on that frame alone, as the comparison assumes.
+AA="--aa fxaa"
 MAX_PAE=0.0157
 say() { printf '== windows check [%dm%02ds]: %s\n' $(((SECONDS - start) / 60)) $(((SECONDS - start) % 60)) "$*"; }
 fail() {
@@ -167,7 +172,7 @@ echo "tests passed under Wine: $total" | tee -a "$summary"
 
 # ---- 5. glfx.exe from the build folder: headless screenshot, then a small bench
 say "glfx.exe --headless --frames 5 --screenshot (build folder, under Wine)"
-wine_run "$out/demo-build.log" 600 "$exe_dir/glfx.exe" --headless --frames 5 -w $W -h $H \
+wine_run "$out/demo-build.log" 600 "$exe_dir/glfx.exe" --headless --frames 5 -w $W -h $H $AA \
     --screenshot "$out/windows-build.png" || { show_log "$out/demo-build.log"; fail "glfx.exe --headless failed under Wine"; }
 cat "$out/demo-build.log"
 grep -q 'video driver: windows' "$out/demo-build.log" ||
@@ -200,7 +205,7 @@ mkdir -p "$tmp/linux" "$tmp/cwd"
 tar -C "$tmp/linux" -xzf "$tarball"
 lin_bin=$(find "$tmp/linux" -maxdepth 2 -name glfx -type f)
 [ -x "$lin_bin" ] || fail "no glfx in $tarball"
-(cd "$tmp/cwd" && env -u DISPLAY -u WAYLAND_DISPLAY timeout 300 "$lin_bin" --headless --frames 5 -w $W -h $H \
+(cd "$tmp/cwd" && env -u DISPLAY -u WAYLAND_DISPLAY timeout 300 "$lin_bin" --headless --frames 5 -w $W -h $H $AA \
     --screenshot "$out/linux-package.png" </dev/null >"$out/demo-linux-package.log" 2>&1) ||
     { show_log "$out/demo-linux-package.log"; fail "the packaged Linux demo failed"; }
 cat "$out/demo-linux-package.log"
@@ -215,7 +220,7 @@ win_exe=$(find "$tmp/windows" -maxdepth 2 -name glfx.exe -type f)
 [ -f "$win_exe" ] || fail "no glfx.exe in $zipfile"
 # Wine only: the zip has no stub DLL (Windows has the real one).
 cp "$stub" "$(dirname "$win_exe")/"
-(cd "$tmp/cwd" && wine_run "$out/demo-windows-package.log" 600 "$win_exe" --headless --frames 5 -w $W -h $H \
+(cd "$tmp/cwd" && wine_run "$out/demo-windows-package.log" 600 "$win_exe" --headless --frames 5 -w $W -h $H $AA \
     --screenshot "$out/windows-package.png") ||
     { show_log "$out/demo-windows-package.log"; fail "the packaged glfx.exe failed under Wine"; }
 cat "$out/demo-windows-package.log"
