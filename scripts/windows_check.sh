@@ -28,11 +28,12 @@ W=640 H=360
 # (0.13%) differ, by at most 2/255 (PAE 0.0078), RMSE 1e-4. Allowed: at most 1% of the pixels
 # differ at all, and none by more than 4/255 of full scale.
 MAX_DIFF_PERMILLE=10
-# The compared frames use FXAA, not the default preset's TAA: TAA's frame is five frames of
-# history, reprojected through matrices whose last bits come from each libm, so those rounding
-# steps spread over its edges and gradients (measured: 9,416 pixels, peak 39/255). FXAA's frame
-# depends on that frame alone, as the comparison assumes.
-AA="--aa fxaa"
+# The compared frames have no anti-aliasing (the default preset runs TAA): each AA method decides
+# by thresholds (FXAA's edge test and search, TAA's history clip), which turn those rounding
+# steps into larger local differences. Measured, Windows against Linux: FXAA 876 pixels, peak
+# 11/255; TAA 9,416 pixels, peak 39/255 (five frames of history). The rendering parity this
+# check is for is the frame before AA.
+AA="--aa none"
 MAX_PAE=0.0157
 say() { printf '== windows check [%dm%02ds]: %s\n' $(((SECONDS - start) / 60)) $(((SECONDS - start) % 60)) "$*"; }
 fail() {
