@@ -25,7 +25,8 @@ W=640 H=360
 # Wine and Linux run the same llvmpipe, but the Windows binary's CPU side (procedural textures,
 # tangents, the OBJ parser) uses mingw's maths library, not glibc's, so a few pixels may differ
 # by a rounding step. Measured at 640x360 (2 cores, Mesa 22.3.6, Wine 8.0): 288 of 230,400 pixels
-# (0.13%) differ, by at most 2/255 (PAE 0.0078), RMSE 1e-4. Allowed: at most 1% of the pixels
+# (0.13%) differ, by at most 2/255 (PAE 0.0078), RMSE 1e-4; in issue 15's run, 799 (0.35%), peak
+# 2/255, on the frame with `--aa none`. Allowed: at most 1% of the pixels
 # differ at all, and none by more than 4/255 of full scale.
 MAX_DIFF_PERMILLE=10
 # The compared frames have no anti-aliasing (the default preset runs TAA): each AA method decides
