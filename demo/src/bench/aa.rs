@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 
 use anyhow::{Context as _, Result};
 use glam::Vec2;
-use glfx_core::Scene;
+use glfx_core::{Camera, Scene};
 use glfx_effects::post::{PostFeatures, STAGES};
 use glfx_gl::{Context, PassTimer};
 
@@ -74,39 +74,34 @@ pub(super) fn lit_only() -> Features {
     Features { lighting: true, normal_maps: true, shadows: true, post: PostFeatures::NONE, msaa: 1 }
 }
 
-/// Renders `frames` frames of `camera` after the warm-up; returns the renderer and the last
-/// frame's RGBA8 pixels.
-fn render(
-    ctx: &Context,
-    args: &Args,
-    scene: &Scene,
-    config: (Features, Preset),
-    jitter: Vec2,
-) -> Result<(Renderer, Vec<u8>)> {
-    render_after(ctx, args, scene, config, jitter, WARMUP)
+/// A renderer of `config` for `args`' size and timing mode.
+pub(super) fn renderer(ctx: &Context, args: &Args, scene: &Scene, config: (Features, Preset)) -> Result<Renderer> {
+    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
+    Renderer::new(ctx, scene, (args.width, args.height), config.0, config.1, timer)
 }
 
-/// [`render`] with `warmup` frames before the timed ones (a temporal method converges in them).
+/// Renders `warmup` frames of the scene's camera, then `--frames` timed ones; returns the last
+/// frame's RGBA8 pixels.
+fn frames(r: &mut Renderer, args: &Args, scene: &Scene, warmup: usize) -> Result<Vec<u8>> {
+    for i in 0..warmup + args.frames.unwrap_or(10) as usize {
+        if i == warmup {
+            r.timer.reset();
+        }
+        r.render(scene, &scene.camera)?;
+    }
+    Ok(r.read_frame().2)
+}
+
+/// A new renderer of `config` after [`frames`] (a temporal method converges in the warm-up).
 fn render_after(
     ctx: &Context,
     args: &Args,
     scene: &Scene,
     config: (Features, Preset),
-    jitter: Vec2,
     warmup: usize,
 ) -> Result<(Renderer, Vec<u8>)> {
-    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    let size = (args.width, args.height);
-    let mut r = Renderer::new(ctx, scene, size, config.0, config.1, timer)?;
-    let camera = scene.camera.jittered(jitter, size);
-    let frames = args.frames.unwrap_or(10) as usize;
-    for i in 0..warmup + frames {
-        if i == warmup {
-            r.timer.reset();
-        }
-        r.render(scene, &camera)?;
-    }
-    let px = r.read_frame().2;
+    let mut r = renderer(ctx, args, scene, config)?;
+    let px = frames(&mut r, args, scene, warmup)?;
     Ok((r, px))
 }
 
@@ -125,20 +120,27 @@ pub(super) fn encode(l: f64) -> u8 {
     (c * 255.0).round() as u8
 }
 
-/// The 4×4 supersampled frame (see the module documentation).
-pub fn ground_truth(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<u8>> {
+/// The 4×4 supersampled frame of `camera` (see the module documentation), rendered by `r` (no
+/// AA, no temporal state): one render per sample position.
+pub(super) fn truth_of(r: &mut Renderer, scene: &Scene, camera: &Camera, size: (u32, u32)) -> Result<Vec<u8>> {
     let mut sum: Vec<f64> = Vec::new();
     for j in 0..16 {
         // Sample (i + 0.5) / 4 of the pixel: the image moves the other way.
         let o = Vec2::new((j % 4) as f32 + 0.5, (j / 4) as f32 + 0.5) / 4.0 - Vec2::splat(0.5);
-        let one = Args { frames: Some(1), ..args.clone() };
-        let (_, px) = render(ctx, &one, scene, (lit_only(), Preset::from_args(args)), -o)?;
+        r.render(scene, &camera.jittered(-o, size))?;
+        let px = r.read_frame().2;
         sum.resize(px.len(), 0.0);
         for (s, &c) in sum.iter_mut().zip(&px) {
             *s += decode(c);
         }
     }
     Ok(sum.iter().enumerate().map(|(i, s)| if i % 4 == 3 { 255 } else { encode(s / 16.0) }).collect())
+}
+
+/// The 4×4 supersampled frame of the scene's camera at `args`' preset.
+pub fn ground_truth(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<u8>> {
+    let mut r = renderer(ctx, args, scene, (lit_only(), Preset::from_args(args)))?;
+    truth_of(&mut r, scene, &scene.camera, (args.width, args.height))
 }
 
 /// The edge mask: pixels where `frame` is more than [`EDGE_CODES`] off `truth` in a channel.
@@ -179,7 +181,7 @@ pub struct Still {
 pub fn still_points(ctx: &Context, args: &Args, scene: &Scene) -> Result<Still> {
     let truth = ground_truth(ctx, args, scene)?;
     let base = Preset::from_args(args);
-    let (r, none) = render(ctx, args, scene, (lit_only(), base.clone()), Vec2::ZERO)?;
+    let (r, none) = render_after(ctx, args, scene, (lit_only(), base.clone()), WARMUP)?;
     let none_ms = scene_ms(&r);
     let edge = edges(&none, &truth);
     let copy_ms = copy_cost(ctx, (args.width, args.height), args.frames.unwrap_or(10) as usize)?;
@@ -202,7 +204,7 @@ pub fn still_points(ctx: &Context, args: &Args, scene: &Scene) -> Result<Still> 
                 Features { post: PostFeatures::NONE.set(stage.name, true).expect("registered"), ..lit_only() };
             // A temporal method gets 64 frames to converge before the timed ones.
             let warmup = if stage.needs.history { 64 } else { WARMUP };
-            let (r, px) = render_after(ctx, args, scene, (features, p), Vec2::ZERO, warmup)?;
+            let (r, px) = render_after(ctx, args, scene, (features, p), warmup)?;
             let times: Vec<f64> = stage.passes.iter().filter_map(|p| r.timer.median(p)).map(|(_, gpu)| gpu).collect();
             let ms = times.iter().sum::<f64>();
             let (mean, edge_mean) = errors(&px, &truth, &edge);
@@ -238,18 +240,9 @@ fn msaa_point(
     (base, aa, resolve): (&Preset, Aa, MsaaResolve),
     (truth, edge, copy_ms, none_ms): (&[u8], &[bool], f64, f64),
 ) -> Result<(AaPoint, Vec<u8>)> {
-    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    let features = Features { msaa: aa.msaa, ..lit_only() };
-    let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, base.clone(), timer)?;
+    let mut r = renderer(ctx, args, scene, (Features { msaa: aa.msaa, ..lit_only() }, base.clone()))?;
     r.msaa_resolve = resolve;
-    let frames = args.frames.unwrap_or(10) as usize;
-    for i in 0..WARMUP + frames {
-        if i == WARMUP {
-            r.timer.reset();
-        }
-        r.render(scene, &scene.camera)?;
-    }
-    let px = r.read_frame().2;
+    let px = frames(&mut r, args, scene, WARMUP)?;
     let ms = (scene_ms(&r) - none_ms).max(0.0);
     let (mean, edge_mean) = errors(&px, truth, edge);
     let preset = match resolve {

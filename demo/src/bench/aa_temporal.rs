@@ -10,14 +10,12 @@
 //!   pixels where that frame without AA is more than 8 codes off).
 
 use anyhow::Result;
-use glam::Vec2;
 use glfx_core::{Camera, Scene};
-use glfx_gl::{Context, PassTimer};
+use glfx_gl::Context;
 
-use super::aa::{edges, errors, lit_only};
-use crate::app::timing_mode;
+use super::aa::{edges, errors, lit_only, renderer, truth_of};
 use crate::presets::Preset;
-use crate::renderer::{Features, Renderer};
+use crate::renderer::Features;
 use glfx::cli::{Aa, Args, Named, PresetName};
 use glfx_effects::post::{PostFeatures, STAGES};
 use glfx_effects::taa::TaaSettings;
@@ -48,26 +46,6 @@ fn path_camera(base: &Camera, k: usize) -> Camera {
     c
 }
 
-fn renderer(ctx: &Context, args: &Args, scene: &Scene, features: Features, preset: Preset) -> Result<Renderer> {
-    let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
-    Renderer::new(ctx, scene, (args.width, args.height), features, preset, timer)
-}
-
-/// The 4×4 supersampled frame of `camera`, rendered by `r` (no AA, no temporal state).
-fn truth_of(r: &mut Renderer, scene: &Scene, camera: &Camera, size: (u32, u32)) -> Result<Vec<u8>> {
-    let mut sum: Vec<f64> = Vec::new();
-    for j in 0..16 {
-        let o = Vec2::new((j % 4) as f32 + 0.5, (j / 4) as f32 + 0.5) / 4.0 - Vec2::splat(0.5);
-        r.render(scene, &camera.jittered(-o, size))?;
-        let px = r.read_frame().2;
-        sum.resize(px.len(), 0.0);
-        for (s, &c) in sum.iter_mut().zip(&px) {
-            *s += super::aa::decode(c);
-        }
-    }
-    Ok(sum.iter().enumerate().map(|(i, s)| if i % 4 == 3 { 255 } else { super::aa::encode(s / 16.0) }).collect())
-}
-
 fn mean_change(a: &[u8], b: &[u8]) -> f64 {
     let d: u64 = a
         .chunks_exact(4)
@@ -80,7 +58,7 @@ fn mean_change(a: &[u8], b: &[u8]) -> f64 {
 /// Every method's temporal figures.
 pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<TemporalPoint>> {
     let size = (args.width, args.height);
-    let mut plain = renderer(ctx, args, scene, lit_only(), Preset::from_args(args))?;
+    let mut plain = renderer(ctx, args, scene, (lit_only(), Preset::from_args(args)))?;
     let truths: Vec<(Vec<u8>, Vec<bool>)> = MEASURED
         .iter()
         .map(|&k| {
@@ -109,7 +87,7 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
         }
         let temporal = stage.is_some_and(|s| s.needs.history);
         let post = stage.map_or(PostFeatures::NONE, |s| PostFeatures::NONE.set(s.name, true).expect("registered"));
-        let mut r = renderer(ctx, args, scene, Features { post, msaa: aa.msaa, ..lit_only() }, p.clone())?;
+        let mut r = renderer(ctx, args, scene, (Features { post, msaa: aa.msaa, ..lit_only() }, p.clone()))?;
         // A still camera: converge, then 16 frames. The renderer jitters a temporal method's frames
         // itself; the others get the same sequence from here.
         let still =
@@ -123,7 +101,7 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene) -> Result<Vec<Temporal
         }
         let flicker = frames.windows(2).map(|w| mean_change(&w[0], &w[1])).sum::<f64>() / 16.0;
         // The moving path, from a fresh history.
-        let mut r = renderer(ctx, args, scene, Features { post, msaa: aa.msaa, ..lit_only() }, p)?;
+        let mut r = renderer(ctx, args, scene, (Features { post, msaa: aa.msaa, ..lit_only() }, p))?;
         let (mut mean, mut edge_mean) = (0.0, 0.0);
         for k in 0..PATH_FRAMES {
             r.render(scene, &path_camera(&scene.camera, k))?;
@@ -153,7 +131,7 @@ pub fn spinning(ctx: &Context, args: &Args) -> Result<Vec<(String, f64, f64)>> {
             crate::app::spin_cube(scene, &mut angle, 1.0 / 60.0);
         }
     };
-    let mut plain = renderer(ctx, args, &scene, lit_only(), Preset::from_args(args))?;
+    let mut plain = renderer(ctx, args, &scene, (lit_only(), Preset::from_args(args)))?;
     let mut truths = Vec::new();
     for &k in &MEASURED {
         spin_to(&mut scene, k);
@@ -172,7 +150,7 @@ pub fn spinning(ctx: &Context, args: &Args) -> Result<Vec<(String, f64, f64)>> {
         let post = aa
             .stage
             .map_or(PostFeatures::NONE, |i| PostFeatures::NONE.set(STAGES[i].info.name, true).expect("registered"));
-        let mut r = renderer(ctx, args, &scene, Features { post, ..lit_only() }, Preset::from_args(args))?;
+        let mut r = renderer(ctx, args, &scene, (Features { post, ..lit_only() }, Preset::from_args(args)))?;
         r.motion_vectors = vectors;
         let (mut angle, mut mean, mut edge_mean) = (0.0, 0.0, 0.0);
         let mut s = scene.clone();

@@ -150,10 +150,10 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         // Irrelevant effects cost nothing: +post with the stages that need the sun (and depth)
         // off. When the sun is not in view this equals +post (those passes did not run); when
         // it is, the gap is their cost.
-        let sun_stages: Vec<&str> = PostFeatures::defaults().names().filter(|n| needs_depth(n)).collect();
-        let post = sun_stages.iter().fold(PostFeatures::defaults(), |f, n| f.set(n, false).expect("registered"));
+        let sun = sun_stages();
+        let post = sun.iter().fold(PostFeatures::defaults(), |f, n| f.set(n, false).expect("registered"));
         let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
-        let name = format!("+post without {}", sun_stages.join(" and "));
+        let name = format!("+post without {}", sun.join(" and "));
         rows.push(named(&name, Step { name: name.clone(), ..step }));
         // Each anti-aliasing method on top of +post.
         for aa in aa::supported(&ctx).filter(|a| *a != Aa::NONE) {
@@ -225,10 +225,11 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     Ok(())
 }
 
-/// Whether the stage `name` needs the scene depth (the sun's stages: they draw nothing with the
-/// sun out of view).
-fn needs_depth(name: &str) -> bool {
-    STAGES.iter().any(|e| e.info.name == name && e.info.needs.depth)
+/// The default stages that need the scene depth: the sun's, which draw nothing with the sun
+/// out of view.
+fn sun_stages() -> Vec<&'static str> {
+    let needs_depth = |n: &&str| STAGES.iter().any(|e| e.info.name == *n && e.info.needs.depth);
+    PostFeatures::defaults().names().filter(needs_depth).collect()
 }
 
 /// P2: the post chain's passes in units of one copy pass (the +post row).
@@ -249,12 +250,12 @@ fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
         let _ = writeln!(s, "| {name} | {gpu:.2} | {:.1} |", gpu / copy_ms.max(1e-9));
     }
     let _ = writeln!(s, "| whole chain | {total:.2} | {:.1} |", total / copy_ms.max(1e-9));
-    let sun_stages: Vec<&str> = PostFeatures::defaults().names().filter(|n| needs_depth(n)).collect();
-    if !post.passes.iter().any(|p| sun_stages.iter().any(|n| p.0.starts_with(n))) {
+    let sun = sun_stages();
+    if !post.passes.iter().any(|p| sun.iter().any(|n| p.0.starts_with(n))) {
         let _ = writeln!(
             s,
             "\nThe sun is not in view, so {} drew nothing; face it with --camera for P2.",
-            sun_stages.join(" and ")
+            sun.join(" and ")
         );
     }
     s

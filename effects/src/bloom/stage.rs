@@ -30,9 +30,6 @@ impl Stage for Bloom {
         let shown = bright.into_iter().chain(mip);
         shown.map(|(name, texture, scale)| DebugTexture { name, texture, mode: OverlayMode::Color { scale } }).collect()
     }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
 }
 
 impl PostStage for Bloom {

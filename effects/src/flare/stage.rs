@@ -30,9 +30,6 @@ impl Stage for Flare {
         let lens = timer.time("flare", || self.render_lens(&frame.sun, frame.sun_color))?;
         Ok(lens.map(|texture| Layer { texture, op: Flare::LAYER }))
     }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
 }
 
 impl PostStage for Flare {

@@ -21,9 +21,6 @@ impl Stage for Fxaa {
     fn display(&mut self, _frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         self.apply(input, output)
     }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
 }
 
 impl PostStage for Fxaa {

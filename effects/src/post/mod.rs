@@ -42,7 +42,7 @@ use glam::{Mat4, Vec2, Vec3};
 use crate::common::sun::{sun_screen, SunScreen};
 use crate::tonemap::{Operator, Tonemap, View};
 use crate::Result;
-use stage::{DebugTexture, StageFrame, StageTimer};
+use stage::{AsAny, DebugTexture, StageFrame, StageTimer};
 
 /// One frame's input to the chain.
 #[derive(Clone, Copy)]
@@ -207,7 +207,8 @@ impl PostChain {
 
     /// Stage `S`, once the chain has created it.
     pub fn stage<S: PostStage>(&self) -> Option<&S> {
-        self.stages.iter().flatten().find_map(|s| s.as_any().downcast_ref::<S>())
+        // Through `dyn Stage` explicitly: the `Box` is `Any` too, and would downcast as itself.
+        self.stages.iter().flatten().find_map(|s| <dyn Stage as AsAny>::as_any(s.as_ref()).downcast_ref::<S>())
     }
 
     /// The live stages' intermediate textures, for a debug view.
@@ -238,10 +239,12 @@ impl PostChain {
         self.settings.features.has_index(i) && (has_depth || !(needs.depth || needs.depth_target))
     }
 
-    fn ensure(&mut self, depth: Option<SceneDepth>) -> Result<()> {
+    /// Creates the stages that run this frame (`on`, by registry index), the depth FBO and the
+    /// LDR targets they need.
+    fn ensure(&mut self, depth: Option<SceneDepth>, on: &[bool]) -> Result<()> {
         let mut depth_target = false;
         for (i, e) in STAGES.iter().enumerate() {
-            if self.runs(i, depth.is_some()) {
+            if on[i] {
                 if self.stages[i].is_none() {
                     self.stages[i] = Some((e.new)(&self.ctx, self.size, self.settings.stage_settings(i))?);
                 }
@@ -256,8 +259,7 @@ impl PostChain {
                 self.depth_fbo = Some((d.id(), fbo));
             }
         }
-        let displays =
-            (0..STAGES.len()).filter(|&i| STAGES[i].info.slot == Slot::Display && self.runs(i, depth.is_some()));
+        let displays = (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == Slot::Display);
         let needed = displays.count().min(2);
         while self.ldr.len() < needed {
             let (w, h) = self.size;
@@ -273,7 +275,8 @@ impl PostChain {
             return Ok(());
         }
         check_input(input, self.size)?;
-        self.ensure(input.depth)?;
+        let on: Vec<bool> = (0..STAGES.len()).map(|i| self.runs(i, input.depth.is_some())).collect();
+        self.ensure(input.depth, &on)?;
         let sun = input.sun.filter(|s| s.is_above_horizon());
         let frame = StageFrame {
             color: input.color,
@@ -288,8 +291,6 @@ impl PostChain {
             sun_color: sun.map(|s| s.color * s.intensity).unwrap_or_default(),
         };
         let mut timer = StageTimer(timer);
-        let has_depth = input.depth.is_some();
-        let on: Vec<bool> = (0..STAGES.len()).map(|i| self.runs(i, has_depth)).collect();
         for (i, s) in self.stages.iter_mut().enumerate() {
             if let (false, Some(s)) = (on[i], s.as_mut()) {
                 s.idle();

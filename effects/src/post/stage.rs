@@ -74,12 +74,14 @@ pub trait StageSettings: Any + Clone + Debug + Send + Sync {
 }
 
 /// Implements [`StageSettings`] for a settings struct with the `LOW`..`ULTRA` preset consts
-/// and an inherent `validate`.
+/// and an inherent `validate`; further associated items (an overriding `jitter`) follow the
+/// type.
 #[macro_export]
 #[doc(hidden)]
 macro_rules! stage_settings {
-    ($t:ty) => {
+    ($t:ty $(, $extra:item)* $(,)?) => {
         impl $crate::post::StageSettings for $t {
+            $($extra)*
             fn check(&self) -> $crate::Result<()> {
                 self.validate()
             }
@@ -165,8 +167,20 @@ pub struct DebugTexture<'a> {
     pub mode: OverlayMode,
 }
 
+/// The concrete value behind a `dyn Stage`, for [`super::PostChain::stage`]; every stage has it.
+pub trait AsAny {
+    /// `self` as `Any`.
+    fn as_any(&self) -> &dyn Any;
+}
+
+impl<T: Any> AsAny for T {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+}
+
 /// What a live stage does each frame. Each method runs under the chain's state guard.
-pub trait Stage: Any {
+pub trait Stage: AsAny + 'static {
     /// Follows the chain's size.
     fn resize(&mut self, size: (u32, u32)) -> Result<()>;
     /// Takes new settings, of the stage's [`PostStage::Settings`] type (validated already).
@@ -187,8 +201,6 @@ pub trait Stage: Any {
     fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
         Vec::new()
     }
-    /// The concrete stage, for [`super::PostChain::stage`].
-    fn as_any(&self) -> &dyn Any;
 }
 
 /// The static half of a stage: what it is and how it is made.
@@ -229,8 +241,7 @@ fn preset_of<T: StageSettings>(q: Quality) -> Box<dyn AnySettings> {
 }
 
 fn new_boxed<S: PostStage>(ctx: &Context, size: (u32, u32), s: &dyn AnySettings) -> Result<Box<dyn Stage>> {
-    let settings =
-        s.as_any().downcast_ref::<S::Settings>().cloned().unwrap_or_else(|| S::Settings::preset(Quality::High));
+    let settings = settings_of::<S::Settings>(S::INFO.name, s.as_any())?;
     Ok(Box::new(S::create(ctx, size, settings)?))
 }
 

@@ -34,9 +34,6 @@ impl Stage for Scattering {
         });
         shown.into_iter().collect()
     }
-    fn as_any(&self) -> &dyn Any {
-        self
-    }
 }
 
 impl PostStage for Scattering {

@@ -34,7 +34,7 @@ use crate::Result;
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] =
-    &[("taa/taa.glsl", include_str!("taa.glsl")), ("taa/encode.glsl", include_str!("encode.glsl"))];
+    &[("taa/taa.glsl", include_str!("taa.glsl")), ("taa/output.glsl", include_str!("output.glsl"))];
 
 /// One frame's input besides the image: what the resolve reprojects with.
 #[derive(Clone, Copy)]
@@ -123,7 +123,7 @@ impl Taa {
     fn encoder(&mut self, gamma: bool) -> Result<()> {
         if !self.encoders.contains_key(&gamma) {
             let defines = if gamma { vec![("ENCODE_GAMMA", "1".to_string())] } else { Vec::new() };
-            self.encoders.insert(gamma, crate::shader(&self.ctx, "taa/encode.glsl", &defines)?);
+            self.encoders.insert(gamma, crate::shader(&self.ctx, "taa/output.glsl", &defines)?);
         }
         Ok(())
     }
@@ -188,7 +188,7 @@ impl Taa {
             p.set_f32("u_moving_feedback", self.settings.moving_feedback);
             p.set_f32("u_reset", if reset { 1.0 } else { 0.0 });
             if let Some(g) = frame.gamma {
-                p.set_f32("u_gamma", g);
+                p.set_f32("u_inv_gamma", 1.0 / g);
             }
             self.tri.draw_to(&self.history[next]);
         }
@@ -197,7 +197,7 @@ impl Taa {
             self.history[next].color(0).bind(0);
             p.set_i32("u_input", 0);
             if let Some(g) = frame.gamma {
-                p.set_f32("u_gamma", g);
+                p.set_f32("u_inv_gamma", 1.0 / g);
             }
             self.tri.draw_to(output);
         }

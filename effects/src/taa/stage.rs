@@ -9,27 +9,16 @@ use glfx_gl::{Context, Framebuffer, Texture2D};
 use super::{Taa, TaaFrame, TaaSettings};
 use crate::debug::OverlayMode;
 use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo};
-use crate::post::{PostStage, Slot, Stage, StageSettings};
+use crate::post::{PostStage, Slot, Stage};
 use crate::tonemap::Encode;
 use crate::Result;
 
-impl StageSettings for TaaSettings {
-    fn check(&self) -> Result<()> {
-        self.validate()
-    }
-    fn preset(q: crate::post::Quality) -> Self {
-        use crate::post::Quality;
-        match q {
-            Quality::Low => TaaSettings::LOW,
-            Quality::Medium => TaaSettings::MEDIUM,
-            Quality::High => TaaSettings::HIGH,
-            Quality::Ultra => TaaSettings::ULTRA,
-        }
-    }
+crate::stage_settings!(
+    TaaSettings,
     fn jitter(&self, frame: u64) -> Option<Vec2> {
         Some(TaaSettings::jitter(self, frame))
     }
-}
+);
 
 impl Stage for Taa {
     fn resize(&mut self, size: (u32, u32)) -> Result<()> {
@@ -54,9 +43,6 @@ impl Stage for Taa {
     fn debug_textures(&self) -> Vec<DebugTexture<'_>> {
         let h = self.history_texture().map(|texture| DebugTexture { name: "taa history", texture, mode: OverlayMode::Color { scale: 1.0 } });
         h.into_iter().collect()
-    }
-    fn as_any(&self) -> &dyn Any {
-        self
     }
 }
 

@@ -22,15 +22,7 @@ uniform vec2 u_jitter_uv;    // this frame's jitter in UV units
 uniform float u_feedback;    // the history's weight on a still pixel
 uniform float u_moving_feedback; // ... and on one moving 0.5 px a frame or more
 uniform float u_reset;       // 1: no usable history
-#ifdef ENCODE_GAMMA
-uniform float u_gamma;
-vec3 decode(vec3 c) { return pow(clamp(c, 0.0, 1.0), vec3(u_gamma)); }
-vec3 encode(vec3 c) { return pow(clamp(c, 0.0, 1.0), vec3(1.0 / u_gamma)); }
-#else
-#include "../common/color.glsl"
-vec3 decode(vec3 c) { return srgb_to_linear(c); }
-vec3 encode(vec3 c) { return linear_to_srgb(c); }
-#endif
+#include "../tonemap/encode.glsl" // display_decode, by the tone mapper's own encode defines
 in vec2 v_uv;
 out vec4 o_color;
 #ifndef VARIANCE_GAMMA
@@ -88,7 +80,7 @@ void main() {
     for (int y = -1; y <= 1; ++y) {
         for (int x = -1; x <= 1; ++x) {
             ivec2 q = clamp(p + ivec2(x, y), ivec2(0), size - 1);
-            vec3 c = to_ycocg(decode(texelFetch(u_current, q, 0).rgb));
+            vec3 c = to_ycocg(display_decode(texelFetch(u_current, q, 0).rgb));
             center = (x == 0 && y == 0) ? c : center;
             lo = min(lo, c);
             hi = max(hi, c);

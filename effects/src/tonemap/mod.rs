@@ -47,6 +47,7 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("tonemap/adapt.glsl", include_str!("adapt.glsl")),
     ("tonemap/copy.glsl", include_str!("copy.glsl")),
     ("tonemap/display.glsl", include_str!("display.glsl")),
+    ("tonemap/encode.glsl", include_str!("encode.glsl")),
 ];
 
 /// The `#define`s for `tonemap/display.glsl` (tone mapping inside the lit and sky shaders, for
