@@ -19,6 +19,8 @@ pub enum TextureFormat {
     Srgb8Alpha8,
     /// `GL_R8`.
     R8,
+    /// `GL_RG8`.
+    Rg8,
     /// `GL_RGBA16F`: the HDR target.
     Rgba16f,
     /// `GL_RGBA32F`: references and readbacks.
@@ -45,6 +47,7 @@ impl TextureFormat {
             Rgba8 => (gl::RGBA8, gl::RGBA, gl::UNSIGNED_BYTE),
             Srgb8Alpha8 => (gl::SRGB8_ALPHA8, gl::RGBA, gl::UNSIGNED_BYTE),
             R8 => (gl::R8, gl::RED, gl::UNSIGNED_BYTE),
+            Rg8 => (gl::RG8, gl::RG, gl::UNSIGNED_BYTE),
             Rgba16f => (gl::RGBA16F, gl::RGBA, gl::FLOAT),
             Rgba32f => (gl::RGBA32F, gl::RGBA, gl::FLOAT),
             R11g11b10f => (gl::R11F_G11F_B10F, gl::RGB, gl::FLOAT),
@@ -59,7 +62,7 @@ impl TextureFormat {
     /// The format whose internal format is `internal`, if glfx knows it.
     pub fn from_gl(internal: GLenum) -> Option<TextureFormat> {
         use TextureFormat::*;
-        [Rgba8, Srgb8Alpha8, R8, Rgba16f, Rgba32f, R11g11b10f, R16f, R32f, Rg16f, Depth24, Depth32f]
+        [Rgba8, Srgb8Alpha8, R8, Rg8, Rgba16f, Rgba32f, R11g11b10f, R16f, R32f, Rg16f, Depth24, Depth32f]
             .into_iter()
             .find(|f| f.gl().0 == internal)
     }
@@ -409,6 +412,9 @@ impl Texture2D {
     }
 
     fn upload(&self, level: u32, ty: gl::types::GLenum, size: usize, ptr: *const std::ffi::c_void, bytes: usize) {
+        if !self.single_sample("an upload") {
+            return;
+        }
         let (_, format, _) = self.desc.format.gl();
         let (w, h) = self.level_size(level);
         let channels = match format {
@@ -432,9 +438,66 @@ impl Texture2D {
         }
     }
 
-    /// Reads `level` back as RGBA floats (bottom row first). Depth formats give depth in R.
+    /// False, with a warning naming the texture, for a multisample one, which `what` (a CPU
+    /// transfer or sampler state) cannot use.
+    fn single_sample(&self, what: &str) -> bool {
+        if self.samples > 1 {
+            eprintln!(
+                "warning: texture '{}' is multisampled ({} samples): {what} needs a single-sample texture; skipped",
+                self.desc.label, self.samples
+            );
+        }
+        self.samples <= 1
+    }
+
+    /// A single-sample copy of this multisample texture, by `glBlitFramebuffer`: colour
+    /// samples averaged, depth from one sample. A single-sample texture is an error.
+    pub fn resolve(&self) -> Result<Texture2D> {
+        let d = &self.desc;
+        if self.samples <= 1 {
+            return Err(GlError::Invalid {
+                what: format!("texture '{}'", d.label),
+                message: "resolve of a single-sample texture".into(),
+            });
+        }
+        let label = format!("{}-resolved", d.label);
+        let t = Texture2D::new(
+            &self.ctx,
+            &TextureDesc { mip_levels: 1, ..TextureDesc::target(d.width, d.height, d.format, &label) },
+        )?;
+        let _guard = self.ctx.guard();
+        let (attachment, mask) = if d.format.is_depth() {
+            (gl::DEPTH_ATTACHMENT, gl::DEPTH_BUFFER_BIT)
+        } else {
+            (gl::COLOR_ATTACHMENT0, gl::COLOR_BUFFER_BIT)
+        };
+        let (w, h) = (d.width as i32, d.height as i32);
+        let mut fbo = [0; 2];
+        unsafe {
+            gl::GenFramebuffers(2, fbo.as_mut_ptr());
+            gl::BindFramebuffer(gl::READ_FRAMEBUFFER, fbo[0]);
+            gl::FramebufferTexture2D(gl::READ_FRAMEBUFFER, attachment, gl::TEXTURE_2D_MULTISAMPLE, self.id, 0);
+            gl::BindFramebuffer(gl::DRAW_FRAMEBUFFER, fbo[1]);
+            gl::FramebufferTexture2D(gl::DRAW_FRAMEBUFFER, attachment, gl::TEXTURE_2D, t.id, 0);
+            gl::BlitFramebuffer(0, 0, w, h, 0, 0, w, h, mask, gl::NEAREST);
+            gl::DeleteFramebuffers(2, fbo.as_ptr());
+        }
+        Ok(t)
+    }
+
+    /// A multisample texture's resolve, or with a warning `None` where it failed.
+    fn resolved_for_read(&self) -> Option<Texture2D> {
+        self.resolve().map_err(|e| eprintln!("warning: {e}; read back as zeros")).ok()
+    }
+
+    /// Reads `level` back as RGBA floats (bottom row first). Depth formats give depth in R. A
+    /// multisample texture is read through [`Texture2D::resolve`].
     pub fn read_rgba_f32(&self, level: u32) -> Vec<f32> {
         let (w, h) = self.level_size(level);
+        if self.samples > 1 {
+            let t = self.resolved_for_read();
+            return t.map_or_else(|| vec![0.0; (w * h * 4) as usize], |t| t.read_rgba_f32(level));
+        }
         let mut out = vec![0f32; (w * h * 4) as usize];
         let format = if self.desc.format.is_depth() { gl::DEPTH_COMPONENT } else { gl::RGBA };
         let mut tmp;
@@ -458,9 +521,14 @@ impl Texture2D {
         out
     }
 
-    /// Reads `level` back as RGBA8 (bottom row first).
+    /// Reads `level` back as RGBA8 (bottom row first); a multisample texture through
+    /// [`Texture2D::resolve`].
     pub fn read_rgba8(&self, level: u32) -> Vec<u8> {
         let (w, h) = self.level_size(level);
+        if self.samples > 1 {
+            let t = self.resolved_for_read();
+            return t.map_or_else(|| vec![0; (w * h * 4) as usize], |t| t.read_rgba8(level));
+        }
         let mut out = vec![0u8; (w * h * 4) as usize];
         unsafe {
             gl::BindTexture(gl::TEXTURE_2D, self.id);
@@ -482,6 +550,9 @@ impl Texture2D {
 
     /// Turns on depth comparison (`sampler2DShadow`, hardware 2x2 PCF with linear filtering).
     pub fn set_depth_compare(&self, on: bool) {
+        if !self.single_sample("depth comparison") {
+            return;
+        }
         let mode = if on { gl::COMPARE_REF_TO_TEXTURE } else { gl::NONE };
         unsafe {
             gl::BindTexture(gl::TEXTURE_2D, self.id);

@@ -155,3 +155,30 @@ fn extreme_values_in_an_rgba32f_input_give_a_finite_output_in_unit_range() {
         }
     });
 }
+
+#[test]
+fn a_multisample_texture_reads_back_through_its_resolve_and_refuses_uploads() {
+    use glfx_tests::quad::gl;
+    with_gl(|ctx| {
+        let tex = Texture2D::multisample(ctx, 8, 4, TextureFormat::Rgba16f, 4, "ms-readback").unwrap();
+        let fb = glfx_gl::Framebuffer::new(ctx, vec![tex], None, "ms-readback").unwrap();
+        fb.bind();
+        unsafe {
+            gl::ClearColor(0.25, 0.5, 1.0, 1.0);
+            gl::Clear(gl::COLOR_BUFFER_BIT);
+            gl::ClearColor(0.0, 0.0, 0.0, 0.0);
+        }
+        let tex = fb.color(0);
+        let px = tex.read_rgba_f32(0);
+        assert_eq!(px.len(), 8 * 4 * 4);
+        assert!(px.chunks(4).all(|p| p == [0.25, 0.5, 1.0, 1.0]), "resolved read-back: {:?}", &px[..4]);
+        let near = |p: &[u8]| (63..=64).contains(&p[0]) && (127..=128).contains(&p[1]) && p[2..] == [255, 255];
+        assert!(tex.read_rgba8(0).chunks(4).all(near));
+        // Refused with a warning, not issued (the test fails on any GL error).
+        tex.upload_f32(0, &[0.0; 8 * 4 * 4]);
+        tex.set_depth_compare(true);
+        assert!(tex.read_rgba_f32(0).chunks(4).all(|p| p == [0.25, 0.5, 1.0, 1.0]), "the upload was not issued");
+        let plain = Texture2D::new(ctx, &TextureDesc::target(2, 2, TextureFormat::Rgba8, "plain")).unwrap();
+        assert!(plain.resolve().is_err(), "only a multisample texture resolves");
+    });
+}
