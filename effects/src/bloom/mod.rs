@@ -20,8 +20,9 @@
 //! by a bit test, then clamp to `[0, highlight_clamp]`, so +Inf → the clamp) before any
 //! averaging, the way Bevy clamps its first downsample and Filament clamps highlights (1000).
 //! `highlight_clamp ≤ 8000` keeps 8 accumulated mips under the fp16 maximum (65,504) and the
-//! R11G11B10F maximum (65,024). The composite sanitizes the input texel and clamps the output to
-//! `[0, 65504]`.
+//! R11G11B10F maximum (65,024). The standalone composite ([`Bloom::apply`]) is the post chain's
+//! fold with bloom as its one layer ([`crate::tonemap::LayerFold`]): it sanitizes the input texel
+//! and clamps the output to `[0, 65504]`.
 //!
 //! The pure math lives in [`kernels`] with CPU unit tests; the passes are in `gaussian.rs` and
 //! `chain.rs`; the GLSL in this folder. See `docs/effects/bloom.md` for measured error and cost.
@@ -35,10 +36,10 @@ mod gaussian;
 
 pub use settings::{BloomFormat, BloomMode, BloomResolution, BloomSettings};
 
-use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Texture2D};
 
 use crate::common::FullscreenTriangle;
-use crate::tonemap::LayerOp;
+use crate::tonemap::{Layer, LayerFold, LayerOp, Layers};
 use crate::Result;
 
 /// GLSL files of this module, by logical name.
@@ -48,7 +49,6 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("bloom/blur.glsl", include_str!("blur.glsl")),
     ("bloom/downsample.glsl", include_str!("downsample.glsl")),
     ("bloom/upsample.glsl", include_str!("upsample.glsl")),
-    ("bloom/composite.glsl", include_str!("composite.glsl")),
 ];
 
 enum Pipeline {
@@ -62,7 +62,8 @@ pub struct Bloom {
     size: (u32, u32),
     settings: BloomSettings,
     tri: FullscreenTriangle,
-    composite: Shader,
+    /// The standalone composite: the chain's fold with this one layer.
+    fold: LayerFold,
     pipeline: Pipeline,
 }
 
@@ -73,9 +74,9 @@ impl Bloom {
     pub fn new(ctx: &Context, size: (u32, u32), settings: BloomSettings) -> Result<Bloom> {
         let _state = ctx.guard();
         settings.validate()?;
-        let (pipeline, composite) = build(ctx, &settings)?;
-        let mut bloom =
-            Bloom { ctx: ctx.clone(), size: (0, 0), settings, tri: FullscreenTriangle::new(ctx), composite, pipeline };
+        let pipeline = build(ctx, &settings)?;
+        let (tri, fold) = (FullscreenTriangle::new(ctx), LayerFold::new(ctx)?);
+        let mut bloom = Bloom { ctx: ctx.clone(), size: (0, 0), settings, tri, fold, pipeline };
         bloom.resize(size)?;
         Ok(bloom)
     }
@@ -96,16 +97,13 @@ impl Bloom {
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
         let _g = DebugGroup::new("bloom");
-        let Some(bloom) = self.bloom_pass(input) else { return Ok(()) };
-        let _c = DebugGroup::new("bloom/composite");
-        let p = self.composite.bind();
-        p.set_i32("u_input", 0);
-        p.set_i32("u_bloom", 1);
-        p.set_f32("u_strength", self.settings.strength);
-        input.bind(0);
-        bloom.bind(1);
-        self.tri.draw_to(output);
-        Ok(())
+        let op = self.blend();
+        let bloom = match &self.pipeline {
+            Pipeline::Gaussian(g) => g.run(input, &self.tri),
+            Pipeline::MipChain(c) => c.run(input, &self.tri),
+        };
+        let Some(texture) = bloom else { return Ok(()) };
+        self.fold.apply(input, &Layers::new([Layer { texture, op }])?, output)
     }
 
     /// Computes the bloom of `input` without compositing it: the reduced-resolution texture
@@ -155,9 +153,7 @@ impl Bloom {
             self.settings = settings;
             return Ok(());
         }
-        let (pipeline, composite) = build(&self.ctx, &settings)?;
-        self.pipeline = pipeline;
-        self.composite = composite;
+        self.pipeline = build(&self.ctx, &settings)?;
         self.settings = settings;
         self.resize(self.size)
     }
@@ -203,12 +199,9 @@ impl Bloom {
     }
 }
 
-fn build(ctx: &Context, s: &BloomSettings) -> Result<(Pipeline, Shader)> {
-    let (pipeline, defines) = match s.mode {
-        BloomMode::Gaussian => (Pipeline::Gaussian(Box::new(gaussian::GaussianBloom::new(ctx, s)?)), vec![]),
-        BloomMode::MipChain => {
-            (Pipeline::MipChain(Box::new(chain::MipChain::new(ctx, s)?)), vec![("MIX", String::new())])
-        }
-    };
-    Ok((pipeline, crate::shader(ctx, "bloom/composite.glsl", &defines)?))
+fn build(ctx: &Context, s: &BloomSettings) -> Result<Pipeline> {
+    Ok(match s.mode {
+        BloomMode::Gaussian => Pipeline::Gaussian(Box::new(gaussian::GaussianBloom::new(ctx, s)?)),
+        BloomMode::MipChain => Pipeline::MipChain(Box::new(chain::MipChain::new(ctx, s)?)),
+    })
 }

@@ -18,9 +18,11 @@
 //!   the visibility; results are polled (`GL_QUERY_RESULT_AVAILABLE`) over a ring of 4 query
 //!   pairs and so arrive a frame or more late, never stalling. [`Flare::finish_queries`]
 //!   (`glFinish` + poll) reads them at once, for tests.
-//! - **Composite** ([`Flare::apply`]): copies the input into the output (NaN → 0, clamped to
-//!   `65504 − FLARE_MAX`), then draws the sprites in one instanced call with `ONE, ONE` blending.
-//!   Sprite colours are `sun_color · intensity · visibility · fade · tint`, their brightest
+//! - **Composite**: the sprites are drawn in one instanced call with `ONE, ONE` blending over
+//!   black into the flare's own "lens" target ([`Flare::render_lens`]), which is added texel for
+//!   texel to the input: inside the post chain's tone mapping, or, alone ([`Flare::apply`]), by
+//!   the chain's fold with the lens as its one layer ([`crate::tonemap::LayerFold`]: NaN → 0,
+//!   clamped to `[0, 65504]` before and after). Sprite colours are `sun_color · intensity · visibility · fade · tint`, their brightest
 //!   channels summing to at most [`layout::FLARE_MAX`], so the sum stays finite.
 //!
 //! A sun behind the camera or off the screen (`fade == 0`) issues no query and draws nothing;
@@ -43,17 +45,16 @@ use glfx_gl::{
 };
 
 use crate::common::sun::SunScreen;
-use crate::common::{DepthConvention, FullscreenTriangle};
+use crate::common::DepthConvention;
 use crate::error::Result;
-use crate::tonemap::LayerOp;
-use layout::{Sprite, FLARE_MAX, MAX_SPRITES};
+use crate::tonemap::{Layer, LayerFold, LayerOp, Layers};
+use layout::{Sprite, MAX_SPRITES};
 use visibility::VisibilityRing;
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("flare/occlusion.glsl", include_str!("occlusion.glsl")),
     ("flare/ghosts.glsl", include_str!("ghosts.glsl")),
-    ("flare/copy.glsl", include_str!("copy.glsl")),
 ];
 
 /// NDC depth of the query square: in front of the far plane, behind everything drawn (negated
@@ -70,9 +71,9 @@ pub struct Flare {
     depth_convention: DepthConvention,
     occlusion: Shader,
     ghosts: Shader,
-    copy: Shader,
+    /// The standalone composite: the chain's fold with the lens as its one layer.
+    fold: LayerFold,
     vao: VertexArray,
-    triangle: FullscreenTriangle,
     lens: Option<Framebuffer>,
 }
 
@@ -102,9 +103,8 @@ impl Flare {
             depth_convention: DepthConvention::Standard,
             occlusion: crate::shader(ctx, "flare/occlusion.glsl", &[])?,
             ghosts: crate::shader(ctx, "flare/ghosts.glsl", &[("MAX_SPRITES", MAX_SPRITES.to_string())])?,
-            copy: crate::shader(ctx, "flare/copy.glsl", &[])?,
+            fold: LayerFold::new(ctx)?,
             vao: VertexArray::new(ctx, "flare-quads"),
-            triangle: FullscreenTriangle::new(ctx),
             lens: None,
         })
     }
@@ -249,7 +249,7 @@ impl Flare {
     /// Draws the sprites alone, additively over black, into the flare's own full-size RGBA16F
     /// "lens" target and returns it; `None` (and no pass) when [`Flare::is_visible`] is false.
     /// This is what the post chain adds inside its tone-mapping pass: a clear plus the sprites'
-    /// own pixels, instead of [`Flare::apply`]'s full-screen copy.
+    /// own pixels.
     pub fn render_lens(&mut self, sun: &SunScreen, sun_color: Vec3) -> Result<Option<&Texture2D>> {
         let _state = self.atlas.context().guard();
         if !self.is_visible(sun) {
@@ -273,24 +273,12 @@ impl Flare {
     pub fn apply(&mut self, input: &Texture2D, sun: &SunScreen, sun_color: Vec3, output: &Framebuffer) -> Result<()> {
         let _state = self.atlas.context().guard();
         let _group = DebugGroup::new("flare");
-        let visible = self.is_visible(sun);
-        let sprites = if visible { self.sprites(sun, sun_color) } else { Vec::new() };
-        let max = if sprites.is_empty() { glfx_core::brdf::FP16_MAX } else { glfx_core::brdf::FP16_MAX - FLARE_MAX };
         if output.size().0 == 0 || output.size().1 == 0 {
             return Ok(());
         }
-        {
-            let _pass = DebugGroup::new("flare-copy");
-            let p = self.copy.bind();
-            input.bind(0);
-            p.set_i32("u_input", 0);
-            p.set_f32("u_max", max);
-            self.triangle.draw_to(output);
-        }
-        if !sprites.is_empty() {
-            self.draw_sprites(&sprites, output);
-        }
-        Ok(())
+        let drawn = self.render_lens(sun, sun_color)?.is_some();
+        let lens = self.lens.as_ref().filter(|_| drawn).map(|l| Layer { texture: l.color(0), op: Self::LAYER });
+        self.fold.apply(input, &Layers::new(lens)?, output)
     }
 
     fn draw_sprites(&self, sprites: &[Sprite], output: &Framebuffer) {

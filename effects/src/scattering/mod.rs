@@ -17,8 +17,9 @@
 //!    (`ScatteringSettings::step_decay`, `sum_scale`, `sample_weights`), so every preset shows
 //!    the same brightness and only the sampling noise changes. Samples off the screen count as
 //!    black.
-//! 3. **Composite** (`composite.glsl`): `output = input + rays` (bilinear upsample), NaN → 0,
-//!    clamped to `[0, 65504]`.
+//! 3. **Composite**: `output = input + rays` (bilinear upsample), NaN → 0, clamped to
+//!    `[0, 65504]`: the post chain's fold with the rays as its one layer
+//!    ([`crate::tonemap::LayerFold`]), the same program the chain's tone mapping folds them in.
 //!
 //! The rays fade out with [`SunScreen::fade`] as the sun leaves the screen or goes behind the
 //! camera. When [`Scattering::is_visible`] is false (fade 0, disabled, or a zero size) the caller
@@ -39,13 +40,12 @@ use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureDe
 use crate::common::sun::SunScreen;
 use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::error::Result;
-use crate::tonemap::LayerOp;
+use crate::tonemap::{Layer, LayerFold, LayerOp, Layers};
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("scattering/occlusion.glsl", include_str!("occlusion.glsl")),
     ("scattering/radial_blur.glsl", include_str!("radial_blur.glsl")),
-    ("scattering/composite.glsl", include_str!("composite.glsl")),
 ];
 
 /// The reduced-resolution buffers.
@@ -64,8 +64,8 @@ pub struct Scattering {
     /// The scene depth's convention the occlusion program is built for.
     depth_convention: DepthConvention,
     blur: Shader,
-    composite: Shader,
-    copy: Shader,
+    /// The standalone composite: the chain's fold with the rays as its one layer.
+    fold: LayerFold,
     triangle: FullscreenTriangle,
 }
 
@@ -91,8 +91,7 @@ impl Scattering {
             occlusion: occlusion_shader(ctx, settings.downsample, DepthConvention::Standard)?,
             depth_convention: DepthConvention::Standard,
             blur: crate::shader(ctx, "scattering/radial_blur.glsl", &[])?,
-            composite: crate::shader(ctx, "scattering/composite.glsl", &[("WITH_RAYS", "1".into())])?,
-            copy: crate::shader(ctx, "scattering/composite.glsl", &[])?,
+            fold: LayerFold::new(ctx)?,
             triangle: FullscreenTriangle::new(ctx),
             settings,
             size: (0, 0),
@@ -193,18 +192,9 @@ impl Scattering {
     ) -> Result<()> {
         let _state = self.ctx.guard();
         let _group = DebugGroup::new("scattering");
-        let Some(targets) = self.rays_pass(depth, sun, sun_color) else {
-            self.copy_pass(input, output);
-            return Ok(());
-        };
-        let _pass = DebugGroup::new("scattering-composite");
-        let p = self.composite.bind();
-        input.bind(0);
-        targets.rays.color(0).bind(1);
-        p.set_i32("u_input", 0);
-        p.set_i32("u_rays", 1);
-        self.triangle.draw_to(output);
-        Ok(())
+        let rays = self.rays_pass(depth, sun, sun_color).map(|t| Layer { texture: t.rays.color(0), op: Self::LAYER });
+        // With nothing to show, the fold with no layer: a sanitised copy.
+        self.fold.apply(input, &Layers::new(rays)?, output)
     }
 
     /// Computes the rays without compositing them: the reduced-resolution texture to add to the
@@ -224,17 +214,6 @@ impl Scattering {
         self.occlusion_pass(targets, depth, sun, sun_color);
         self.blur_pass(targets, sun);
         Some(targets)
-    }
-
-    fn copy_pass(&self, input: &Texture2D, output: &Framebuffer) {
-        if output.size().0 == 0 || output.size().1 == 0 {
-            return;
-        }
-        let _pass = DebugGroup::new("scattering-copy");
-        let p = self.copy.bind();
-        input.bind(0);
-        p.set_i32("u_input", 0);
-        self.triangle.draw_to(output);
     }
 
     fn occlusion_pass(&self, targets: &Targets, depth: &Texture2D, sun: &SunScreen, sun_color: Vec3) {

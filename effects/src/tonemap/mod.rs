@@ -24,12 +24,14 @@
 pub mod auto_exposure;
 mod blit;
 pub mod curves;
+mod fold;
 pub mod layers;
 pub mod settings;
 
 use std::collections::HashMap;
 
 pub use blit::Blit;
+pub use fold::LayerFold;
 pub use layers::{Layer, LayerOp, Layers, MAX_LAYERS};
 pub use settings::{AutoExposureSettings, Encode, Operator, TonemapSettings, View};
 

@@ -1,7 +1,8 @@
 // The final pass: linear HDR input -> exposure -> operator -> display encode, into an LDR
 // (UNORM or sRGB) target. Defines: one OP_* (see operators.glsl); the encode's (ENCODE_GAMMA,
 // ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance);
-// VIEW_NAN_INF (debug view).
+// VIEW_NAN_INF (debug view); HDR_OUT (no tone mapping: the layers onto the input, written as
+// sanitised linear HDR with the input's alpha; tonemap/fold.rs, a layer effect's own apply).
 // Folded layers (tonemap/layers.rs; each absent slot costs nothing): LAYER0 .. LAYER3, each
 // valued by its op: LAYER_ADD (c + s * t, bilinear), LAYER_MIX (mix(c, t, s), bilinear) or
 // LAYER_ADD_TEXELS (c + t, texel for texel), applied in slot order. Any layer first sanitises
@@ -41,11 +42,12 @@ uniform float u_layer3_strength;
 #endif
 
 // Nearest texel (exact at equal sizes; no filtering that could spread a NaN to neighbours).
-vec3 fetch_input() {
+vec4 fetch_input_rgba() {
     ivec2 size = textureSize(u_input, 0);
     ivec2 p = clamp(ivec2(v_uv * vec2(size)), ivec2(0), size - 1);
-    return texelFetch(u_input, p, 0).rgb;
+    return texelFetch(u_input, p, 0);
 }
+vec3 fetch_input() { return fetch_input_rgba().rgb; }
 
 float exposure() {
 #ifdef AUTO_EXPOSURE
@@ -107,6 +109,15 @@ vec3 composite(vec3 c) {
 #endif
 
 void main() {
+#ifdef HDR_OUT
+    vec4 src = fetch_input_rgba();
+    vec3 c = sanitize_hdr(src.rgb);
+#ifdef LAYERS
+    c = sanitize_hdr(composite(c));
+#endif
+    o_color = vec4(c, isnan(src.a) ? 1.0 : clamp(src.a, 0.0, 1.0));
+    return;
+#endif
     vec3 hdr = fetch_input();
 #ifdef LAYERS
     hdr = composite(hdr);
