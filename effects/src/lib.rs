@@ -126,6 +126,7 @@ effects! {
         scattering::Scattering,
         flare::Flare,
         fxaa::Fxaa,
+        smaa::Smaa,
         taa::Taa,
     ],
 }

@@ -144,6 +144,7 @@ pub fn spinning(ctx: &Context, args: &Args) -> Result<Vec<(String, f64, f64)>> {
     for (label, aa, vectors) in [
         ("none", Aa::NONE, true),
         ("fxaa", Aa::from_name("fxaa").unwrap_or(Aa::NONE), true),
+        ("smaa", Aa::from_name("smaa").unwrap_or(Aa::NONE), true),
         ("taa", Aa::from_name("taa").unwrap_or(Aa::NONE), true),
         ("taa without motion vectors", Aa::from_name("taa").unwrap_or(Aa::NONE), false),
     ] {

@@ -92,7 +92,10 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--preset extreme", "--preset 'extreme': unknown preset, expected low, medium, high or ultra"),
         ("--tonemap filmic", "--tonemap 'filmic': unknown tone mapper, expected exposure, reinhard, aces, agx"),
         ("--effects fog", "--effects 'fog': unknown effect, expected normal-maps"),
-        ("--aa msaa16", "--aa 'msaa16': unknown anti-aliasing method, expected none, fxaa, taa, msaa2, msaa4, msaa8"),
+        (
+            "--aa msaa16",
+            "--aa 'msaa16': unknown anti-aliasing method, expected none, fxaa, smaa, taa, msaa2, msaa4, msaa8",
+        ),
         ("--debug x", "--debug 'x': unknown debug view"),
         ("--timing later", "--timing 'later': unknown timing mode"),
         ("--frames 0", "--frames '0': must be at least 1"),

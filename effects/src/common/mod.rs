@@ -84,6 +84,26 @@ impl FullscreenTriangle {
         self.draw();
     }
 
+    /// [`FullscreenTriangle::draw_to`] with the depth test on against `target`'s depth (the
+    /// triangle lies at window depth 0.5): `func`, depth writes when `write`. A pass restricted
+    /// to the pixels a mask in the depth marks; afterwards the test is off again, the function
+    /// `GL_LESS` and writes on (the guard's baseline).
+    pub fn draw_to_depth_tested(&self, target: &Framebuffer, func: gl::types::GLenum, write: bool) {
+        target.bind();
+        self.vao.bind();
+        unsafe {
+            gl::Disable(gl::BLEND);
+            gl::Disable(gl::CULL_FACE);
+            gl::Enable(gl::DEPTH_TEST);
+            gl::DepthFunc(func);
+            gl::DepthMask(if write { gl::TRUE } else { gl::FALSE });
+            gl::DrawArrays(gl::TRIANGLES, 0, 3);
+            gl::Disable(gl::DEPTH_TEST);
+            gl::DepthFunc(gl::LESS);
+            gl::DepthMask(gl::TRUE);
+        }
+    }
+
     /// Draws into whatever framebuffer and viewport are bound.
     pub fn draw(&self) {
         self.vao.bind();

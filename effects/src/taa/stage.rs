@@ -10,7 +10,6 @@ use super::{Taa, TaaFrame, TaaSettings};
 use crate::debug::OverlayMode;
 use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo};
 use crate::post::{PostStage, Slot, Stage};
-use crate::tonemap::Encode;
 use crate::Result;
 
 crate::stage_settings!(
@@ -29,10 +28,7 @@ impl Stage for Taa {
     }
     fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let Some(depth) = frame.depth else { return Ok(()) };
-        let gamma = match frame.encode {
-            Encode::Srgb => None,
-            Encode::Gamma(g) => Some(g),
-        };
+        let gamma = frame.encode.gamma();
         let (motion, view_projection, jitter) = (frame.motion, frame.view_projection, frame.jitter);
         let taa = TaaFrame { depth, motion, view_projection, jitter, gamma };
         self.apply(input, &taa, output)

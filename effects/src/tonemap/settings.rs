@@ -54,6 +54,17 @@ pub enum Encode {
     Gamma(f32),
 }
 
+impl Encode {
+    /// The gamma `g` of a `pow(x, 1/g)` encode, `None` for exact sRGB (a pass decoding the
+    /// tone-mapped image picks its `ENCODE_GAMMA` variant by it).
+    pub fn gamma(self) -> Option<f32> {
+        match self {
+            Encode::Srgb => None,
+            Encode::Gamma(g) => Some(g),
+        }
+    }
+}
+
 /// What the pass shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum View {
