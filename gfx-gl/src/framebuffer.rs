@@ -28,6 +28,30 @@ impl Framebuffer {
     /// Creates an FBO with `colors` on `GL_COLOR_ATTACHMENT0..` and an optional depth texture.
     /// All attachments must have the same size. An incomplete framebuffer is an error.
     pub fn new(ctx: &Context, colors: Vec<Texture2D>, depth: Option<Texture2D>, label: &str) -> Result<Framebuffer> {
+        Framebuffer::attach(ctx, colors, depth, 0, label)
+    }
+
+    /// An FBO drawing into mip `level` of `texture`, its viewport that level's size (a mip
+    /// chain built pass by pass, each level read from the one before). It does not own the
+    /// texture: keep the texture as long as the framebuffer. `color(0)` is a non-owning view of
+    /// the whole texture.
+    pub fn mip_level(ctx: &Context, texture: &Texture2D, level: u32, label: &str) -> Result<Framebuffer> {
+        if level >= texture.desc().mip_levels {
+            return Err(GlError::Invalid {
+                what: format!("framebuffer '{label}'"),
+                message: format!("level {level} of a texture with {} levels", texture.desc().mip_levels),
+            });
+        }
+        Framebuffer::attach(ctx, vec![texture.level_view(level)], None, level as i32, label)
+    }
+
+    fn attach(
+        ctx: &Context,
+        colors: Vec<Texture2D>,
+        depth: Option<Texture2D>,
+        level: i32,
+        label: &str,
+    ) -> Result<Framebuffer> {
         let _guard = ctx.guard();
         let size = colors.first().or(depth.as_ref()).map(|t| t.size()).ok_or_else(|| GlError::Invalid {
             what: format!("framebuffer '{label}'"),
@@ -50,7 +74,13 @@ impl Framebuffer {
         let fb = Framebuffer { ctx: ctx.clone(), id, colors, depth, viewport, label: label.into(), owned: true };
         unsafe {
             for (i, c) in fb.colors.iter().enumerate() {
-                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0 + i as u32, c.gl_target(), c.id(), 0);
+                gl::FramebufferTexture2D(
+                    gl::FRAMEBUFFER,
+                    gl::COLOR_ATTACHMENT0 + i as u32,
+                    c.gl_target(),
+                    c.id(),
+                    level,
+                );
             }
             if let Some(d) = &fb.depth {
                 gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::DEPTH_ATTACHMENT, d.gl_target(), d.id(), 0);

@@ -312,6 +312,14 @@ impl Texture2D {
         Ok(Texture2D { ctx: ctx.clone(), id, desc, owned: false, samples: 1 })
     }
 
+    /// A non-owning handle describing mip `level` (its size, one level) of this texture, for
+    /// [`crate::Framebuffer::mip_level`].
+    pub(crate) fn level_view(&self, level: u32) -> Texture2D {
+        let (w, h) = self.level_size(level);
+        let desc = TextureDesc { width: w, height: h, mip_levels: 1, ..self.desc.clone() };
+        Texture2D { ctx: self.ctx.clone(), id: self.id, desc, owned: false, samples: self.samples }
+    }
+
     /// True for a texture glfx allocated (and deletes); false for a borrowed one.
     pub fn is_owned(&self) -> bool {
         self.owned

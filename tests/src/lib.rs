@@ -8,9 +8,11 @@
 //!   writes `NAME-actual.png` and `NAME-diff.png` and prints their paths.
 #![warn(missing_docs)]
 
+pub mod ao_reference;
 pub mod compare;
 pub mod half;
 pub mod quad;
+pub mod raytrace;
 
 use std::sync::Mutex;
 
@@ -53,4 +55,20 @@ pub fn output_dir() -> std::path::PathBuf {
     };
     let _ = std::fs::create_dir_all(&dir);
     dir
+}
+
+/// Median and minimum of `runs` timings of `f`, each between two `glFinish` calls, in ms: the
+/// way the cost tests time a pass on llvmpipe, whose timer queries read near zero.
+pub fn time_ms(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
+    let mut t: Vec<f64> = (0..runs.max(1))
+        .map(|_| {
+            unsafe { glfx_gl::gl::Finish() };
+            let start = std::time::Instant::now();
+            f();
+            unsafe { glfx_gl::gl::Finish() };
+            start.elapsed().as_secs_f64() * 1000.0
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    (t[t.len() / 2], t[0])
 }
