@@ -28,10 +28,11 @@ pub struct Preset {
 }
 
 /// Each preset's anti-aliasing method, by name (low, medium, high, ultra), as measured in
-/// docs/effects/aa.md: TAA has the lowest edge error still, moving and on the spinning cube,
-/// FXAA costs less and halves the edge error, and low keeps none (FXAA would add about 40% to
-/// its llvmpipe frame).
-const AA: [&str; 4] = ["none", "fxaa", "taa", "taa"];
+/// docs/effects/aa.md: TAA has the lowest edge error still, moving and on the spinning cube;
+/// SMAA costs less, halves the edge error and beats FXAA's medium and high presets at less
+/// cost; low keeps none (the cheapest method, FXAA low, would add about 40% to its llvmpipe
+/// frame).
+const AA: [&str; 4] = ["none", "smaa", "taa", "taa"];
 
 impl Preset {
     /// The named preset with the default tone mapping (ACES, exact sRGB).

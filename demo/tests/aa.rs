@@ -10,7 +10,7 @@ use std::process::Command;
 use serde_json::Value;
 
 /// docs/effects/aa.md, 128×128: (method, preset, mean codes, edge mean codes).
-const STILL: [(&str, &str, f64, f64); 13] = [
+const STILL: [(&str, &str, f64, f64); 17] = [
     ("none", "-", 0.832, 35.78),
     ("msaa2", "hdr resolve", 0.603, 18.33),
     ("msaa2", "tone-mapped resolve", 0.529, 12.67),
@@ -20,22 +20,28 @@ const STILL: [(&str, &str, f64, f64); 13] = [
     ("fxaa", "medium", 0.724, 18.19),
     ("fxaa", "high", 0.740, 18.01),
     ("fxaa", "ultra", 0.740, 18.01),
+    ("smaa", "low", 0.595, 12.04),
+    ("smaa", "medium", 0.595, 12.04),
+    ("smaa", "high", 0.595, 12.04),
+    ("smaa", "ultra", 0.591, 11.54),
     ("taa", "low", 0.471, 9.09),
     ("taa", "medium", 0.471, 9.09),
     ("taa", "high", 0.470, 9.15),
     ("taa", "ultra", 0.470, 9.15),
 ];
 /// (method, preset, flicker, moving mean, moving edge mean).
-const TEMPORAL: [(&str, &str, f64, f64, f64); 4] = [
+const TEMPORAL: [(&str, &str, f64, f64, f64); 5] = [
     ("none", "-", 2.377, 0.866, 35.77),
     ("fxaa", "high", 2.131, 0.797, 20.18),
+    ("smaa", "high", 2.345, 0.653, 14.41),
     ("taa", "high", 0.177, 0.737, 9.83),
     ("msaa4", "-", 2.360, 0.539, 11.27),
 ];
 /// (method, mean, edge mean) on the spinning cube.
-const SPINNING: [(&str, f64, f64); 4] = [
+const SPINNING: [(&str, f64, f64); 5] = [
     ("none", 0.198, 18.51),
     ("fxaa", 0.157, 10.78),
+    ("smaa", 0.141, 10.15),
     ("taa", 0.232, 6.07),
     ("taa without motion vectors", 0.343, 11.90),
 ];
@@ -83,6 +89,13 @@ fn every_method_beats_none_as_quoted() {
             assert!(f(p, "mean") <= f(none, "mean"), "{method} {preset}: mean {p}");
         }
     }
+    // The medium preset runs SMAA because it beats FXAA at that preset (and costs no more,
+    // docs/effects/aa.md): still and moving.
+    let (smaa, fxaa) = (
+        find(points, &[("method", "smaa"), ("preset", "medium")]),
+        find(points, &[("method", "fxaa"), ("preset", "medium")]),
+    );
+    assert!(f(smaa, "edge_mean") < f(fxaa, "edge_mean"), "SMAA {smaa} against FXAA {fxaa}");
     // Of MSAA's two resolve orders, the tone-mapped one (the renderer's) is the better.
     for m in ["msaa2", "msaa4"] {
         let (hdr, tm) = (

@@ -407,21 +407,6 @@ fn zero_size_and_bad_settings() {
     });
 }
 
-/// Median and minimum of `runs` timings of `f`, each between two glFinish calls, in ms.
-fn time_ms(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            unsafe { glfx_gl::gl::Finish() };
-            let start = std::time::Instant::now();
-            f();
-            unsafe { glfx_gl::gl::Finish() };
-            start.elapsed().as_secs_f64() * 1000.0
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    (t[runs / 2], t[0])
-}
-
 /// Cost at 1280x720 of each preset (glFinish + wall clock; median and minimum of 15 runs),
 /// printed for the docs. Run with
 /// `cargo test -p glfx-tests --test scattering -- --ignored --nocapture`.
@@ -438,11 +423,12 @@ fn cost_at_1280x720() {
         for (name, preset) in ScatteringSettings::PRESETS {
             let mut fx = Scattering::new(ctx, (w, h), preset).unwrap();
             fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
-            let (median, min) = time_ms(15, || fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap());
+            let (median, min) = glfx_tests::time_ms(15, || fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap());
             println!("{name}: median {median:.2} ms, min {min:.2} ms");
         }
         let mut fx = Scattering::new(ctx, (w, h), ScatteringSettings::default()).unwrap();
-        let (median, min) = time_ms(15, || fx.apply(&input, &depth, &SunScreen::HIDDEN, SUN_COLOR, &out).unwrap());
+        let (median, min) =
+            glfx_tests::time_ms(15, || fx.apply(&input, &depth, &SunScreen::HIDDEN, SUN_COLOR, &out).unwrap());
         println!("hidden (copy only): median {median:.2} ms, min {min:.2} ms");
     });
 }

@@ -81,7 +81,9 @@ fn smaa_brings_edges_near_their_coverage() {
     with_gl(|ctx| {
         let (input, truth) = (aliased(), coverage());
         let none = errors(&input, &truth, &input);
-        for (name, s) in [("low", SmaaSettings::LOW), ("high", SmaaSettings::HIGH), ("ultra", SmaaSettings::ULTRA)] {
+        for (name, s) in
+            [("paper low", SmaaSettings::PAPER_LOW), ("high", SmaaSettings::HIGH), ("ultra", SmaaSettings::ULTRA)]
+        {
             let got = smaa(ctx, s, &input);
             let e = errors(&got, &truth, &input);
             println!(

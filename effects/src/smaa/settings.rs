@@ -25,13 +25,24 @@ pub struct SmaaSettings {
 }
 
 impl SmaaSettings {
-    /// The paper's low preset: threshold 0.15, 4 steps, no corner detection.
-    pub const LOW: SmaaSettings =
+    /// The paper's low preset (threshold 0.15, 4 steps, no corner detection), measured and
+    /// dominated: it cost what HIGH costs and had more edge error (docs/effects/aa.md), so it
+    /// is not a preset; see [`SmaaSettings::LOW`].
+    pub const PAPER_LOW: SmaaSettings =
         SmaaSettings { threshold: 0.15, local_contrast: 2.0, max_search_steps: 4, corner_rounding: 1.0 };
-    /// Threshold 0.1, 8 steps, no corner detection.
-    pub const MEDIUM: SmaaSettings = SmaaSettings { threshold: 0.1, max_search_steps: 8, ..SmaaSettings::LOW };
+    /// The paper's medium preset (threshold 0.1, 8 steps, no corner detection), dominated by
+    /// HIGH in the same way.
+    pub const PAPER_MEDIUM: SmaaSettings =
+        SmaaSettings { threshold: 0.1, max_search_steps: 8, ..SmaaSettings::PAPER_LOW };
     /// Threshold 0.1, 16 steps, corners kept at 25% of their rounding (the default).
-    pub const HIGH: SmaaSettings = SmaaSettings { max_search_steps: 16, corner_rounding: 0.25, ..SmaaSettings::MEDIUM };
+    pub const HIGH: SmaaSettings =
+        SmaaSettings { max_search_steps: 16, corner_rounding: 0.25, ..SmaaSettings::PAPER_MEDIUM };
+    /// HIGH's settings: the search steps and the corner test run only on edge pixels (about 2%
+    /// of the default view), so the paper's cheaper presets cost the same here and did worse
+    /// (1280×720: 13.88 and 12.52 edge codes against HIGH's 12.03, all about 27 ms).
+    pub const LOW: SmaaSettings = SmaaSettings::HIGH;
+    /// HIGH's settings (see [`SmaaSettings::LOW`]).
+    pub const MEDIUM: SmaaSettings = SmaaSettings::HIGH;
     /// Threshold 0.05, 32 steps.
     pub const ULTRA: SmaaSettings = SmaaSettings { threshold: 0.05, max_search_steps: 32, ..SmaaSettings::HIGH };
 
@@ -65,8 +76,8 @@ mod tests {
 
     #[test]
     fn presets_are_valid_and_reach_further_as_they_cost_more() {
-        let p = [SmaaSettings::LOW, SmaaSettings::MEDIUM, SmaaSettings::HIGH, SmaaSettings::ULTRA];
-        for s in &p {
+        let p = [SmaaSettings::PAPER_LOW, SmaaSettings::PAPER_MEDIUM, SmaaSettings::HIGH, SmaaSettings::ULTRA];
+        for s in p.iter().chain([&SmaaSettings::LOW, &SmaaSettings::MEDIUM]) {
             s.validate().unwrap();
         }
         assert!(p.windows(2).all(|w| w[0].max_search_steps < w[1].max_search_steps));

@@ -1,0 +1,278 @@
+//! # Ambient occlusion: GTAO from depth
+//!
+//! Ground-truth-based ambient occlusion over a depth buffer, in four passes:
+//! 1. **linearize** the scene depth (either convention) into linear view depth (R32F);
+//! 2. **depth MIP chain**: up to 4 more levels, each the nearest of 2×2, so that the wide
+//!    samples of a large radius read a small level instead of thrashing level 0;
+//! 3. **GTAO** ([`AoSettings::slices`] directions, [`AoSettings::steps`] samples each way, at
+//!    full or half resolution): per slice the two horizons within the world-space radius, the
+//!    cosine-weighted visibility between them integrated analytically ([`math`]);
+//! 4. **denoise**: a depth-aware 4×4 box that averages the per-pixel rotation pattern away and
+//!    upsamples half-resolution AO, then intensity and power, into an R8 texture of the scene's
+//!    size (255 = unoccluded).
+//!
+//! Normals come from the depth (the smaller one-sided difference on each axis, as Filament's
+//! SAO reconstructs them) unless the caller has view-space normals ([`AoInput::normals`]).
+//! With `falloff = 0` the estimate is of the cosine-weighted visibility within the radius,
+//! the definition `glfx_tests::ao_reference` ray-casts.
+//!
+//! References: J. Jimenez, X. Wu, A. Pesce, A. Jarabo, "Practical Real-Time Strategies for
+//! Accurate Indirect Occlusion" (SIGGRAPH 2016 course; the slice integral, eq. 10, and the
+//! distance falloff); F. Filip, XeGTAO (Intel, 2021: the depth MIP chain and its sampling
+//! offset); M. McGuire et al., "Scalable Ambient Obscurance" (HPG 2012: normals from depth).
+
+pub mod math;
+mod settings;
+
+pub use settings::{AoResolution, AoSettings};
+
+use std::collections::HashMap;
+
+use glam::Mat4;
+use glfx_gl::{Context, DebugGroup, Filter, Framebuffer, Shader, Texture2D, TextureDesc, TextureFormat, Wrap};
+
+use crate::common::{DepthConvention, FullscreenTriangle};
+use crate::post::SceneDepth;
+use crate::Result;
+
+/// GLSL files of this module, by logical name.
+pub(crate) const SHADERS: &[(&str, &str)] = &[
+    ("ao/linearize.glsl", include_str!("linearize.glsl")),
+    ("ao/downsample.glsl", include_str!("downsample.glsl")),
+    ("ao/gtao.glsl", include_str!("gtao.glsl")),
+    ("ao/denoise.glsl", include_str!("denoise.glsl")),
+];
+
+/// Levels of the depth MIP chain, at most.
+const DEPTH_LEVELS: u32 = 5;
+/// The linear depth written for the sky and anything beyond it.
+const FAR_CAP: f32 = 1.0e6;
+
+/// What the AO reads.
+#[derive(Clone, Copy)]
+pub struct AoInput<'a> {
+    /// The scene depth and its convention, of the size given to `new`.
+    pub depth: SceneDepth<'a>,
+    /// The camera's view → clip matrix that depth was rendered with (a perspective one).
+    pub projection: Mat4,
+    /// View-space unit normals (rgb), the depth's size, when the caller has them.
+    pub normals: Option<&'a Texture2D>,
+}
+
+/// The depth chain, the raw AO and the result.
+struct Targets {
+    /// One framebuffer per depth level (dropped before the texture they draw into).
+    levels: Vec<Framebuffer>,
+    depth: Texture2D,
+    raw: Framebuffer,
+    out: Framebuffer,
+}
+
+/// The GTAO passes and their targets.
+pub struct Ao {
+    ctx: Context,
+    size: (u32, u32),
+    settings: AoSettings,
+    programs: HashMap<String, Shader>,
+    tri: FullscreenTriangle,
+    targets: Option<Targets>,
+}
+
+impl Ao {
+    /// Validates `settings` and builds the programs they use; the targets of `size` are made on
+    /// the first `apply`.
+    pub fn new(ctx: &Context, size: (u32, u32), settings: AoSettings) -> Result<Ao> {
+        let _state = ctx.guard();
+        settings.validate()?;
+        let mut ao = Ao { ctx: ctx.clone(), size, settings, programs: HashMap::new(), tri: FullscreenTriangle::new(ctx), targets: None };
+        ao.build(false, false)?;
+        Ok(ao)
+    }
+
+    /// Drops the targets; the next `apply` makes them at `size`.
+    pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.size = size;
+        self.targets = None;
+        Ok(())
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &AoSettings {
+        &self.settings
+    }
+
+    /// Validates and applies new settings (a new resolution remakes the targets; on error
+    /// nothing changes).
+    pub fn set_settings(&mut self, settings: AoSettings) -> Result<()> {
+        let _state = self.ctx.guard();
+        settings.validate()?;
+        let old = std::mem::replace(&mut self.settings, settings);
+        if let Err(e) = self.build(false, false) {
+            self.settings = old;
+            return Err(e);
+        }
+        if old.resolution != self.settings.resolution {
+            self.targets = None;
+        }
+        Ok(())
+    }
+
+    /// The AO of the last [`Ao::render`] (R8, the scene's size, 1 = unoccluded).
+    pub fn texture(&self) -> Option<&Texture2D> {
+        self.targets.as_ref().map(|t| t.out.color(0))
+    }
+
+    /// The raw AO before the denoise (R16F, the estimate's resolution), for inspection.
+    pub fn raw_texture(&self) -> Option<&Texture2D> {
+        self.targets.as_ref().map(|t| t.raw.color(0))
+    }
+
+    /// The depth level the estimate runs at: 0, or 1 at half resolution where the size has
+    /// a second level.
+    fn base_level(&self) -> u32 {
+        let wanted = match self.settings.resolution {
+            AoResolution::Full => 0,
+            AoResolution::Half => 1,
+        };
+        wanted.min(depth_levels(self.size) - 1)
+    }
+
+    /// Compiles (once) the programs of this settings' variant: the GTAO pass for its slices,
+    /// steps and level, with or without normals, and the depth passes for `reversed`.
+    fn build(&mut self, reversed: bool, normals: bool) -> Result<()> {
+        let s = &self.settings;
+        let base = self.base_level().to_string();
+        let gtao = vec![
+            ("SLICES", s.slices.to_string()),
+            ("STEPS", s.steps.to_string()),
+            ("BASE_LEVEL", base.clone()),
+        ];
+        let mut variants = vec![
+            ("ao/linearize.glsl", if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() }),
+            ("ao/downsample.glsl", Vec::new()),
+            ("ao/denoise.glsl", vec![("BASE_LEVEL", base)]),
+        ];
+        let mut with_normals = gtao.clone();
+        with_normals.push(("NORMALS", "1".to_string()));
+        variants.push(("ao/gtao.glsl", if normals { with_normals } else { gtao }));
+        for (file, defines) in variants {
+            let key = format!("{file}{defines:?}");
+            if !self.programs.contains_key(&key) {
+                let shader = crate::shader(&self.ctx, file, &defines)?;
+                self.programs.insert(key, shader);
+            }
+        }
+        Ok(())
+    }
+
+    fn program(&self, file: &str, defines: &[(&str, String)]) -> &Shader {
+        &self.programs[&format!("{file}{defines:?}")]
+    }
+
+    /// Estimates the AO of `input` into the effect's own texture ([`Ao::texture`]) and returns
+    /// it; `None` at a zero size.
+    pub fn render(&mut self, input: &AoInput) -> Result<Option<&Texture2D>> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 {
+            return Ok(None);
+        }
+        self.passes(input, None)?;
+        Ok(self.texture())
+    }
+
+    /// Estimates the AO of `input` and writes it into `output`'s red channel (its viewport, of
+    /// the size given to `new`): 1 unoccluded, 0 fully occluded.
+    pub fn apply(&mut self, input: &AoInput, output: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
+            return Ok(());
+        }
+        self.passes(input, Some(output))
+    }
+
+    fn passes(&mut self, input: &AoInput, output: Option<&Framebuffer>) -> Result<()> {
+        let reversed = input.depth.convention == DepthConvention::Reversed;
+        self.build(reversed, input.normals.is_some())?;
+        if self.targets.is_none() {
+            self.targets = Some(targets(&self.ctx, self.size, self.base_level())?);
+        }
+        let _group = DebugGroup::new("ao");
+        self.depth_chain(input, reversed);
+        self.gtao(input);
+        let t = self.targets.as_ref().expect("made above");
+        let base = self.base_level().to_string();
+        let p = self.program("ao/denoise.glsl", &[("BASE_LEVEL", base)]).bind();
+        t.raw.color(0).bind(0);
+        p.set_i32("u_ao", 0);
+        t.depth.bind(1);
+        p.set_i32("u_depth", 1);
+        p.set_f32("u_intensity", self.settings.intensity);
+        p.set_f32("u_power", self.settings.power);
+        self.tri.draw_to(output.unwrap_or(&t.out));
+        Ok(())
+    }
+
+    fn depth_chain(&self, input: &AoInput, reversed: bool) {
+        let t = self.targets.as_ref().expect("made by passes");
+        let defines = if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() };
+        let p = self.program("ao/linearize.glsl", &defines).bind();
+        input.depth.texture.bind(0);
+        p.set_i32("u_depth", 0);
+        p.set_f32("u_p22", input.projection.z_axis.z);
+        p.set_f32("u_p32", input.projection.w_axis.z);
+        p.set_f32("u_far_cap", FAR_CAP);
+        self.tri.draw_to(&t.levels[0]);
+        let p = self.program("ao/downsample.glsl", &[]).bind();
+        t.depth.bind(0);
+        p.set_i32("u_depth", 0);
+        for (level, fb) in t.levels.iter().enumerate().skip(1) {
+            p.set_i32("u_source", level as i32 - 1);
+            self.tri.draw_to(fb);
+        }
+    }
+
+    fn gtao(&self, input: &AoInput) {
+        let (t, s) = (self.targets.as_ref().expect("made by passes"), &self.settings);
+        let mut defines = vec![
+            ("SLICES", s.slices.to_string()),
+            ("STEPS", s.steps.to_string()),
+            ("BASE_LEVEL", self.base_level().to_string()),
+        ];
+        if input.normals.is_some() {
+            defines.push(("NORMALS", "1".to_string()));
+        }
+        let p = self.program("ao/gtao.glsl", &defines).bind();
+        t.depth.bind(0);
+        p.set_i32("u_depth", 0);
+        if let Some(n) = input.normals {
+            n.bind(1);
+            p.set_i32("u_normals", 1);
+        }
+        let m = input.projection;
+        p.set_vec4("u_proj", glam::Vec4::new(m.x_axis.x, m.y_axis.y, m.z_axis.x, m.z_axis.y));
+        p.set_f32("u_radius", s.radius);
+        p.set_f32("u_falloff", s.falloff);
+        p.set_f32("u_far_cap", FAR_CAP);
+        p.set_f32("u_max_level", (t.levels.len() - 1) as f32);
+        self.tri.draw_to(&t.raw);
+    }
+}
+
+/// Levels of the depth chain for `size` (at least 1).
+fn depth_levels((w, h): (u32, u32)) -> u32 {
+    DEPTH_LEVELS.min(glfx_gl::texture::mip_count(w, h)).max(1)
+}
+
+/// The depth chain of `size` (up to [`DEPTH_LEVELS`] levels), the raw AO at `base`'s level
+/// size and the R8 result.
+fn targets(ctx: &Context, (w, h): (u32, u32), base: u32) -> Result<Targets> {
+    let levels = depth_levels((w, h));
+    let desc = TextureDesc { mip_levels: levels, filter: Filter::Nearest, wrap: Wrap::Clamp, ..TextureDesc::target(w, h, TextureFormat::R32f, "ao-depth") };
+    let depth = Texture2D::new(ctx, &desc)?;
+    let fbs: Result<Vec<Framebuffer>> =
+        (0..levels).map(|l| Ok(Framebuffer::mip_level(ctx, &depth, l, &format!("ao-depth-{l}"))?)).collect();
+    let (rw, rh) = depth.level_size(base.min(levels - 1));
+    let raw = Framebuffer::color_target(ctx, rw, rh, TextureFormat::R16f, "ao-raw")?;
+    let out = Framebuffer::color_target(ctx, w, h, TextureFormat::R8, "ao")?;
+    Ok(Targets { levels: fbs?, depth, raw, out })
+}
