@@ -139,6 +139,7 @@ fn apply_debug_flag(views: &[DebugView], r: &mut Renderer) -> Result<()> {
             DebugView::Uvs => r.debug.vertex = Some(A::Uv),
             DebugView::Tbn => r.debug.tbn = true,
             DebugView::Buffers => r.debug.buffers = true,
+            DebugView::Ao => r.debug.ao = true,
         }
     }
     Ok(())

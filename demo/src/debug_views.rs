@@ -20,6 +20,8 @@ pub struct DebugViews {
     pub hud: bool,
     /// The intermediate-buffer overlay.
     pub buffers: bool,
+    /// The AO term full screen, linearly (code = 255 × AO), over the frame.
+    pub ao: bool,
     vertex_view: Option<VertexView>,
     tbn_lines: Option<TbnLines>,
     text: Option<TextOverlay>,
@@ -67,6 +69,18 @@ impl DebugViews {
             self.tbn_lines.as_ref().expect("created above").draw(gpu, vp, length);
         }
         Ok(replaced)
+    }
+
+    /// Draws `ao` over all of `target`, linearly: the frame's pixels are the AO buffer's codes.
+    pub fn draw_ao(&mut self, ctx: &Context, target: &Framebuffer, ao: &Texture2D) -> Result<()> {
+        if self.overlay.is_none() {
+            self.overlay = Some(BufferOverlay::new(ctx)?);
+        }
+        let (w, h) = target.size();
+        target.bind();
+        self.overlay.as_ref().expect("created above").draw(ao, [0, 0, w, h], OverlayMode::Depth { power: 1.0 });
+        target.bind();
+        Ok(())
     }
 
     /// Draws the buffer thumbnails (bottom row) and the text overlay into `target`.

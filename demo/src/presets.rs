@@ -1,5 +1,6 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
+use glfx_effects::ao::AoSettings;
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::shadow::ShadowSettings;
@@ -25,6 +26,8 @@ pub struct Preset {
     /// The anti-aliasing method (`--aa` overrides it), picked by the measurements in
     /// docs/effects/aa.md.
     pub aa: Aa,
+    /// Ambient occlusion, when `--effects ao` turns it on (`--ao-radius`, `--ao-falloff`).
+    pub ao: AoSettings,
 }
 
 /// Each preset's anti-aliasing method, by name (low, medium, high, ultra), as measured in
@@ -43,11 +46,11 @@ impl Preset {
             PresetName::High => 0.5,
             PresetName::Ultra => 0.0,
         };
-        let (quality, shadow, hdr_format) = match name {
-            PresetName::Low => (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f),
-            PresetName::Medium => (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f),
-            PresetName::High => (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f),
-            PresetName::Ultra => (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f),
+        let (quality, shadow, hdr_format, ao) = match name {
+            PresetName::Low => (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f, AoSettings::LOW),
+            PresetName::Medium => (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f, AoSettings::MEDIUM),
+            PresetName::High => (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f, AoSettings::HIGH),
+            PresetName::Ultra => (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f, AoSettings::ULTRA),
         };
         // Every post stage at this quality (the chain's registry lists them).
         let mut post = PostSettings::preset(quality);
@@ -56,7 +59,7 @@ impl Preset {
             post.set(ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..s.clone() });
         }
         let aa = Aa::from_name(AA[name as usize]).unwrap_or(Aa::NONE);
-        Preset { shadow, post, hdr_format, lod_error_px, aa }
+        Preset { shadow, post, hdr_format, lod_error_px, aa, ao }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
@@ -66,6 +69,8 @@ impl Preset {
         if let Some(px) = args.lod {
             p.lod_error_px = px;
         }
+        p.ao.radius = args.ao_radius.unwrap_or(p.ao.radius);
+        p.ao.falloff = args.ao_falloff.unwrap_or(p.ao.falloff);
         if args.scene == SceneName::Spheres && args.model.is_none() {
             // The benchmark scene is specified with 2048² shadow maps (per cascade).
             p.shadow.map_size = if p.shadow.cascades == 1 { 2048 } else { 4096 };

@@ -4,6 +4,7 @@ use anyhow::Result;
 use glfx_core::{Camera, Scene};
 use glfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
 
+use glfx_effects::ao::{Ao, AoInput};
 use glfx_effects::debug::OverlayMode;
 use glfx_effects::hdr::{HdrTarget, MsaaResolve, MsaaTarget};
 use glfx_effects::motion::{MotionCameras, MotionVectors};
@@ -27,6 +28,8 @@ pub struct Features {
     pub normal_maps: bool,
     /// Sun shadows.
     pub shadows: bool,
+    /// Ambient occlusion (a depth prepass, GTAO, the lit pass's ambient term).
+    pub ao: bool,
     /// The post chain's stages.
     pub post: PostFeatures,
     /// Samples per pixel of the lit pass (1: no MSAA).
@@ -41,7 +44,8 @@ impl Features {
         for (i, e) in STAGES.iter().enumerate() {
             post = post.set(e.info.name, has(Effect::Stage(i))).expect("a registered name");
         }
-        Features { lighting: true, normal_maps: has(Effect::NormalMaps), shadows: has(Effect::Shadows), post, msaa: 1 }
+        let (normal_maps, shadows, ao) = (has(Effect::NormalMaps), has(Effect::Shadows), has(Effect::Ao));
+        Features { lighting: true, normal_maps, shadows, ao, post, msaa: 1 }
     }
 
     /// From `--effects` with the anti-aliasing method `aa` (replacing any in the list).
@@ -88,6 +92,7 @@ impl Features {
         match e {
             Effect::NormalMaps => self.normal_maps = !self.normal_maps,
             Effect::Shadows => self.shadows = !self.shadows,
+            Effect::Ao => self.ao = !self.ao,
             Effect::Stage(i) => {
                 let name = STAGES[i].info.name;
                 self.post = self.post.set(name, !self.post.has_name(name)).expect("a registered name");
@@ -128,6 +133,8 @@ pub struct Renderer {
     motion: Option<MotionVectors>,
     /// The lit pass's multisampled target while `features.msaa > 1`.
     msaa: Option<MsaaTarget>,
+    /// Ambient occlusion, made when `features.ao` first turns it on.
+    ao: Option<Ao>,
     /// How MSAA samples resolve (docs/effects/aa.md measures both).
     pub msaa_resolve: MsaaResolve,
     /// Whether TAA gets moving objects' motion vectors (off: everything reprojects with the
@@ -182,6 +189,7 @@ impl Renderer {
             frame: 0,
             motion: None,
             msaa: None,
+            ao: None,
             msaa_resolve: MSAA_RESOLVE,
             motion_vectors: true,
             previous: None,
@@ -214,6 +222,9 @@ impl Renderer {
         }
         if let Some(m) = &mut self.msaa {
             m.resize(size)?;
+        }
+        if let Some(a) = &mut self.ao {
+            a.resize(size)?;
         }
         self.ldr = ldr_target(&self.ctx, size)?;
         Ok(())
@@ -273,14 +284,27 @@ impl Renderer {
         self.pbr.set_display_output(display.as_ref())?;
         let shadows = self.shadow_pass(scene, camera)?;
         let shadow = self.shadow.as_ref().filter(|_| shadows).map(|s| s as &dyn ShadowSource);
-        let frame = Frame { scene, camera: &jittered, shadow };
         let sun = scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting);
+        let ao_on = self.features.ao && self.features.lighting;
+        if ao_on && self.ao.is_none() {
+            self.ao = Some(Ao::new(&self.ctx, self.size, self.preset.ao.clone())?);
+        }
+        if let Some(a) = self.ao.as_mut().filter(|_| ao_on) {
+            a.set_settings(self.preset.ao.clone())?;
+        }
         let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);
+        let ao = self.ao.as_mut().filter(|_| ao_on);
         if let Some(t) = &display {
             // Nothing between the lit pass and the display: the lit and sky shaders tone-map
             // into the LDR target; no HDR target, no tone-mapping pass.
             let ldr = &self.ldr;
             self.timer.time("clear", || ldr.clear([0.0, 0.0, 0.0, 1.0]));
+            let mut frame = Frame::new(scene, &jittered, shadow);
+            let timer = &mut self.timer;
+            if let Some(ao) = ao {
+                frame.ao = ao_pass(timer, pbr, gpu, ao, &frame, ldr, ldr.depth())?;
+                frame.depth_prepass = true;
+            }
             self.timer.time("lit", || pbr.render(gpu, &frame, ldr))?;
             self.timer.time("sky", || sky.draw(ldr, &jittered, sun, Some(t)))?;
         } else {
@@ -292,6 +316,14 @@ impl Renderer {
                 None => (hdr.framebuffer(), &|| hdr.clear_to(SKY_CLEAR)),
             };
             self.timer.time("clear", clear);
+            let mut frame = Frame::new(scene, &jittered, shadow);
+            if let Some(ao) = ao {
+                // Under MSAA the prepass fills the single-sample HDR depth for the AO only (the
+                // resolve overwrites it); otherwise the lit pass tests against it.
+                let timer = &mut self.timer;
+                frame.ao = ao_pass(timer, pbr, gpu, ao, &frame, hdr.framebuffer(), Some(hdr.depth()))?;
+                frame.depth_prepass = msaa.is_none();
+            }
             self.timer.time("lit", || pbr.render(gpu, &frame, scene_fb))?;
             self.timer.time("sky", || sky.draw(scene_fb, &jittered, sun, None))?;
             if let Some(m) = self.msaa.as_mut() {
@@ -365,6 +397,9 @@ impl Renderer {
             blit(self.hdr.framebuffer(), self.ldr.id(), self.ldr.size(), gl::DEPTH_BUFFER_BIT, gl::NEAREST);
         }
         self.debug.draw_scene_views(&self.ctx, &self.gpu, &vp, &self.ldr)?;
+        if let Some(ao) = self.ao.as_ref().filter(|_| self.debug.ao && self.features.ao).and_then(Ao::texture) {
+            self.debug.draw_ao(&self.ctx, &self.ldr, ao)?;
+        }
         let mut shown = Vec::new();
         if let Some(s) = self.shadow.as_ref().filter(|_| shadows) {
             shown.push(Shown {
@@ -412,6 +447,22 @@ impl Renderer {
 /// The chain's intermediate buffers for the debug overlay (each stage names its own).
 fn post_shown(post: &PostChain) -> Vec<Shown<'_>> {
     post.debug_textures().into_iter().map(|d| Shown { name: d.name, texture: d.texture, mode: d.mode }).collect()
+}
+
+/// The depth prepass into `target` (whose depth is `depth`) and the AO of it; the AO texture.
+fn ao_pass<'a>(
+    timer: &mut PassTimer,
+    pbr: &mut Pbr,
+    gpu: &GpuScene,
+    ao: &'a mut Ao,
+    frame: &Frame,
+    target: &Framebuffer,
+    depth: Option<&Texture2D>,
+) -> Result<Option<&'a Texture2D>> {
+    let Some(depth) = depth else { return Ok(None) };
+    timer.time("depth-prepass", || pbr.render_depth(gpu, frame, target))?;
+    let input = AoInput { depth: SceneDepth::standard(depth), projection: frame.camera.projection(), normals: None };
+    Ok(timer.time("ao", || ao.render(&input))?)
 }
 
 /// Blits all of `src` onto framebuffer `dst` (0 = the window) scaled to `w` x `h`.

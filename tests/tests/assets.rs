@@ -36,10 +36,7 @@ fn missing_textures_fall_back_and_the_frame_renders() {
         let depth = Texture2D::new(ctx, &GlDesc::target(64, 64, TextureFormat::Depth24, "d")).unwrap();
         let fb = Framebuffer::new(ctx, vec![color], Some(depth), "fb").unwrap();
         fb.clear([0.0; 4]);
-        Pbr::new(ctx, PbrSettings::HIGH)
-            .unwrap()
-            .render(&gpu, &Frame { scene: &s, camera: &s.camera, shadow: None }, &fb)
-            .unwrap();
+        Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &Frame::new(&s, &s.camera, None), &fb).unwrap();
         let px = fb.read_rgba_f32(0);
         let lit = px.chunks(4).filter(|p| p[0] > p[2] && p[0] > 0.05).count();
         assert!(lit > 300, "the cube renders with its scalar albedo ({lit} reddish pixels)");

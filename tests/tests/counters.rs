@@ -30,7 +30,7 @@ fn lit_frame_counts(ctx: &glfx_gl::Context, n: usize) -> GlCounters {
     let gpu = GpuScene::new(ctx, &scene).unwrap();
     let mut pbr = Pbr::new(ctx, PbrSettings { shadows: false, ..PbrSettings::HIGH }).unwrap();
     let hdr = HdrTarget::new(ctx, (64, 64), HdrFormat::Rgba16f).unwrap();
-    let frame = Frame { scene: &scene, camera: &scene.camera, shadow: None };
+    let frame = Frame::new(&scene, &scene.camera, None);
     for _ in 0..2 {
         pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
     }
@@ -99,7 +99,7 @@ fn view_culling_draws_fewer_objects_and_the_same_frame() {
         scene.camera = Camera::looking_at(Vec3::new(0.0, 6.0, 12.0), Vec3::new(0.0, 0.0, 2.0), 1.0, 1.0, 0.1, 500.0);
         let gpu = GpuScene::new(ctx, &scene).unwrap();
         let hdr = HdrTarget::new(ctx, (128, 128), HdrFormat::Rgba16f).unwrap();
-        let frame = Frame { scene: &scene, camera: &scene.camera, shadow: None };
+        let frame = Frame::new(&scene, &scene.camera, None);
         let render = |cull_objects: bool| {
             let mut pbr = Pbr::new(ctx, PbrSettings { shadows: false, cull_objects, ..PbrSettings::HIGH }).unwrap();
             hdr.clear_to([0.0, 0.0, 0.0, 1.0]);

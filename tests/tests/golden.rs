@@ -53,7 +53,7 @@ fn lit_shadowed_tonemapped_scene_matches_its_golden() {
         assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
         let hdr = HdrTarget::new(ctx, (SIZE, SIZE), HdrFormat::Rgba16f).unwrap();
         hdr.clear_to([0.3, 0.4, 0.6, 1.0]);
-        let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+        let frame = Frame::new(&s, &s.camera, Some(&shadow as &dyn ShadowSource));
         Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &frame, hdr.framebuffer()).unwrap();
         let out = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, TextureFormat::Rgba8, "ldr")).unwrap();
         let out = Framebuffer::new(ctx, vec![out], None, "ldr").unwrap();
@@ -78,7 +78,7 @@ fn display_output_matches_the_tone_mapping_pass() {
         let gpu = GpuScene::new(ctx, &s).unwrap();
         let mut shadow = ShadowMap::new(ctx, ShadowSettings::MEDIUM).unwrap();
         assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
-        let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+        let frame = Frame::new(&s, &s.camera, Some(&shadow as &dyn ShadowSource));
         let ldr = |format, label: &str| {
             let c = Texture2D::new(ctx, &TextureDesc::target(SIZE, SIZE, format, label)).unwrap();
             let d =

@@ -47,7 +47,7 @@ fn frame(ctx: &Context, s: &Scene, max_error_px: f32) -> (Vec<u8>, usize) {
     assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
     let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
     hdr.clear_to([0.3, 0.4, 0.6, 1.0]);
-    let frame = Frame { scene: s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+    let frame = Frame::new(s, &s.camera, Some(&shadow as &dyn ShadowSource));
     Pbr::new(ctx, PbrSettings::HIGH).unwrap().render(&gpu, &frame, hdr.framebuffer()).unwrap();
     let out = Texture2D::new(ctx, &TextureDesc::target(W, H, TextureFormat::Rgba8, "ldr")).unwrap();
     let out = Framebuffer::new(ctx, vec![out], None, "ldr").unwrap();

@@ -55,7 +55,7 @@ fn render(ctx: &glfx_gl::Context, s: &Scene, normal_maps: bool) -> Vec<f32> {
     fb.clear([0.0; 4]);
     let gpu = GpuScene::new(ctx, s).unwrap();
     let mut pbr = Pbr::new(ctx, PbrSettings { normal_maps, ..PbrSettings::HIGH }).unwrap();
-    pbr.render(&gpu, &Frame { scene: s, camera: &s.camera, shadow: None }, &fb).unwrap();
+    pbr.render(&gpu, &Frame::new(s, &s.camera, None), &fb).unwrap();
     fb.read_rgba_f32(0)
 }
 

@@ -108,7 +108,7 @@ fn render(ctx: &glfx_gl::Context, scene: &Scene, size: u32, settings: PbrSetting
     fb.clear([0.0; 4]);
     let gpu = GpuScene::new(ctx, scene).unwrap();
     let mut pbr = Pbr::new(ctx, settings).unwrap();
-    pbr.render(&gpu, &Frame { scene, camera: &scene.camera, shadow: None }, &fb).unwrap();
+    pbr.render(&gpu, &Frame::new(scene, &scene.camera, None), &fb).unwrap();
     fb.read_rgba_f32(0)
 }
 
@@ -207,7 +207,7 @@ fn batching_groups_by_material_and_matches_per_object_draws() {
             let mut one = s.clone();
             one.items = vec![*item];
             let g = GpuScene::new(ctx, &one).unwrap();
-            pbr.render(&g, &Frame { scene: &one, camera: &one.camera, shadow: None }, &fb).unwrap();
+            pbr.render(&g, &Frame::new(&one, &one.camera, None), &fb).unwrap();
         }
         let reference = fb.read_rgba_f32(0);
         let differing = batched.chunks(4).zip(reference.chunks(4)).filter(|(a, b)| a != b).count();

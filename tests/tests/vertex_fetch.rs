@@ -119,13 +119,13 @@ fn build_geometry_passes(ctx: &glfx_gl::Context) -> Vec<Shader> {
     for settings in [ShadowSettings::LOW, ShadowSettings::MEDIUM, ShadowSettings::HIGH, ShadowSettings::ULTRA] {
         let mut shadow = ShadowMap::new(ctx, settings).unwrap();
         assert!(shadow.render(&gpu, &s.sun.unwrap(), &s.camera));
-        let frame = Frame { scene: &s, camera: &s.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+        let frame = Frame::new(&s, &s.camera, Some(&shadow as &dyn ShadowSource));
         let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
         pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
         lit.push(pbr);
         shadows.push(shadow);
     }
-    let frame = Frame { scene: &s, camera: &s.camera, shadow: None };
+    let frame = Frame::new(&s, &s.camera, None);
     let mut unlit = Pbr::new(ctx, PbrSettings::UNLIT).unwrap();
     unlit.render(&gpu, &frame, hdr.framebuffer()).unwrap();
     let vp = s.camera.view_projection();

@@ -80,7 +80,7 @@ pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
         naive: Default::default(),
     };
     for i in 0..WARMUP + 15 {
-        let frame = glfx_effects::pbr::Frame { scene: &scene, camera: &scene.camera, shadow: None };
+        let frame = glfx_effects::pbr::Frame::new(&scene, &scene.camera, None);
         let (b, bc) = counted(|| Ok(pbr.render(&gpu, &frame, &target)?))?;
         let (l, lc) = counted(|| {
             naive_loop(&naive, &gpu, &scene, &target);

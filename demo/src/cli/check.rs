@@ -36,13 +36,29 @@ pub fn exposure(s: &str) -> Result<f32, UsageError> {
     Ok(v)
 }
 
-/// `--lod`: a screen-space error bound in pixels, 0 (full detail) to 16.
-pub fn lod(s: &str) -> Result<f32, UsageError> {
-    let v: f32 = number("--lod", s)?;
-    if !(0.0..=16.0).contains(&v) {
-        return Err(usage!("--lod '{s}': must be within 0..=16 pixels (0: full detail)"));
+/// A number within `range`; out of it, an error naming the flag, the value and `what` the
+/// range is (`"0..=16 pixels (0: full detail)"`).
+fn within(flag: &str, s: &str, range: std::ops::RangeInclusive<f32>, what: &str) -> Result<f32, UsageError> {
+    let v: f32 = number(flag, s)?;
+    if !range.contains(&v) {
+        return Err(usage!("{flag} '{s}': must be within {what}"));
     }
     Ok(v)
+}
+
+/// `--lod`: a screen-space error bound in pixels, 0 (full detail) to 16.
+pub fn lod(s: &str) -> Result<f32, UsageError> {
+    within("--lod", s, 0.0..=16.0, "0..=16 pixels (0: full detail)")
+}
+
+/// `--ao-radius`: the AO's world-space radius in metres, within `AoSettings`' range.
+pub fn ao_radius(s: &str) -> Result<f32, UsageError> {
+    within("--ao-radius", s, 0.01..=100.0, "0.01..=100 metres")
+}
+
+/// `--ao-falloff`: the share of the AO radius over which an occluder fades, 0 to 1.
+pub fn ao_falloff(s: &str) -> Result<f32, UsageError> {
+    within("--ao-falloff", s, 0.0..=1.0, "0..=1 (0: a hard cutoff at the radius)")
 }
 
 /// `--gamma`: `srgb` or a number in [`GAMMA_RANGE`].

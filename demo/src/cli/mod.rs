@@ -62,6 +62,10 @@ pub struct Args {
     pub exposure: f32,
     /// `--lod`: the level-of-detail error bound in pixels (None: the preset's; 0: full detail).
     pub lod: Option<f32>,
+    /// `--ao-radius`: the AO radius in metres (None: the preset's).
+    pub ao_radius: Option<f32>,
+    /// `--ao-falloff`: the AO falloff (None: the preset's).
+    pub ao_falloff: Option<f32>,
     pub gamma: Gamma,
     pub camera: Option<[f32; 5]>,
     pub headless: bool,
@@ -99,6 +103,8 @@ impl Default for Args {
             tonemap: None,
             exposure: 1.0,
             lod: None,
+            ao_radius: None,
+            ao_falloff: None,
             gamma: Gamma::Srgb,
             camera: None,
             headless: false,
@@ -156,6 +162,8 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("exposure") => a.exposure = check::exposure(&text(&mut p, "--exposure")?)?,
             Long("lod") => a.lod = Some(check::lod(&text(&mut p, "--lod")?)?),
             Long("gamma") => a.gamma = check::gamma(&text(&mut p, "--gamma")?)?,
+            Long("ao-radius") => a.ao_radius = Some(check::ao_radius(&text(&mut p, "--ao-radius")?)?),
+            Long("ao-falloff") => a.ao_falloff = Some(check::ao_falloff(&text(&mut p, "--ao-falloff")?)?),
             Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
             Long("headless") => a.headless = true,
             Long("frames") => a.frames = Some(check::frames(&text(&mut p, "--frames")?)?),
@@ -211,6 +219,9 @@ OPTIONS:
         --tonemap <OP>        {tonemaps}
         --exposure <X>        exposure multiplier (default 1)
         --lod <PX>            level-of-detail error bound in pixels (0: full detail; default: the preset's)
+        --ao-radius <M>       ambient occlusion radius in metres (with --effects ao; default 0.5)
+        --ao-falloff <F>      share of the radius over which an occluder fades, 0..=1 (0: exactly the
+                              cosine-weighted visibility within the radius; default 0.3)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
         --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)

@@ -88,6 +88,7 @@ named!(
         Tbn = "tbn",
         Buffers = "buffers",
         NanInf = "naninf",
+        Ao = "ao",
     }
 );
 
@@ -122,6 +123,8 @@ pub enum Effect {
     NormalMaps,
     /// Sun shadows.
     Shadows,
+    /// Ambient occlusion (GTAO from a depth prepass) on the ambient term.
+    Ao,
     /// The post-chain stage of this index in `STAGES`.
     Stage(usize),
 }
@@ -129,7 +132,7 @@ pub enum Effect {
 impl Effect {
     /// Every effect, in `--help` order: the renderer's, then the chain's stages.
     pub fn every() -> impl Iterator<Item = Effect> {
-        [Effect::NormalMaps, Effect::Shadows].into_iter().chain((0..STAGES.len()).map(Effect::Stage))
+        [Effect::NormalMaps, Effect::Shadows, Effect::Ao].into_iter().chain((0..STAGES.len()).map(Effect::Stage))
     }
 
     /// The effect's name.
@@ -137,6 +140,7 @@ impl Effect {
         match self {
             Effect::NormalMaps => "normal-maps",
             Effect::Shadows => "shadows",
+            Effect::Ao => "ao",
             Effect::Stage(i) => STAGES[i].info.name,
         }
     }
@@ -166,10 +170,12 @@ pub fn all_effects() -> Vec<Effect> {
     Effect::every().filter(|e| e.group().is_none()).collect()
 }
 
-/// The default of `--effects`: the renderer's effects and the stages that are on by default.
+/// The default of `--effects`: the renderer's effects but AO, and the stages that are on by
+/// default. AO is off: on llvmpipe it costs about as much as the lit pass (docs/effects/ao.md).
 pub fn default_effects() -> Vec<Effect> {
     let on = |e: &Effect| match *e {
         Effect::Stage(i) => STAGES[i].info.on_by_default && STAGES[i].info.group.is_none(),
+        Effect::Ao => false,
         _ => true,
     };
     Effect::every().filter(on).collect()

@@ -7,9 +7,10 @@
 //! 3. **GTAO** ([`AoSettings::slices`] directions, [`AoSettings::steps`] samples each way, at
 //!    full or half resolution): per slice the two horizons within the world-space radius, the
 //!    cosine-weighted visibility between them integrated analytically ([`math`]);
-//! 4. **denoise**: a depth-aware 4×4 box that averages the per-pixel rotation pattern away and
-//!    upsamples half-resolution AO, then intensity and power, into an R8 texture of the scene's
-//!    size (255 = unoccluded).
+//! 4. **denoise**: a depth-aware 4×4 box at the estimate's resolution that averages the
+//!    per-pixel rotation pattern away;
+//! 5. (half resolution) **upsample** by depth to the scene's size; then intensity and power,
+//!    into an R8 texture of the scene's size (255 = unoccluded).
 //!
 //! Normals come from the depth (the smaller one-sided difference on each axis, as Filament's
 //! SAO reconstructs them) unless the caller has view-space normals ([`AoInput::normals`]).
@@ -41,6 +42,8 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("ao/downsample.glsl", include_str!("downsample.glsl")),
     ("ao/gtao.glsl", include_str!("gtao.glsl")),
     ("ao/denoise.glsl", include_str!("denoise.glsl")),
+    ("ao/upsample.glsl", include_str!("upsample.glsl")),
+    ("ao/shape.glsl", include_str!("shape.glsl")),
 ];
 
 /// Levels of the depth MIP chain, at most.
@@ -65,6 +68,8 @@ struct Targets {
     levels: Vec<Framebuffer>,
     depth: Texture2D,
     raw: Framebuffer,
+    /// The denoised AO at half resolution, before the upsample (none at full resolution).
+    denoised: Option<Framebuffer>,
     out: Framebuffer,
 }
 
@@ -142,7 +147,7 @@ impl Ao {
     fn build(&mut self, reversed: bool, normals: bool) -> Result<()> {
         let s = &self.settings;
         let base = self.base_level().to_string();
-        let gtao = vec![
+        let gtao: Vec<(&str, String)> = vec![
             ("SLICES", s.slices.to_string()),
             ("STEPS", s.steps.to_string()),
             ("BASE_LEVEL", base.clone()),
@@ -150,7 +155,8 @@ impl Ao {
         let mut variants = vec![
             ("ao/linearize.glsl", if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() }),
             ("ao/downsample.glsl", Vec::new()),
-            ("ao/denoise.glsl", vec![("BASE_LEVEL", base)]),
+            ("ao/denoise.glsl", denoise_defines(self.base_level())),
+            ("ao/upsample.glsl", Vec::new()),
         ];
         let mut with_normals = gtao.clone();
         with_normals.push(("NORMALS", "1".to_string()));
@@ -200,15 +206,27 @@ impl Ao {
         self.depth_chain(input, reversed);
         self.gtao(input);
         let t = self.targets.as_ref().expect("made above");
-        let base = self.base_level().to_string();
-        let p = self.program("ao/denoise.glsl", &[("BASE_LEVEL", base)]).bind();
+        let out = output.unwrap_or(&t.out);
+        let p = self.program("ao/denoise.glsl", &denoise_defines(self.base_level())).bind();
         t.raw.color(0).bind(0);
         p.set_i32("u_ao", 0);
         t.depth.bind(1);
         p.set_i32("u_depth", 1);
         p.set_f32("u_intensity", self.settings.intensity);
         p.set_f32("u_power", self.settings.power);
-        self.tri.draw_to(output.unwrap_or(&t.out));
+        let Some(denoised) = &t.denoised else {
+            self.tri.draw_to(out);
+            return Ok(());
+        };
+        self.tri.draw_to(denoised);
+        let p = self.program("ao/upsample.glsl", &[]).bind();
+        denoised.color(0).bind(0);
+        p.set_i32("u_ao", 0);
+        t.depth.bind(1);
+        p.set_i32("u_depth", 1);
+        p.set_f32("u_intensity", self.settings.intensity);
+        p.set_f32("u_power", self.settings.power);
+        self.tri.draw_to(out);
         Ok(())
     }
 
@@ -258,6 +276,16 @@ impl Ao {
     }
 }
 
+/// The denoise's variant: at full resolution it writes the result (`FINAL`), at half the
+/// upsample does.
+fn denoise_defines(base: u32) -> Vec<(&'static str, String)> {
+    let mut d = vec![("BASE_LEVEL", base.to_string())];
+    if base == 0 {
+        d.push(("FINAL", "1".to_string()));
+    }
+    d
+}
+
 /// Levels of the depth chain for `size` (at least 1).
 fn depth_levels((w, h): (u32, u32)) -> u32 {
     DEPTH_LEVELS.min(glfx_gl::texture::mip_count(w, h)).max(1)
@@ -273,6 +301,11 @@ fn targets(ctx: &Context, (w, h): (u32, u32), base: u32) -> Result<Targets> {
         (0..levels).map(|l| Ok(Framebuffer::mip_level(ctx, &depth, l, &format!("ao-depth-{l}"))?)).collect();
     let (rw, rh) = depth.level_size(base.min(levels - 1));
     let raw = Framebuffer::color_target(ctx, rw, rh, TextureFormat::R16f, "ao-raw")?;
+    let denoised = if base.min(levels - 1) > 0 {
+        Some(Framebuffer::color_target(ctx, rw, rh, TextureFormat::R16f, "ao-denoised")?)
+    } else {
+        None
+    };
     let out = Framebuffer::color_target(ctx, w, h, TextureFormat::R8, "ao")?;
-    Ok(Targets { levels: fbs?, depth, raw, out })
+    Ok(Targets { levels: fbs?, depth, raw, denoised, out })
 }

@@ -57,7 +57,8 @@ pub trait ShadowSource {
 }
 
 /// GLSL files of this module, by logical name.
-pub(crate) const SHADERS: &[(&str, &str)] = &[("pbr/pbr.glsl", include_str!("pbr.glsl"))];
+pub(crate) const SHADERS: &[(&str, &str)] =
+    &[("pbr/pbr.glsl", include_str!("pbr.glsl")), ("pbr/depth.glsl", include_str!("depth.glsl"))];
 
 /// Texture units used by the lit program.
 pub mod units {
@@ -71,6 +72,8 @@ pub mod units {
     pub const METALLIC: u32 = 3;
     /// Shadow map.
     pub const SHADOW: u32 = 4;
+    /// Ambient occlusion.
+    pub const AO: u32 = 5;
 }
 
 /// What one lit frame needs besides the geometry.
@@ -81,6 +84,19 @@ pub struct Frame<'a> {
     pub camera: &'a Camera,
     /// The sun's shadow map, when shadows are on and the sun is up.
     pub shadow: Option<&'a dyn ShadowSource>,
+    /// Ambient occlusion of this view (R, 1 = unoccluded, the target's size, e.g.
+    /// [`crate::ao::Ao::render`]'s): it darkens the ambient term only, never a light's.
+    pub ao: Option<&'a glfx_gl::Texture2D>,
+    /// The target's depth already holds this view's geometry ([`Pbr::render_depth`]): the lit
+    /// pass then tests `GL_LEQUAL` without writing depth, so each pixel is shaded once.
+    pub depth_prepass: bool,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame with no ambient occlusion and no depth prepass.
+    pub fn new(scene: &'a Scene, camera: &'a Camera, shadow: Option<&'a dyn ShadowSource>) -> Frame<'a> {
+        Frame { scene, camera, shadow, ao: None, depth_prepass: false }
+    }
 }
 
 /// The frame-level half of a program variant: the same for every draw group of a frame.
@@ -90,6 +106,8 @@ struct SceneVariant {
     sun: bool,
     points: usize,
     shadow: Vec<(&'static str, String)>,
+    /// The ambient term reads the AO texture.
+    ao: bool,
     /// The tone mapper's defines when the pass writes display colour.
     display: Vec<(&'static str, String)>,
 }
@@ -104,6 +122,8 @@ pub struct Pbr {
     display: Option<(crate::tonemap::TonemapSettings, Vec<(&'static str, String)>)>,
     /// Objects the last [`Pbr::render`] drew (after view culling).
     drawn: usize,
+    /// The depth prepass's program, built on first use.
+    depth: Option<Shader>,
 }
 
 impl Pbr {
@@ -112,7 +132,7 @@ impl Pbr {
         settings.validate()?;
         let _state = ctx.guard();
         crate::register_shaders(ctx);
-        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new(), display: None, drawn: 0 })
+        Ok(Pbr { ctx: ctx.clone(), settings, programs: HashMap::new(), display: None, drawn: 0, depth: None })
     }
 
     /// With `Some(tonemap)`, the pass tone-maps and encodes in its own shader and writes display
@@ -172,7 +192,7 @@ impl Pbr {
             _ => Vec::new(),
         };
         let display = self.display.as_ref().map(|(_, d)| d.clone()).unwrap_or_default();
-        SceneVariant { lit, sun, points, shadow, display }
+        SceneVariant { lit, sun, points, shadow, ao: lit && frame.ao.is_some(), display }
     }
 
     /// The maps a group samples under the current settings.
@@ -197,6 +217,9 @@ impl Pbr {
             defines.push(("HAS_SUN", String::new()));
         }
         defines.push(("NUM_POINT_LIGHTS", scene.points.to_string()));
+        if scene.ao {
+            defines.push(("HAS_AO", String::new()));
+        }
         defines.extend(scene.shadow.iter().cloned());
         defines.extend(scene.display.iter().cloned());
         let shader = crate::shader(&self.ctx, "pbr/pbr.glsl", &defines)?;
@@ -215,10 +238,11 @@ impl Pbr {
         let _state = self.ctx.guard();
         let _g = glfx_gl::DebugGroup::new("pbr");
         target.bind();
+        let (func, write) = if frame.depth_prepass { (gl::LEQUAL, gl::FALSE) } else { (gl::LESS, gl::TRUE) };
         unsafe {
             gl::Enable(gl::DEPTH_TEST);
-            gl::DepthFunc(gl::LESS);
-            gl::DepthMask(gl::TRUE);
+            gl::DepthFunc(func);
+            gl::DepthMask(write);
             gl::Enable(gl::CULL_FACE);
             gl::CullFace(gl::BACK);
             gl::Disable(gl::BLEND);
@@ -255,6 +279,46 @@ impl Pbr {
         unsafe {
             gl::Disable(gl::CULL_FACE);
             gl::Disable(gl::FRAMEBUFFER_SRGB);
+            gl::DepthMask(gl::TRUE);
+            gl::DepthFunc(gl::LESS);
+        }
+        Ok(())
+    }
+
+    /// The depth prepass: every group `render` would draw (the same culling and levels), depth
+    /// only, into `target`'s depth, for an effect that needs the view's depth before the lit
+    /// pass (ambient occlusion); `render` with [`Frame::depth_prepass`] then shades each pixel
+    /// once. Colour is not written.
+    pub fn render_depth(&mut self, gpu: &GpuScene, frame: &Frame, target: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
+        let _g = glfx_gl::DebugGroup::new("depth-prepass");
+        if self.depth.is_none() {
+            self.depth = Some(crate::shader(&self.ctx, "pbr/depth.glsl", &[])?);
+        }
+        target.bind();
+        unsafe {
+            gl::Enable(gl::DEPTH_TEST);
+            gl::DepthFunc(gl::LESS);
+            gl::DepthMask(gl::TRUE);
+            gl::Enable(gl::CULL_FACE);
+            gl::CullFace(gl::BACK);
+            gl::Disable(gl::BLEND);
+            gl::ColorMask(gl::FALSE, gl::FALSE, gl::FALSE, gl::FALSE);
+        }
+        gpu.bind();
+        let view_projection = frame.camera.view_projection();
+        let program = self.depth.as_ref().expect("built above").bind();
+        program.set_mat4("u_view_proj", &view_projection);
+        for group in gpu.groups() {
+            if self.settings.cull_objects {
+                gpu.draw_group_in(group, &view_projection);
+            } else {
+                gpu.draw_group(group);
+            }
+        }
+        unsafe {
+            gl::ColorMask(gl::TRUE, gl::TRUE, gl::TRUE, gl::TRUE);
+            gl::Disable(gl::CULL_FACE);
         }
         Ok(())
     }
@@ -278,6 +342,10 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
         if let Some(s) = frame.shadow {
             s.bind_uniforms(p, units::SHADOW);
         }
+    }
+    if let (true, Some(ao)) = (key.ao, frame.ao) {
+        ao.bind(units::AO);
+        p.set_i32("u_ao", units::AO as i32);
     }
 }
 

@@ -5,6 +5,7 @@
 //   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
 //   UNLIT                                                                - albedo only (no lighting)
+//   HAS_AO                                                               - u_ao darkens the ambient term
 //   DISPLAY_OUTPUT (+ the tone mapper's defines)                         - write display-encoded
 //                                         colour (tonemap/display.glsl) instead of linear HDR
 #include "../common/object.glsl"
@@ -18,6 +19,8 @@ uniform mat4 u_view;
 uniform vec3 u_camera_pos;
 
 #VERTEX
+// The same position as the depth prepass (pbr/depth.glsl), bit for bit, so GL_LEQUAL passes.
+invariant gl_Position;
 out vec3 v_world;
 out vec3 v_normal;
 out vec2 v_uv;
@@ -62,6 +65,9 @@ uniform float u_roughness;
 uniform float u_metallic;
 uniform vec3 u_emissive;
 uniform vec3 u_ambient;
+#ifdef HAS_AO
+uniform sampler2D u_ao; // the view's ambient occlusion, the target's size
+#endif
 uniform sampler2D u_albedo_map;
 uniform sampler2D u_normal_map;
 uniform sampler2D u_roughness_map;
@@ -129,7 +135,12 @@ void main() {
     return;
 #endif
     // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
-    vec3 color = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) + u_emissive;
+    vec3 ambient = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal);
+#ifdef HAS_AO
+    // Occlusion darkens the ambient term only: never the sun's or a point light's direct term.
+    ambient *= texelFetch(u_ao, ivec2(gl_FragCoord.xy), 0).r;
+#endif
+    vec3 color = ambient + u_emissive;
 #ifdef HAS_SUN
     float vis = 1.0;
 #ifdef HAS_SHADOWS

@@ -103,7 +103,7 @@ impl GlfxView {
             Camera::looking_at(cam.position, Vec3::new(0.0, 0.5, 0.0), 0.9, size.0 as f32 / size.1 as f32, 0.1, 50.0);
         let hdr = self.hdr.as_ref().expect("made above");
         hdr.clear_to([0.02, 0.025, 0.04, 1.0]);
-        let frame = Frame { scene: &self.scene, camera: &self.scene.camera, shadow: None };
+        let frame = Frame::new(&self.scene, &self.scene.camera, None);
         self.pbr.render(&self.gpu, &frame, hdr.framebuffer())?;
         let cam = &self.scene.camera;
         let input = PostInput {

@@ -2,6 +2,7 @@
 //! guards at the extremes.
 
 mod extremes;
+mod lit;
 mod reference;
 mod scene;
 

@@ -18,22 +18,22 @@ const RAYS: u32 = 512;
 
 /// docs/effects/ao.md: (scene, preset, mean error, discontinuity error).
 const QUOTED: [(&str, &str, f64, f64); 16] = [
-    ("box on plane", "low", 0.0290, 0.0335),
-    ("box on plane", "medium", 0.0246, 0.0233),
-    ("box on plane", "high", 0.0229, 0.0232),
-    ("box on plane", "ultra", 0.0225, 0.0228),
-    ("sphere near wall", "low", 0.0840, 0.0938),
-    ("sphere near wall", "medium", 0.0619, 0.0802),
-    ("sphere near wall", "high", 0.0410, 0.0681),
-    ("sphere near wall", "ultra", 0.0364, 0.0633),
-    ("pole and far wall", "low", 0.0273, 0.0288),
-    ("pole and far wall", "medium", 0.0235, 0.0193),
-    ("pole and far wall", "high", 0.0195, 0.0168),
-    ("pole and far wall", "ultra", 0.0195, 0.0162),
-    ("bunny on plane", "low", 0.0370, 0.0476),
-    ("bunny on plane", "medium", 0.0286, 0.0319),
-    ("bunny on plane", "high", 0.0272, 0.0329),
-    ("bunny on plane", "ultra", 0.0268, 0.0323),
+    ("box on plane", "low", 0.0289, 0.0303),
+    ("box on plane", "medium", 0.0246, 0.0231),
+    ("box on plane", "high", 0.0229, 0.0229),
+    ("box on plane", "ultra", 0.0224, 0.0225),
+    ("sphere near wall", "low", 0.0839, 0.0901),
+    ("sphere near wall", "medium", 0.0616, 0.0767),
+    ("sphere near wall", "high", 0.0404, 0.0623),
+    ("sphere near wall", "ultra", 0.0361, 0.0571),
+    ("pole and far wall", "low", 0.0275, 0.0274),
+    ("pole and far wall", "medium", 0.0236, 0.0198),
+    ("pole and far wall", "high", 0.0194, 0.0171),
+    ("pole and far wall", "ultra", 0.0194, 0.0165),
+    ("bunny on plane", "low", 0.0368, 0.0427),
+    ("bunny on plane", "medium", 0.0287, 0.0323),
+    ("bunny on plane", "high", 0.0271, 0.0333),
+    ("bunny on plane", "ultra", 0.0269, 0.0328),
 ];
 
 fn look_at(eye: Vec3, target: Vec3) -> Mat4 {

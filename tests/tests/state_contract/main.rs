@@ -251,7 +251,7 @@ fn shadow_and_lit_passes() {
         check("ShadowMap::render + HdrTarget::clear + Pbr::render", hdr.framebuffer(), || {
             assert!(shadow.render(&gpu, &sun, &scene.camera));
             hdr.clear();
-            let frame = Frame { scene: &scene, camera: &scene.camera, shadow: Some(&shadow as &dyn ShadowSource) };
+            let frame = Frame::new(&scene, &scene.camera, Some(&shadow as &dyn ShadowSource));
             pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
             hdr.framebuffer().read_rgba_f32(0)
         });
