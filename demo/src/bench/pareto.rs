@@ -36,6 +36,9 @@ fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
     match series {
         "shadows" => out.shadow = glfx_effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
         "hdr format" => out.hdr_format = p.hdr_format,
+        "ao" => {
+            out.ao = glfx_effects::ao::AoSettings { radius: base.ao.radius, falloff: base.ao.falloff, ..p.ao.clone() }
+        }
         stage => {
             out.post.take_stage(stage, &p.post);
         }
@@ -56,6 +59,8 @@ fn series_passes(series: &str) -> Vec<&'static str> {
     }
     match series {
         "shadows" | "lod" => vec!["shadow", "lit"],
+        // Its prepass and its passes (the lit pass reads the texture at no extra cost).
+        "ao" => vec!["depth-prepass", "ao"],
         _ => ["clear", "lit", "sky"]
             .into_iter()
             .chain(stage_series().flat_map(|i| i.passes.iter().copied()))
@@ -76,7 +81,7 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Resu
     let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
     let run = Run { ctx, args, scene, features: &features, frames, reference: &reference.pixels };
     let mut points: Vec<Point> = Vec::new();
-    let series_names = ["shadows"].into_iter().chain(stage_series().map(|i| i.name)).chain(["hdr format"]);
+    let series_names = ["shadows", "ao"].into_iter().chain(stage_series().map(|i| i.name)).chain(["hdr format"]);
     for series in series_names {
         let configs = PRESETS
             .iter()

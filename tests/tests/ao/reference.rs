@@ -230,3 +230,53 @@ fn cost_at_1280x720() {
         }
     });
 }
+
+/// Stable in motion: along a 30-frame camera path round the box (1° a frame), the mean
+/// frame-to-frame change of the AO over the occluded pixels (ray-traced AO under 0.98 in both
+/// frames), against that of the ray-traced AO of the same frames (the change the motion itself
+/// makes, plus its own 256-ray noise), at HIGH. The excess would be the flicker.
+#[test]
+fn the_ao_is_stable_along_a_camera_path() {
+    let mut s = ao_scenes().into_iter().find(|s| s.name == "box on plane").unwrap();
+    let def = AoDefinition { radius: s.radius, falloff: 0.0 };
+    let settings = AoSettings { radius: s.radius, falloff: 0.0, ..AoSettings::HIGH };
+    let start = s.eye - s.target;
+    let frames: Vec<(Vec<f32>, Vec<Option<AoPixel>>)> = (0..30)
+        .map(|k| {
+            s.eye = s.target + Mat4::from_rotation_y((k as f32).to_radians()).transform_vector3(start);
+            let (view, projection) = (look_at(s.eye, s.target), perspective(s.fov_y_radians, 1.0, s.near, s.far));
+            let reference = reference_image(&s.trace(), projection * view, N, N, &def, 256);
+            let gpu = with_gl(|ctx| {
+                let r = scene::render(ctx, &s.instances, view, projection, (N, N));
+                ao_of(ctx, (N, N), settings.clone(), SceneDepth::standard(r.depth()), projection, None)
+            });
+            (gpu, reference)
+        })
+        .collect();
+    let change = |k: usize, gpu: bool| -> f64 {
+        let ((a, ra), (b, rb)) = (&frames[k - 1], &frames[k]);
+        let occluded = |r: &Option<AoPixel>| r.as_ref().is_some_and(|p| p.ao < 0.98);
+        let both: Vec<usize> = (0..a.len()).filter(|&i| occluded(&ra[i]) && occluded(&rb[i])).collect();
+        let d = |i: usize| {
+            if gpu {
+                (a[i] - b[i]).abs()
+            } else {
+                (ra[i].as_ref().unwrap().ao - rb[i].as_ref().unwrap().ao).abs()
+            }
+        };
+        both.iter().map(|&i| d(i) as f64).sum::<f64>() / both.len() as f64
+    };
+    let n = (frames.len() - 1) as f64;
+    let gpu: f64 = (1..frames.len()).map(|k| change(k, true)).sum::<f64>() / n;
+    let reference: f64 = (1..frames.len()).map(|k| change(k, false)).sum::<f64>() / n;
+    println!("camera path: mean frame-to-frame AO change {gpu:.4} (ray-traced, 256 rays: {reference:.4})");
+    within_10x("path change", gpu, PATH_CHANGE);
+    assert!(gpu < 2.0 * reference, "the AO flickers: {gpu:.4} a frame against the motion's {reference:.4}");
+}
+
+/// docs/effects/ao.md: the GPU AO's mean frame-to-frame change along the path.
+const PATH_CHANGE: f64 = 0.0047;
+
+fn within_10x(what: &str, got: f64, quoted: f64) {
+    assert!(got >= quoted / 10.0 && got <= quoted * 10.0, "{what}: measured {got:.4}, docs quote {quoted}");
+}
