@@ -15,7 +15,7 @@
 #   P1 glfx static       the same with the map kept (shadow caching)
 #   P1b glfx default     the default preset (high) with everything it does by default:
 #                        LOD 0.5 px, cached shadows, normal maps, bloom, scattering, flare, TAA
-#   glfx medium default  --preset medium with its defaults (LOD 1 px, all effects, FXAA)
+#   glfx medium default  --preset medium with its defaults (LOD 1 px, all effects, SMAA)
 #   three-d, glfx's allocator   the peer with the allocator setting the demo makes for itself
 #                        (MALLOC_TRIM_THRESHOLD_, demo/src/allocator.rs), so that the ratio
 #                        does not rest on it: on this machine it does not speed three-d up

@@ -123,3 +123,47 @@ fn an_invalid_setting_is_refused() {
         assert_eq!(ao.settings(), &AoSettings::HIGH, "nothing changed");
     });
 }
+
+#[test]
+fn a_reversed_depth_buffer_gives_the_same_ao() {
+    use glfx_tests::ao_reference::ao_scenes;
+    with_gl(|ctx| {
+        // The bunny scene's depth, standard; the same points written as reverse-Z depth (near
+        // 1, far 0, GL_ZERO_TO_ONE) for the reversed projection of the same frustum.
+        let s = ao_scenes().into_iter().find(|s| s.name == "bunny on plane").unwrap();
+        let (n, f) = (s.near, s.far);
+        let (w, h) = (96u32, 96u32);
+        let standard = super::scene_projection(&s, false);
+        let reversed = super::scene_projection(&s, true);
+        let r = super::scene::render(ctx, &s.instances, super::scene_view(&s), standard, (w, h));
+        let d = r.depth().read_rgba_f32(0);
+        let rev: Vec<f32> = d
+            .chunks(4)
+            .map(|p| {
+                if p[0] >= 1.0 {
+                    return 0.0;
+                }
+                let z = glfx_effects::ao::math::linear_depth(2.0 * p[0] - 1.0, standard.z_axis.z, standard.w_axis.z);
+                // Reverse-Z with ZERO_TO_ONE: z_ndc = (n/(f-n) * -z + f n/(f-n)) / z.
+                (n * f / (f - n) - n / (f - n) * z) / z
+            })
+            .collect();
+        let rev_tex = depth_texture(ctx, w, h, &rev);
+        for settings in all_presets() {
+            let settings = AoSettings { radius: s.radius, ..settings };
+            let a = ao_of(ctx, (w, h), settings.clone(), SceneDepth::standard(r.depth()), standard, None);
+            let b = ao_of(ctx, (w, h), settings.clone(), SceneDepth::reversed(&rev_tex), reversed, None);
+            let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0f32, f32::max);
+            let differ = a.iter().zip(&b).filter(|(x, y)| (*x - *y).abs() > 1.0 / 255.0).count();
+            println!(
+                "reversed vs standard depth, {} x {}: {differ} pixels over 1/255, worst {worst:.4}",
+                settings.slices, settings.steps
+            );
+            assert!(differ == 0 && worst < 0.01, "{settings:?}: {differ} pixels differ, by up to {worst}");
+        }
+        // Read as standard, the reversed buffer is wrong (the test can tell them apart).
+        let wrong = ao_of(ctx, (w, h), AoSettings::HIGH, SceneDepth::standard(&rev_tex), reversed, None);
+        let right = ao_of(ctx, (w, h), AoSettings::HIGH, SceneDepth::reversed(&rev_tex), reversed, None);
+        assert!(wrong.iter().zip(&right).filter(|(x, y)| (*x - *y).abs() > 0.05).count() > 100);
+    });
+}

@@ -43,3 +43,25 @@ pub fn ao_of(
     ao.apply(&AoInput { depth, projection, normals }, &out).unwrap();
     out.color(0).read_rgba_f32(0).chunks(4).map(|p| p[0]).collect()
 }
+
+/// The scene's view matrix (right-handed look-at, +Y up), as the reference's camera.
+pub fn scene_view(s: &glfx_tests::ao_reference::AoScene) -> Mat4 {
+    glam::camera::rh::view::look_at_mat4(s.eye, s.target, glam::Vec3::Y)
+}
+
+/// The scene's square projection: GL's default depth, or reverse-Z with `GL_ZERO_TO_ONE`
+/// (near at 1, far at 0) for the same frustum.
+pub fn scene_projection(s: &glfx_tests::ao_reference::AoScene, reversed: bool) -> Mat4 {
+    let (f, n, far) = (1.0 / (s.fov_y_radians * 0.5).tan(), s.near, s.far);
+    let (z, w) = if reversed {
+        (n / (far - n), far * n / (far - n))
+    } else {
+        ((far + n) / (n - far), 2.0 * far * n / (n - far))
+    };
+    Mat4::from_cols(
+        Vec4::new(f, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, z, -1.0),
+        Vec4::new(0.0, 0.0, w, 0.0),
+    )
+}
