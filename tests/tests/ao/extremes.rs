@@ -56,8 +56,9 @@ fn degenerate_depth_buffers_give_finite_ao_and_no_black_blocks() {
                 for s in all_presets() {
                     let ao = ao_of(ctx, (w, h), s.clone(), depth, projection(w as f32 / h as f32, reversed), None);
                     let darkest = check(&format!("{name}, reversed {reversed}, {s:?}"), &ao);
-                    if name == "all sky" || name == "all at the near plane" {
-                        // A flat field facing the camera: nothing occludes it.
+                    if name != "noise" {
+                        // Flat fields facing the camera, and blocks of them against the sky:
+                        // nothing occludes them, so no pixel, and no block, goes dark.
                         assert!(darkest > 0.9, "{name} {s:?}: darkest {darkest}");
                     }
                 }
@@ -77,7 +78,9 @@ fn tiny_targets_work_at_every_resolution() {
                 let ao =
                     ao_of(ctx, (w, h), s, SceneDepth::standard(&tex), projection(w as f32 / h as f32, false), None);
                 assert_eq!(ao.len(), (w * h) as usize);
-                check(&format!("{w}x{h} {resolution:?}"), &ao);
+                // Depth steps of a tenth of the range at most: no pixel goes black.
+                let darkest = check(&format!("{w}x{h} {resolution:?}"), &ao);
+                assert!(darkest > 0.5, "{w}x{h} {resolution:?}: darkest {darkest}");
             }
         }
     });

@@ -12,6 +12,7 @@ mod host;
 
 use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
+use glfx_effects::ao::{Ao, AoInput, AoSettings};
 use glfx_effects::bloom::{Bloom, BloomSettings};
 use glfx_effects::common::sun::sun_screen;
 use glfx_effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
@@ -259,6 +260,35 @@ fn shadow_and_lit_passes() {
 }
 
 #[test]
+fn depth_prepass_ao_and_the_lit_pass_with_ao() {
+    with_gl(|ctx| {
+        let scene = lit_scene();
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+        let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        let mut ao = Ao::new(ctx, (W, H), AoSettings::HIGH).unwrap();
+        let projection = scene.camera.projection();
+        check("Pbr::render_depth + Ao::render + Pbr::render with AO", hdr.framebuffer(), || {
+            hdr.clear();
+            let mut frame = Frame::new(&scene, &scene.camera, None);
+            pbr.render_depth(&gpu, &frame, hdr.framebuffer()).unwrap();
+            let input = AoInput { depth: SceneDepth::standard(hdr.depth()), projection, normals: None };
+            frame.ao = ao.render(&input).unwrap();
+            frame.depth_prepass = true;
+            pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+            hdr.framebuffer().read_rgba_f32(0)
+        });
+        // Into a target of the host's choosing.
+        let out = target(ctx, W, H, TextureFormat::Rgba32f);
+        let input = AoInput { depth: SceneDepth::standard(hdr.depth()), projection, normals: None };
+        check("Ao::apply", &out, || {
+            ao.apply(&input, &out).unwrap();
+            out.read_rgba_f32(0)
+        });
+    });
+}
+
+#[test]
 fn copy_and_debug_overlays() {
     with_gl(|ctx| {
         let (input, _) = scene_input(ctx);
@@ -288,6 +318,7 @@ fn constructors_and_resizes() {
             let _ = GpuScene::new(ctx, &lit_scene()).unwrap();
             let _ = PostChain::new(ctx, (W, H), PostSettings::default()).unwrap();
             let _ = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+            let _ = Ao::new(ctx, (W, H), AoSettings::HIGH).unwrap();
         });
         let mut bloom = Bloom::new(ctx, (W, H), BloomSettings::HIGH).unwrap();
         let mut chain = PostChain::new(ctx, (W, H), PostSettings::default()).unwrap();
@@ -295,6 +326,9 @@ fn constructors_and_resizes() {
             bloom.resize((W / 2, H / 2)).unwrap();
             chain.resize((W / 2, H / 2)).unwrap();
             bloom.set_settings(BloomSettings::LOW).unwrap();
+            let mut ao = Ao::new(ctx, (W, H), AoSettings::HIGH).unwrap();
+            ao.set_settings(AoSettings::ULTRA).unwrap();
+            ao.resize((W / 2, H / 2)).unwrap();
         });
     });
 }
