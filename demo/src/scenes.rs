@@ -205,11 +205,21 @@ fn add_dragon(s: &mut Scene) {
     }
 }
 
-/// An OBJ file with the default lights, the camera framing its bounds, its textures decoded.
+/// An OBJ or glTF file (`.gltf`, `.glb`) with the default lights, the camera framing its
+/// bounds, its textures decoded.
 pub fn model(path: &Path, aspect: f32) -> Result<Scene> {
     // glfx-core's errors name the file and the cause.
-    let obj = glfx_core::load_obj(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
-    let mut s = glfx_core::viewer::model_scene(obj, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    let mut s = if matches!(ext.as_deref(), Some("gltf" | "glb")) {
+        let model = glfx_core::load_gltf(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+        for w in &model.warnings {
+            eprintln!("warning: {w}");
+        }
+        glfx_core::viewer::gltf_scene(model, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?
+    } else {
+        let obj = glfx_core::load_obj(path).map_err(|e| anyhow::anyhow!("--model {e}"))?;
+        glfx_core::viewer::model_scene(obj, path, aspect).map_err(|e| anyhow::anyhow!("--model {e}"))?
+    };
     for w in s.decode_texture_files() {
         eprintln!("warning: {w}");
     }

@@ -46,7 +46,7 @@ fn bad_values_exit_2_before_gl() {
 fn bad_paths_exit_2_before_gl() {
     let d = temp_dir("paths");
     let ds = d.display().to_string();
-    usage(&["--model", &ds], &format!("--model {ds}: is a folder, expected an .obj file"));
+    usage(&["--model", &ds], &format!("--model {ds}: is a folder, expected an .obj, .gltf or .glb file"));
     usage(&["--model", &format!("{ds}/none.obj")], &format!("--model {ds}/none.obj: no such file or folder"));
     usage(&["--shader-dir", &format!("{ds}/none")], &format!("--shader-dir {ds}/none: no such file or folder"));
 }
@@ -107,4 +107,31 @@ fn a_closed_stdout_is_no_panic() {
     let out = Command::new(env!("CARGO_BIN_EXE_glfx")).arg("--help").stdout(writer).output().expect("run the demo");
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!err.contains("panicked"), "stderr: {err}");
+}
+
+/// A one-triangle glTF with its buffer as a data URI.
+const TRIANGLE_GLTF: &str = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]}],
+"bufferViews":[{"buffer":0,"byteLength":36}],
+"buffers":[{"byteLength":36,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}"#;
+
+#[test]
+fn a_gltf_model_renders_and_bad_gltf_exits_2_naming_the_file() {
+    let d = temp_dir("gltf");
+    let p = write(&d, "tri.gltf", TRIANGLE_GLTF);
+    let shot = d.join("shot.png");
+    let (code, err) = demo(&["--model", &p, "--screenshot", &shot.display().to_string()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(shot.is_file(), "the frame was written");
+    let bad = TRIANGLE_GLTF.replace(r#""count":3"#, r#""count":300"#);
+    let p = write(&d, "past.gltf", &bad);
+    usage(
+        &["--model", &p],
+        &format!("--model {p}: accessor 0 (300 x 12 bytes, stride 12, at 0) runs past its view of 36 bytes"),
+    );
+    let p = write(&d, "cut.glb", "glTF\u{2}\0\0\0");
+    let (code, err) = demo(&["--model", &p]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.starts_with(&format!("error: --model {p}: not a valid glTF file")), "{err}");
 }

@@ -19,6 +19,14 @@ pub enum CoreError {
         /// What went wrong.
         message: String,
     },
+    /// A glTF file could not be read, parsed or used.
+    #[error("{}: {message}", path.display())]
+    Gltf {
+        /// The file that failed.
+        path: PathBuf,
+        /// What went wrong (naming the buffer, accessor, image or node).
+        message: String,
+    },
     /// A [`crate::MeshData`] is inconsistent (attribute lengths, indices out of range, ...).
     #[error("invalid mesh{}: {message}", name_suffix(name))]
     InvalidMesh {
@@ -39,6 +47,11 @@ impl CoreError {
     /// Builds a [`CoreError::Obj`] for `path`.
     pub fn obj(path: &Path, line: Option<usize>, message: impl Into<String>) -> Self {
         CoreError::Obj { path: path.to_path_buf(), line, message: message.into() }
+    }
+
+    /// Builds a [`CoreError::Gltf`] for `path`.
+    pub fn gltf(path: &Path, message: impl Into<String>) -> Self {
+        CoreError::Gltf { path: path.to_path_buf(), message: message.into() }
     }
 
     /// Builds an unnamed [`CoreError::InvalidMesh`].

@@ -14,7 +14,8 @@
 //!   tangents, and robust smooth normals / tangent generation that never
 //!   produce NaN.
 //! - [`obj`]: Wavefront OBJ/MTL loading through `tobj`, with PBR MTL keys and
-//!   errors that name the file and line.
+//!   errors that name the file and line; [`gltf_load`]: glTF 2.0 (`.gltf`, `.glb`) meshes and
+//!   metallic-roughness materials, with every byte range checked before it is read.
 //! - [`scene`]: the scene description (meshes, materials, textures, draw
 //!   items, sun, point lights, camera) addressed by typed handles.
 //! - [`texture_file`]: PNG/JPEG decoding to RGBA8 with decoder limits; [`viewer`]: the
@@ -34,6 +35,7 @@ pub mod aabb;
 pub mod brdf;
 pub mod camera;
 pub mod error;
+pub mod gltf_load;
 pub mod image_diff;
 pub mod light;
 pub mod lod;
@@ -53,6 +55,7 @@ pub use aabb::Aabb;
 pub use camera::Camera;
 pub use error::CoreError;
 pub use glam;
+pub use gltf_load::{load_gltf, GltfMaps, GltfModel};
 pub use light::LightMatrices;
 pub use mesh::{MeshData, Vertex};
 pub use obj::{load_obj, parse_obj, ObjMesh, ObjModel};

@@ -47,8 +47,8 @@ pub struct ObjModel {
 /// that never ends, is an error instead of an exhausted memory.
 pub const MAX_FILE_BYTES: u64 = 1 << 30;
 
-/// Reads a regular file of at most [`MAX_FILE_BYTES`] as UTF-8 text.
-pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, String> {
+/// Reads a regular file of at most `limit` bytes; the message names `what` and the cause.
+pub(crate) fn read_bytes(path: &Path, limit: u64, what: &str) -> Result<Vec<u8>, String> {
     use std::io::Read as _;
     let meta = std::fs::metadata(path).map_err(|e| format!("cannot read {what}: {e}"))?;
     if !meta.is_file() {
@@ -56,10 +56,16 @@ pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, String> {
     }
     let mut bytes = Vec::new();
     let file = std::fs::File::open(path).map_err(|e| format!("cannot read {what}: {e}"))?;
-    file.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read {what}: {e}"))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(format!("{what} is larger than {MAX_FILE_BYTES} bytes"));
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read {what}: {e}"))?;
+    if bytes.len() as u64 > limit {
+        return Err(format!("{what} is larger than {limit} bytes"));
     }
+    Ok(bytes)
+}
+
+/// Reads a regular file of at most [`MAX_FILE_BYTES`] as UTF-8 text.
+pub(crate) fn read_text(path: &Path, what: &str) -> Result<String, String> {
+    let bytes = read_bytes(path, MAX_FILE_BYTES, what)?;
     String::from_utf8(bytes).map_err(|e| format!("{what} is not UTF-8 text ({e})"))
 }
 

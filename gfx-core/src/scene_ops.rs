@@ -112,9 +112,15 @@ impl Scene {
             material.normal_map = tex(paths.normal, false, "normal").or(material.normal_map);
             material_ids.push(self.add_material(material));
         }
+        self.add_meshes(model.meshes, &material_ids, transform)
+    }
+
+    /// Adds each mesh with its material (one shared [`Material::default`] for those without)
+    /// and a draw item at `transform`; the new items' indices.
+    fn add_meshes(&mut self, meshes: Vec<crate::ObjMesh>, material_ids: &[MaterialId], transform: Mat4) -> Vec<usize> {
         let mut fallback = None;
-        let mut items = Vec::with_capacity(model.meshes.len());
-        for mesh in model.meshes {
+        let mut items = Vec::with_capacity(meshes.len());
+        for mesh in meshes {
             let material = match mesh.material.and_then(|m| material_ids.get(m).copied()) {
                 Some(id) => id,
                 None => *fallback.get_or_insert_with(|| self.add_material(Material::default())),
@@ -123,6 +129,24 @@ impl Scene {
             items.push(self.add_draw(mesh_id, material, transform));
         }
         items
+    }
+
+    /// Adds a glTF model: its decoded textures, its materials with their maps, its (world-space)
+    /// meshes, one draw item each at the identity. Meshes without a material get one shared
+    /// [`Material::default`]. Returns the indices of the new items in [`Scene::items`].
+    pub fn add_gltf(&mut self, model: crate::GltfModel) -> Vec<usize> {
+        let textures: Vec<TextureId> = model.textures.into_iter().map(|t| self.add_texture(t)).collect();
+        let id = |i: Option<usize>| i.and_then(|i| textures.get(i).copied());
+        let mut material_ids = Vec::with_capacity(model.materials.len());
+        for (i, mut material) in model.materials.into_iter().enumerate() {
+            let maps = model.material_textures.get(i).copied().unwrap_or_default();
+            material.albedo_map = id(maps.albedo);
+            material.roughness_map = id(maps.roughness);
+            material.metallic_map = id(maps.metallic);
+            material.normal_map = id(maps.normal);
+            material_ids.push(self.add_material(material));
+        }
+        self.add_meshes(model.meshes, &material_ids, Mat4::IDENTITY)
     }
 
     /// World-space box of every item (empty if there are none; items with a

@@ -5,7 +5,7 @@
 //! [`TextureSource::Rgba8`] before a backend sees it; a file that is missing or not an image
 //! becomes a 1-pixel default with a warning, as the GL backend does.
 
-use std::io::{Cursor, Read as _};
+use std::io::Cursor;
 use std::path::Path;
 
 use crate::scene::{Scene, TextureId, TextureSource};
@@ -65,16 +65,7 @@ pub fn decode_image(bytes: &[u8]) -> Result<DecodedImage, String> {
 
 /// Reads and decodes a texture file (at most [`MAX_TEXTURE_FILE_BYTES`]).
 pub fn load_image(path: &Path) -> Result<DecodedImage, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("cannot read texture: {e}"))?;
-    if !meta.is_file() {
-        return Err("cannot read texture: not a regular file".into());
-    }
-    let mut bytes = Vec::new();
-    let file = std::fs::File::open(path).map_err(|e| format!("cannot read texture: {e}"))?;
-    file.take(MAX_TEXTURE_FILE_BYTES + 1).read_to_end(&mut bytes).map_err(|e| format!("cannot read texture: {e}"))?;
-    if bytes.len() as u64 > MAX_TEXTURE_FILE_BYTES {
-        return Err(format!("texture file is larger than {MAX_TEXTURE_FILE_BYTES} bytes"));
-    }
+    let bytes = crate::obj::read_bytes(path, MAX_TEXTURE_FILE_BYTES, "texture")?;
     decode_image(&bytes)
 }
 

@@ -17,11 +17,22 @@ pub const MAX_EXTENT: f32 = 1e15;
 /// nothing to frame: no geometry, or bounds that are not finite or beyond [`MAX_EXTENT`].
 pub fn model_scene(model: ObjModel, source: &Path, aspect: f32) -> Result<Scene, CoreError> {
     let fail = |message: String| CoreError::obj(source, None, message);
+    framed(|s| drop(s.add_obj(model)), aspect, &fail)
+}
+
+/// [`model_scene`] for a glTF model (its meshes already in world space).
+pub fn gltf_scene(model: crate::GltfModel, source: &Path, aspect: f32) -> Result<Scene, CoreError> {
+    let fail = |message: String| CoreError::gltf(source, message);
+    framed(|s| drop(s.add_gltf(model)), aspect, &fail)
+}
+
+/// A scene `add` fills, framed by the camera, on a ground plane, lit by the default lights.
+fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> CoreError) -> Result<Scene, CoreError> {
     if !(aspect.is_finite() && aspect > 0.0) {
         return Err(fail(format!("aspect ratio {aspect} is not a positive number")));
     }
     let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 1.0, 3.0), Vec3::ZERO, 1.0, aspect, 0.1, 100.0));
-    s.add_obj(model);
+    add(&mut s);
     let b = s.bounds();
     if b.is_empty() {
         return Err(fail("no geometry to frame: the model's bounding box is empty".into()));

@@ -167,7 +167,7 @@ pub fn check_files(a: &Args) -> Result<(), UsageError> {
     if let Some(m) = &a.model {
         let meta = std::fs::metadata(m).map_err(|e| usage!("--model {}: {}", m.display(), io_cause(&e)))?;
         if meta.is_dir() {
-            return Err(usage!("--model {}: is a folder, expected an .obj file", m.display()));
+            return Err(usage!("--model {}: is a folder, expected an .obj, .gltf or .glb file", m.display()));
         }
     }
     if let Some(d) = &a.shader_dir {

@@ -210,7 +210,7 @@ OPTIONS:
     -h, --height <N>          height in pixels (default 720)
         --tick-rate <HZ>      fixed update rate (default 60)
         --scene <NAME>        {scenes} (default: default)
-        --model <PATH.obj>    view any OBJ file, auto-framed, with the default lights
+        --model <PATH>        view an OBJ, glTF or GLB file, auto-framed, with the default lights
         --preset <P>          {presets} (default high)
         --effects <LIST>      comma list of {effects}; all; none
                               (default: each one that is on by default)

@@ -117,7 +117,10 @@ fn bad_paths_are_usage_errors() {
     std::fs::create_dir_all(&dir).unwrap();
     let check = |s: String| check_files(&parse(s.split_whitespace().map(OsString::from)).unwrap()).map_err(|e| e.0);
     let d = dir.display();
-    assert_eq!(check(format!("--model {d}")).unwrap_err(), format!("--model {d}: is a folder, expected an .obj file"));
+    assert_eq!(
+        check(format!("--model {d}")).unwrap_err(),
+        format!("--model {d}: is a folder, expected an .obj, .gltf or .glb file")
+    );
     assert_eq!(
         check(format!("--model {d}/no.obj")).unwrap_err(),
         format!("--model {d}/no.obj: no such file or folder")
