@@ -24,6 +24,7 @@ use crate::scene::{Material, TextureDesc, TextureSource};
 use crate::texture_file::decode_image;
 
 mod checks;
+mod document;
 #[cfg(test)]
 mod tests;
 
@@ -67,7 +68,12 @@ pub fn load_gltf(path: &Path) -> Result<GltfModel, CoreError> {
 /// Parses glTF `bytes` read from `path` (external buffers and images are resolved beside it).
 pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, CoreError> {
     let fail = |m: String| CoreError::gltf(path, m);
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    checks::glb_header(bytes).map_err(fail)?;
+    // Parsed without the crate's validation, which indexes unchecked: `document::check` does
+    // the checks the loader needs instead.
+    let gltf =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    document::check(gltf.as_json()).map_err(fail)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut model = GltfModel::default();
     for ext in gltf.extensions_required() {
@@ -89,8 +95,9 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, CoreError> {
         Some(scene) => scene.nodes().collect(),
         None => gltf.nodes().collect(),
     };
+    let mut seen = vec![false; gltf.nodes().count()];
     for node in roots {
-        visit(&mut model, &node, Mat4::IDENTITY, &buffers, path, 0).map_err(fail)?;
+        visit(&mut model, &node, Mat4::IDENTITY, &buffers, path, &mut seen).map_err(fail)?;
     }
     if model.meshes.is_empty() {
         return Err(fail("no triangles to draw".into()));
@@ -228,17 +235,19 @@ fn material(model: &mut GltfModel, m: &gltf::Material, images: &mut Images) -> R
     Ok(maps)
 }
 
-/// Adds `node`'s meshes and its children's, under `parent`.
+/// Adds `node`'s meshes and its children's, under `parent`. A node reached twice (`seen`) is
+/// an error: glTF's nodes form a tree, and a cycle or a shared child would repeat it (without
+/// end, or exponentially).
 fn visit(
     model: &mut GltfModel,
     node: &gltf::Node,
     parent: Mat4,
     buffers: &[Vec<u8>],
     path: &Path,
-    depth: u32,
+    seen: &mut [bool],
 ) -> Result<(), String> {
-    if depth > 64 {
-        return Err("the node hierarchy is deeper than 64 levels (a cycle?)".into());
+    if std::mem::replace(&mut seen[node.index()], true) {
+        return Err(format!("node {} is reached twice: the node hierarchy is not a tree", node.index()));
     }
     let local = Mat4::from_cols_array_2d(&node.transform().matrix());
     let world = parent * local;
@@ -262,13 +271,14 @@ fn visit(
         }
     }
     for child in node.children() {
-        visit(model, &child, world, buffers, path, depth + 1)?;
+        visit(model, &child, world, buffers, path, seen)?;
     }
     Ok(())
 }
 
 /// One triangle primitive in world space (`world` applied; its winding kept front-facing).
 fn primitive(p: &gltf::Primitive, buffers: &[Vec<u8>], world: &Mat4) -> Result<MeshData, String> {
+    checks::primitive_types(p)?;
     let reader = p.reader(|b| buffers.get(b.index()).map(Vec::as_slice));
     let positions: Vec<Vec3> = reader.read_positions().ok_or("a primitive has no POSITION")?.map(Vec3::from).collect();
     let n = positions.len();
@@ -288,6 +298,11 @@ fn primitive(p: &gltf::Primitive, buffers: &[Vec<u8>], world: &Mat4) -> Result<M
     let normal_matrix = Mat3::from_mat4(*world).inverse().transpose();
     let flip = Mat3::from_mat4(*world).determinant() < 0.0;
     m.positions.iter_mut().for_each(|p| *p = world.transform_point3(*p));
+    if !m.positions.iter().all(|p| p.is_finite()) {
+        return Err(
+            "a vertex is not finite in world space (a non-finite position, or a transform past f32's range)".into()
+        );
+    }
     match normals {
         Some(ns) if ns.len() == n => m.normals = ns.iter().map(|v| (normal_matrix * *v).normalize_or_zero()).collect(),
         _ => m.compute_smooth_normals(),

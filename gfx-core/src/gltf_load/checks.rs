@@ -10,6 +10,22 @@ pub(super) fn read_file(path: &Path) -> Result<Vec<u8>, String> {
     crate::obj::read_bytes(path, MAX_FILE_BYTES, "the file")
 }
 
+/// A GLB's header declares at least its own 12 bytes (the `gltf` crate subtracts them
+/// unchecked: found by the gltf_scene fuzz target). JSON input passes.
+pub(super) fn glb_header(bytes: &[u8]) -> Result<(), String> {
+    if !bytes.starts_with(b"glTF") {
+        return Ok(());
+    }
+    let Some(length) = bytes.get(8..12) else {
+        return Err(format!("a GLB header of {} bytes (12 expected): truncated", bytes.len()));
+    };
+    let declared = u32::from_le_bytes([length[0], length[1], length[2], length[3]]);
+    if declared < 12 {
+        return Err(format!("the GLB header declares {declared} bytes, less than the header itself"));
+    }
+    Ok(())
+}
+
 /// The bytes a buffer or image URI names: a base64 `data:` URI, or a file relative to `dir`.
 pub(super) fn read_uri(uri: &str, dir: &Path) -> Result<Vec<u8>, String> {
     if let Some(rest) = uri.strip_prefix("data:") {
@@ -90,6 +106,9 @@ pub(super) fn accessors(doc: &gltf::Document, buffers: &[Vec<u8>]) -> Result<(),
             return Err(format!("accessor {} has no buffer view", a.index()));
         };
         let (size, count) = (a.size(), a.count());
+        if count == 0 {
+            return Err(format!("accessor {} has count 0 (glTF requires at least 1)", a.index()));
+        }
         let stride = view.stride().unwrap_or(size);
         let end = if count == 0 { Some(0) } else { (count - 1).checked_mul(stride).and_then(|x| x.checked_add(size)) };
         let end = end.and_then(|e| e.checked_add(a.offset()));
@@ -99,6 +118,43 @@ pub(super) fn accessors(doc: &gltf::Document, buffers: &[Vec<u8>]) -> Result<(),
                 a.index(),
                 a.offset(),
                 view.length()
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The accessors a triangle primitive reads have the types glTF requires of them (the `gltf`
+/// crate's readers assume it): POSITION and NORMAL float VEC3, TANGENT float VEC4, TEXCOORD_0
+/// VEC2 of float or normalized u8/u16, indices SCALAR u8/u16/u32.
+pub(super) fn primitive_types(p: &gltf::Primitive) -> Result<(), String> {
+    use gltf::accessor::{DataType as T, Dimensions as D};
+    use gltf::Semantic as S;
+    let rules: [(S, D, &[T]); 4] = [
+        (S::Positions, D::Vec3, &[T::F32]),
+        (S::Normals, D::Vec3, &[T::F32]),
+        (S::Tangents, D::Vec4, &[T::F32]),
+        (S::TexCoords(0), D::Vec2, &[T::F32, T::U8, T::U16]),
+    ];
+    for (semantic, dims, types) in rules {
+        if let Some(a) = p.get(&semantic) {
+            if a.dimensions() != dims || !types.contains(&a.data_type()) {
+                return Err(format!(
+                    "{semantic:?} accessor {} is {:?} of {:?}; glTF requires {dims:?} of {types:?}",
+                    a.index(),
+                    a.dimensions(),
+                    a.data_type()
+                ));
+            }
+        }
+    }
+    if let Some(a) = p.indices() {
+        if a.dimensions() != D::Scalar || ![T::U8, T::U16, T::U32].contains(&a.data_type()) {
+            return Err(format!(
+                "index accessor {} is {:?} of {:?}; glTF requires unsigned scalars",
+                a.index(),
+                a.dimensions(),
+                a.data_type()
             ));
         }
     }

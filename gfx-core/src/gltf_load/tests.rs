@@ -248,6 +248,23 @@ fn bad_input_is_an_error_naming_the_file_and_the_cause() {
     let missing = error(&w.gltf());
     assert!(missing.contains("missing.png"), "{missing}");
     println!("{missing}");
+    // An accessor of the wrong type for its attribute (the `gltf` crate's readers assert on it:
+    // found by the gltf_scene fuzz target).
+    let mut w = boxed();
+    w.accessors[0] = w.accessors[0].replace(r#""type":"VEC3""#, r#""type":"VEC2""#);
+    let ty = error(&w.gltf());
+    assert!(ty.contains("Positions accessor 0 is Vec2"), "{ty}");
+    let mut w = boxed();
+    w.accessors[3] = w.accessors[3].replace(r#""count":36"#, r#""count":0"#);
+    assert!(error(&w.gltf()).contains("count 0"));
+    // A node that is its own child.
+    let mut w = boxed();
+    w.nodes[0] = w.nodes[0].replace(r#"{"mesh":0,"#, r#"{"mesh":0,"children":[0],"#);
+    assert!(error(&w.gltf()).contains("reached twice"));
+    // A reference past the end of an array.
+    let mut w = boxed();
+    w.meshes[0] = w.meshes[0].replace(r#""POSITION":0"#, r#""POSITION":7"#);
+    assert!(error(&w.gltf()).contains("refers to accessor 7, but there are 4"));
     // The last index points past the 24 vertices.
     let mut w = boxed();
     let at = w.bin.len() - 4;
@@ -256,6 +273,7 @@ fn bad_input_is_an_error_naming_the_file_and_the_cause() {
     assert!(index.contains("past the vertices"), "{index}");
     println!("{index}");
     assert!(error(b"").starts_with("test.gltf: "));
+    assert!(error(b"glTF\x02\0\0\0\x04\0\0\0").contains("less than the header"), "a GLB declaring 4 bytes");
     assert!(error(b"{\"asset\":{\"version\":\"2.0\"}}").contains("no triangles"));
 }
 
