@@ -133,5 +133,5 @@ fn a_gltf_model_renders_and_bad_gltf_exits_2_naming_the_file() {
     let p = write(&d, "cut.glb", "glTF\u{2}\0\0\0");
     let (code, err) = demo(&["--model", &p]);
     assert_eq!(code, 2, "{err}");
-    assert!(err.starts_with(&format!("error: --model {p}: not a valid glTF file")), "{err}");
+    assert_eq!(err.trim_end(), format!("error: --model {p}: a GLB header of 8 bytes (12 expected): truncated"));
 }
