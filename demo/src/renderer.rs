@@ -289,7 +289,7 @@ impl Renderer {
         if ao_on && self.ao.is_none() {
             self.ao = Some(Ao::new(&self.ctx, self.size, self.preset.ao.clone())?);
         }
-        if let Some(a) = self.ao.as_mut().filter(|_| ao_on) {
+        if let Some(a) = self.ao.as_mut().filter(|a| ao_on && a.settings() != &self.preset.ao) {
             a.set_settings(self.preset.ao.clone())?;
         }
         let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);

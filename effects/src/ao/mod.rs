@@ -145,22 +145,13 @@ impl Ao {
     /// Compiles (once) the programs of this settings' variant: the GTAO pass for its slices,
     /// steps and level, with or without normals, and the depth passes for `reversed`.
     fn build(&mut self, reversed: bool, normals: bool) -> Result<()> {
-        let s = &self.settings;
-        let base = self.base_level().to_string();
-        let gtao: Vec<(&str, String)> = vec![
-            ("SLICES", s.slices.to_string()),
-            ("STEPS", s.steps.to_string()),
-            ("BASE_LEVEL", base.clone()),
-        ];
         let mut variants = vec![
             ("ao/linearize.glsl", if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() }),
             ("ao/downsample.glsl", Vec::new()),
             ("ao/denoise.glsl", denoise_defines(self.base_level())),
             ("ao/upsample.glsl", Vec::new()),
         ];
-        let mut with_normals = gtao.clone();
-        with_normals.push(("NORMALS", "1".to_string()));
-        variants.push(("ao/gtao.glsl", if normals { with_normals } else { gtao }));
+        variants.push(("ao/gtao.glsl", self.gtao_defines(normals)));
         for (file, defines) in variants {
             let key = format!("{file}{defines:?}");
             if !self.programs.contains_key(&key) {
@@ -169,6 +160,20 @@ impl Ao {
             }
         }
         Ok(())
+    }
+
+    /// The GTAO pass's variant: the settings' slices and steps, the level, the normals input.
+    fn gtao_defines(&self, normals: bool) -> Vec<(&'static str, String)> {
+        let s = &self.settings;
+        let mut d = vec![
+            ("SLICES", s.slices.to_string()),
+            ("STEPS", s.steps.to_string()),
+            ("BASE_LEVEL", self.base_level().to_string()),
+        ];
+        if normals {
+            d.push(("NORMALS", "1".to_string()));
+        }
+        d
     }
 
     fn program(&self, file: &str, defines: &[(&str, String)]) -> &Shader {
@@ -251,15 +256,7 @@ impl Ao {
 
     fn gtao(&self, input: &AoInput) {
         let (t, s) = (self.targets.as_ref().expect("made by passes"), &self.settings);
-        let mut defines = vec![
-            ("SLICES", s.slices.to_string()),
-            ("STEPS", s.steps.to_string()),
-            ("BASE_LEVEL", self.base_level().to_string()),
-        ];
-        if input.normals.is_some() {
-            defines.push(("NORMALS", "1".to_string()));
-        }
-        let p = self.program("ao/gtao.glsl", &defines).bind();
+        let p = self.program("ao/gtao.glsl", &self.gtao_defines(input.normals.is_some())).bind();
         t.depth.bind(0);
         p.set_i32("u_depth", 0);
         if let Some(n) = input.normals {

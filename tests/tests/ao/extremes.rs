@@ -136,8 +136,8 @@ fn a_reversed_depth_buffer_gives_the_same_ao() {
         let s = ao_scenes().into_iter().find(|s| s.name == "bunny on plane").unwrap();
         let (n, f) = (s.near, s.far);
         let (w, h) = (96u32, 96u32);
-        let standard = super::scene_projection(&s, false);
-        let reversed = super::scene_projection(&s, true);
+        let standard = super::scene_projection(&s, 1.0, false);
+        let reversed = super::scene_projection(&s, 1.0, true);
         let r = super::scene::render(ctx, &s.instances, super::scene_view(&s), standard, (w, h));
         let d = r.depth().read_rgba_f32(0);
         let rev: Vec<f32> = d

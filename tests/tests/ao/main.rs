@@ -49,9 +49,9 @@ pub fn scene_view(s: &glfx_tests::ao_reference::AoScene) -> Mat4 {
     glam::camera::rh::view::look_at_mat4(s.eye, s.target, glam::Vec3::Y)
 }
 
-/// The scene's square projection: GL's default depth, or reverse-Z with `GL_ZERO_TO_ONE`
+/// The scene's projection for `aspect`: GL's default depth, or reverse-Z with `GL_ZERO_TO_ONE`
 /// (near at 1, far at 0) for the same frustum.
-pub fn scene_projection(s: &glfx_tests::ao_reference::AoScene, reversed: bool) -> Mat4 {
+pub fn scene_projection(s: &glfx_tests::ao_reference::AoScene, aspect: f32, reversed: bool) -> Mat4 {
     let (f, n, far) = (1.0 / (s.fov_y_radians * 0.5).tan(), s.near, s.far);
     let (z, w) = if reversed {
         (n / (far - n), far * n / (far - n))
@@ -59,7 +59,7 @@ pub fn scene_projection(s: &glfx_tests::ao_reference::AoScene, reversed: bool) -
         ((far + n) / (n - far), 2.0 * far * n / (n - far))
     };
     Mat4::from_cols(
-        Vec4::new(f, 0.0, 0.0, 0.0),
+        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
         Vec4::new(0.0, f, 0.0, 0.0),
         Vec4::new(0.0, 0.0, z, -1.0),
         Vec4::new(0.0, 0.0, w, 0.0),

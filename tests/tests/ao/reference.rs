@@ -5,7 +5,7 @@
 //! docs/effects/ao.md are asserted within 10×, and bounds tight enough to fail on a broken
 //! integral.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::Mat4;
 use glfx_effects::ao::AoSettings;
 use glfx_effects::post::SceneDepth;
 use glfx_tests::ao_reference::{ao_scenes, reference_image, AoDefinition, AoPixel, AoScene};
@@ -35,29 +35,6 @@ const QUOTED: [(&str, &str, f64, f64); 16] = [
     ("bunny on plane", "high", 0.0271, 0.0333),
     ("bunny on plane", "ultra", 0.0269, 0.0328),
 ];
-
-fn look_at(eye: Vec3, target: Vec3) -> Mat4 {
-    let f = (target - eye).normalize();
-    let s = f.cross(Vec3::Y).normalize();
-    let u = s.cross(f);
-    Mat4::from_cols(
-        Vec4::new(s.x, u.x, -f.x, 0.0),
-        Vec4::new(s.y, u.y, -f.y, 0.0),
-        Vec4::new(s.z, u.z, -f.z, 0.0),
-        Vec4::new(-s.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
-    )
-}
-
-fn perspective(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
-    let f = 1.0 / (fov_y * 0.5).tan();
-    let nf = 1.0 / (near - far);
-    Mat4::from_cols(
-        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, f, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, (far + near) * nf, -1.0),
-        Vec4::new(0.0, 0.0, 2.0 * far * near * nf, 0.0),
-    )
-}
 
 /// Pixels next to a depth step of more than 10% (or to the sky).
 fn discontinuities(r: &[Option<AoPixel>]) -> Vec<bool> {
@@ -117,7 +94,7 @@ fn presets(radius: f32) -> Vec<(&'static str, AoSettings)> {
 type Results = Vec<(&'static str, Vec<f32>, Errors)>;
 
 fn run(s: &AoScene) -> (Vec<Option<AoPixel>>, Results) {
-    let (view, projection) = (look_at(s.eye, s.target), perspective(s.fov_y_radians, 1.0, s.near, s.far));
+    let (view, projection) = (super::scene_view(s), super::scene_projection(s, 1.0, false));
     let vp = s.view_projection(1.0);
     assert!(
         (projection * view).abs_diff_eq(vp, 1e-4 * vp.abs().to_cols_array().iter().fold(0.0f32, |a, b| a.max(*b))),
@@ -209,8 +186,7 @@ fn cost_at_1280x720() {
     use glfx_gl::TextureFormat;
     let s = ao_scenes().into_iter().find(|s| s.name == "bunny on plane").unwrap();
     let (w, h) = (1280u32, 720u32);
-    let (view, projection) =
-        (look_at(s.eye, s.target), perspective(s.fov_y_radians, w as f32 / h as f32, s.near, s.far));
+    let (view, projection) = (super::scene_view(&s), super::scene_projection(&s, w as f32 / h as f32, false));
     glfx_tests::with_gl(|ctx| {
         let r = scene::render(ctx, &s.instances, view, projection, (w, h));
         let median = |f: &mut dyn FnMut()| glfx_tests::time_ms(7, f).0;
@@ -244,7 +220,7 @@ fn the_ao_is_stable_along_a_camera_path() {
     let frames: Vec<(Vec<f32>, Vec<Option<AoPixel>>)> = (0..30)
         .map(|k| {
             s.eye = s.target + Mat4::from_rotation_y((k as f32).to_radians()).transform_vector3(start);
-            let (view, projection) = (look_at(s.eye, s.target), perspective(s.fov_y_radians, 1.0, s.near, s.far));
+            let (view, projection) = (super::scene_view(&s), super::scene_projection(&s, 1.0, false));
             let reference = reference_image(&s.trace(), projection * view, N, N, &def, 256);
             let gpu = with_gl(|ctx| {
                 let r = scene::render(ctx, &s.instances, view, projection, (N, N));
