@@ -13,6 +13,25 @@ cd "$(dirname "$0")/.."
 budget=$((2 * 1024 * 1024)) # bytes per library crate
 libs=(glfx-core glfx-gl glfx-effects)
 
+# The dry run builds each crate against its dependencies' packages, taken from a temporary
+# registry. Cargo treats a registry crate of a given version as immutable: it reuses the folder it
+# unpacked before ($CARGO_HOME/registry/src/-<hash>/NAME-VERSION, the hash of the temporary
+# registry's path) and the artifacts it built from it (in the target folder). A second run from
+# the same checkout path at an unchanged version then builds the dependent crates against the
+# previous run's sources. Remove this workspace's unpacked crates, their artifacts and cargo's
+# packaging folder first, so the dry run verifies what is checked out.
+cargo_home=${CARGO_HOME:-$HOME/.cargo}
+read -r version target_dir < <(cargo metadata --format-version 1 --no-deps | python3 -c "
+import json, sys
+m = json.load(sys.stdin)
+print(next(p['version'] for p in m['packages'] if p['name'] == 'glfx-core'), m['target_directory'])")
+for c in "${libs[@]}" glfx; do
+    rm -rf "$cargo_home"/registry/src/*/"$c-$version"
+    u=${c//-/_}
+    rm -rf "$target_dir"/debug/.fingerprint/"$c"-* "$target_dir"/debug/deps/lib"$u"-* "$target_dir"/debug/deps/"$u"-*
+done
+rm -rf "$target_dir/package"
+
 log=$(mktemp)
 if cargo publish --dry-run --workspace --locked --allow-dirty >"$log" 2>&1; then
     echo "cargo publish --dry-run --workspace: ok"
