@@ -9,7 +9,7 @@ cd "$(dirname "$0")/../fuzz"
 seconds=${FUZZ_SECONDS:-30}
 runs=${FUZZ_RUNS:--1}
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(preprocess obj_scene gltf_scene texture cli)
+[ ${#targets[@]} -gt 0 ] || targets=(preprocess obj_scene gltf_scene texture cli hdr_image)
 tdir=${CARGO_TARGET_DIR:-target}/fuzz
 cargo +nightly fuzz build --target-dir "$tdir"
 work=$(mktemp -d)

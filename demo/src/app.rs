@@ -232,6 +232,7 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         Keycode::Minus | Keycode::KpMinus => input.scale_speed(0.8),
         Keycode::N if !ctrl => r.features.flip(Effect::NormalMaps),
         Keycode::H => r.features.shadows = !r.features.shadows,
+        Keycode::I if !ctrl => r.features.flip(Effect::Ibl),
         Keycode::X => eprintln!("anti-aliasing: {}", r.features.next_aa().name()),
         k if !ctrl && stage_of_key(k).is_some() => r.features.flip(stage_of_key(k).expect("checked")),
         Keycode::T => eprintln!("tone mapper: {:?}", r.post().next_operator()?),

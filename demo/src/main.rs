@@ -6,11 +6,11 @@ mod bench;
 mod bench_json;
 mod cpu;
 mod debug_views;
+mod environment;
 mod input;
 mod presets;
 mod renderer;
 mod scenes;
-mod sky;
 mod soak;
 
 use glfx::cli::{self, Mode};
@@ -35,6 +35,9 @@ fn main() {
         usage_error(&e);
     }
     // Every input file is read before the GL context exists.
+    if let Err(e) = environment::load(&args) {
+        usage_error(&format!("{e:#}"));
+    }
     let scene = match scenes::build(&args) {
         Ok(s) => s,
         Err(e) => usage_error(&format!("{e:#}")),

@@ -1,6 +1,9 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
 use glfx_effects::ao::AoSettings;
+use glfx_effects::ibl::IblSettings;
+
+use crate::environment::EnvSource;
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::shadow::ShadowSettings;
@@ -28,6 +31,10 @@ pub struct Preset {
     pub aa: Aa,
     /// Ambient occlusion, when `--effects ao` turns it on (`--ao-radius`, `--ao-falloff`).
     pub ao: AoSettings,
+    /// Image-based lighting's maps (the preset's quality).
+    pub ibl: IblSettings,
+    /// What the scene is lit by besides its lights (`--environment`; the baked sky by default).
+    pub environment: EnvSource,
 }
 
 /// Each preset's anti-aliasing method, by name (low, medium, high, ultra), as measured in
@@ -46,11 +53,19 @@ impl Preset {
             PresetName::High => 0.5,
             PresetName::Ultra => 0.0,
         };
-        let (quality, shadow, hdr_format, ao) = match name {
-            PresetName::Low => (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f, AoSettings::LOW),
-            PresetName::Medium => (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f, AoSettings::MEDIUM),
-            PresetName::High => (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f, AoSettings::HIGH),
-            PresetName::Ultra => (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f, AoSettings::ULTRA),
+        let (quality, shadow, hdr_format, ao, ibl) = match name {
+            PresetName::Low => {
+                (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f, AoSettings::LOW, IblSettings::LOW)
+            }
+            PresetName::Medium => {
+                (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f, AoSettings::MEDIUM, IblSettings::MEDIUM)
+            }
+            PresetName::High => {
+                (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f, AoSettings::HIGH, IblSettings::HIGH)
+            }
+            PresetName::Ultra => {
+                (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f, AoSettings::ULTRA, IblSettings::ULTRA)
+            }
         };
         // Every post stage at this quality (the chain's registry lists them).
         let mut post = PostSettings::preset(quality);
@@ -59,12 +74,18 @@ impl Preset {
             post.set(ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..s.clone() });
         }
         let aa = Aa::from_name(AA[name as usize]).unwrap_or(Aa::NONE);
-        Preset { shadow, post, hdr_format, lod_error_px, aa, ao }
+        Preset { shadow, post, hdr_format, lod_error_px, aa, ao, ibl, environment: EnvSource::Sky }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
     pub fn from_args(args: &Args) -> Preset {
         let mut p = Preset::named(args.preset);
+        // main read the file already (a bad one exits 2 there), so this reads the cached image.
+        p.environment = crate::environment::load(args).unwrap_or_else(|e| {
+            eprintln!("warning: {e:#}; lighting with the sky");
+            EnvSource::Sky
+        });
+        p.ibl.multi_scatter = args.multi_scatter;
         p.shadow.cache = args.static_shadows;
         if let Some(px) = args.lod {
             p.lod_error_px = px;

@@ -16,8 +16,9 @@ use glfx_effects::post::{PostChain, PostFeatures, PostInput, SceneDepth, STAGES}
 use glfx::cli::{Aa, Effect};
 
 use crate::debug_views::{DebugViews, Shown};
+use crate::environment::Lighting;
 use crate::presets::Preset;
-use crate::sky::Sky;
+use glfx_effects::sky::Sky;
 
 /// Which effects run. A disabled effect runs no pass and adds no shader code.
 #[derive(Clone, Debug, PartialEq)]
@@ -30,6 +31,8 @@ pub struct Features {
     pub shadows: bool,
     /// Ambient occlusion (a depth prepass, GTAO, the lit pass's ambient term).
     pub ao: bool,
+    /// Image-based lighting from the environment (off: the scene's constant ambient).
+    pub ibl: bool,
     /// The post chain's stages.
     pub post: PostFeatures,
     /// Samples per pixel of the lit pass (1: no MSAA).
@@ -45,7 +48,7 @@ impl Features {
             post = post.set(e.info.name, has(Effect::Stage(i))).expect("a registered name");
         }
         let (normal_maps, shadows, ao) = (has(Effect::NormalMaps), has(Effect::Shadows), has(Effect::Ao));
-        Features { lighting: true, normal_maps, shadows, ao, post, msaa: 1 }
+        Features { lighting: true, normal_maps, shadows, ao, ibl: has(Effect::Ibl), post, msaa: 1 }
     }
 
     /// From `--effects` with the anti-aliasing method `aa` (replacing any in the list).
@@ -93,6 +96,7 @@ impl Features {
             Effect::NormalMaps => self.normal_maps = !self.normal_maps,
             Effect::Shadows => self.shadows = !self.shadows,
             Effect::Ao => self.ao = !self.ao,
+            Effect::Ibl => self.ibl = !self.ibl,
             Effect::Stage(i) => {
                 let name = STAGES[i].info.name;
                 self.post = self.post.set(name, !self.post.has_name(name)).expect("a registered name");
@@ -135,6 +139,8 @@ pub struct Renderer {
     msaa: Option<MsaaTarget>,
     /// Ambient occlusion, made when `features.ao` first turns it on.
     ao: Option<Ao>,
+    /// The environment and its image-based lighting.
+    lighting: Lighting,
     /// How MSAA samples resolve (docs/effects/aa.md measures both).
     pub msaa_resolve: MsaaResolve,
     /// Whether TAA gets moving objects' motion vectors (off: everything reprojects with the
@@ -171,6 +177,7 @@ impl Renderer {
         let sky = Sky::new(ctx)?;
         let ldr = ldr_target(ctx, size)?;
         let debug = DebugViews::default();
+        let lighting = Lighting::new(preset.environment.clone());
         Ok(Renderer {
             ctx: ctx.clone(),
             size,
@@ -190,6 +197,7 @@ impl Renderer {
             motion: None,
             msaa: None,
             ao: None,
+            lighting,
             msaa_resolve: MSAA_RESOLVE,
             motion_vectors: true,
             previous: None,
@@ -247,7 +255,7 @@ impl Renderer {
         }
         let t = self.post.tonemap().settings().clone();
         glfx_effects::tonemap::display_defines(&t)?;
-        self.sky.supports_display(&t, &self.ldr).then_some(t)
+        self.sky.supports_display(&t, &self.ldr, self.lighting.sky_source(None)).then_some(t)
     }
 
     /// Runs the shadow pass when shadows are on and the sun is up; the map is created on first
@@ -292,21 +300,29 @@ impl Renderer {
         if let Some(a) = self.ao.as_mut().filter(|a| ao_on && a.settings() != &self.preset.ao) {
             a.set_settings(self.preset.ao.clone())?;
         }
+        let ibl_on = self.features.lighting && self.features.ibl;
+        if ibl_on {
+            let (lighting, sky, ibl, ctx) = (&mut self.lighting, &self.sky, &self.preset.ibl, &self.ctx);
+            self.timer.time("ibl-bake", || lighting.update(ctx, sky, ibl, scene.sun))?;
+        }
         let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);
         let ao = self.ao.as_mut().filter(|_| ao_on);
+        let ibl = self.lighting.ibl().filter(|_| ibl_on);
+        let sky_source = self.lighting.sky_source(sun);
         if let Some(t) = &display {
             // Nothing between the lit pass and the display: the lit and sky shaders tone-map
             // into the LDR target; no HDR target, no tone-mapping pass.
             let ldr = &self.ldr;
             self.timer.time("clear", || ldr.clear([0.0, 0.0, 0.0, 1.0]));
             let mut frame = Frame::new(scene, &jittered, shadow);
+            frame.ibl = ibl;
             let timer = &mut self.timer;
             if let Some(ao) = ao {
                 frame.ao = ao_pass(timer, pbr, gpu, ao, &frame, ldr, ldr.depth())?;
                 frame.depth_prepass = true;
             }
             self.timer.time("lit", || pbr.render(gpu, &frame, ldr))?;
-            self.timer.time("sky", || sky.draw(ldr, &jittered, sun, Some(t)))?;
+            self.timer.time("sky", || sky.draw(ldr, &jittered, sky_source, Some(t)))?;
         } else {
             let hdr = &self.hdr;
             let msaa = self.msaa.as_ref();
@@ -317,6 +333,7 @@ impl Renderer {
             };
             self.timer.time("clear", clear);
             let mut frame = Frame::new(scene, &jittered, shadow);
+            frame.ibl = ibl;
             if let Some(ao) = ao {
                 // Under MSAA the prepass fills the single-sample HDR depth for the AO only (the
                 // resolve overwrites it); otherwise the lit pass tests against it.
@@ -325,7 +342,7 @@ impl Renderer {
                 frame.depth_prepass = msaa.is_none();
             }
             self.timer.time("lit", || pbr.render(gpu, &frame, scene_fb))?;
-            self.timer.time("sky", || sky.draw(scene_fb, &jittered, sun, None))?;
+            self.timer.time("sky", || sky.draw(scene_fb, &jittered, sky_source, None))?;
             if let Some(m) = self.msaa.as_mut() {
                 let (mode, exposure) = (self.msaa_resolve, self.post.settings().tonemap.exposure);
                 self.timer.time("msaa-resolve", || m.resolve(&self.hdr, mode, exposure))?;

@@ -169,6 +169,29 @@ pub fn showcase(aspect: f32) -> Scene {
     s
 }
 
+/// The white furnace: albedo-1 spheres, metallic 0 (front row) and 1 (back row), roughness 0
+/// to 1 left to right; no ground, sun, point light or ambient, so that the environment alone
+/// lights them and is their background. In a uniform environment a lossless BRDF makes every
+/// sphere vanish into it.
+pub fn furnace(aspect: f32) -> Scene {
+    let mut s = Scene::new(camera(Vec3::new(0.0, 0.0, 6.2), Vec3::new(0.0, 0.0, 0.0), aspect));
+    let sphere = s.add_mesh(primitives::uv_sphere(0.4, 48, 24));
+    for (row, metallic) in [(0, 0.0f32), (1, 1.0)] {
+        for col in 0..FURNACE_COLUMNS {
+            let roughness = col as f32 / (FURNACE_COLUMNS - 1) as f32;
+            let m = scalar_material(&mut s, &format!("furnace-{row}-{col}"), Vec3::ONE, roughness, metallic);
+            let pos = Vec3::new((col as f32 - 2.5) * 1.0, 0.55 - row as f32 * 1.1, 0.0);
+            s.add_draw(sphere, m, Mat4::from_translation(pos));
+        }
+    }
+    s.sun = None;
+    s.ambient = Vec3::ZERO;
+    s
+}
+
+/// Spheres per row of [`furnace`].
+pub const FURNACE_COLUMNS: u32 = 6;
+
 fn add_sphere_grid(s: &mut Scene, origin: Vec3, n: u32) {
     let sphere = s.add_mesh_with_lods(glfx_core::lod::uv_sphere_levels(0.3, 32, 16));
     for row in 0..n {
@@ -235,6 +258,7 @@ pub fn build(args: &Args) -> Result<Scene> {
         (None, SceneName::Spheres) => spheres(aspect),
         (None, SceneName::Cube) => cube(aspect),
         (None, SceneName::Default) => showcase(aspect),
+        (None, SceneName::Furnace) => furnace(aspect),
     };
     if let Some([x, y, z, yaw, pitch]) = args.camera {
         let c = &mut scene.camera;

@@ -27,7 +27,12 @@ const SETTLE_CYCLES: usize = 3;
 /// The largest allowed RSS growth after the warm-up.
 const MAX_RSS_GROWTH: f64 = 0.01;
 /// The hot-reloaded shader and its good text.
-const SHADER: (&str, &str) = ("sky.glsl", include_str!("sky.glsl"));
+const SHADER_NAME: &str = "sky/sky.glsl";
+
+/// The sky shader's embedded source (the file the soak breaks and mends under the override).
+fn sky_source() -> &'static str {
+    glfx_effects::SHADERS.iter().flat_map(|f| f.iter()).find(|(n, _)| *n == SHADER_NAME).map_or("", |(_, s)| s)
+}
 
 /// One perturbation.
 #[derive(Clone, Copy, Debug)]
@@ -142,7 +147,7 @@ impl Soak<'_> {
 
     /// Writes the sky shader into the override folder: broken (a `#error`) or good.
     fn write_shader(&self, broken: bool) -> Result<()> {
-        let (name, good) = SHADER;
+        let (name, good) = (SHADER_NAME, sky_source());
         let text = if broken { format!("{good}\n#error soak: broken on purpose\n") } else { good.to_string() };
         let path = self.shader_dir.join(name);
         std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
@@ -181,7 +186,8 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
 
 fn soak(args: &Args, scene: Scene, frames: u64, shader_dir: PathBuf) -> Result<()> {
     let args = Args { headless: true, shader_dir: Some(shader_dir.clone()), ..args.clone() };
-    std::fs::write(shader_dir.join(SHADER.0), SHADER.1)?;
+    std::fs::create_dir_all(shader_dir.join("sky"))?;
+    std::fs::write(shader_dir.join(SHADER_NAME), sky_source())?;
     let ctx = open_context(&args)?;
     let renderer = Soak::renderer(&ctx, &args, &scene, args.preset, (args.width, args.height))?;
     let mut s = Soak { ctx: ctx.clone(), args: &args, scene, renderer, shader_dir };

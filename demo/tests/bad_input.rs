@@ -39,7 +39,7 @@ fn bad_values_exit_2_before_gl() {
     usage(&["--camera", "1,2,3"], "--camera '1,2,3': expected 5 numbers x,y,z,yaw,pitch, got 3");
     usage(&["--camera", "1,2,3,nan,0"], "--camera '1,2,3,nan,0': 'nan' is not a finite number");
     usage(&["--tick-rate", "0"], "--tick-rate '0': must be within (0, 10000] Hz");
-    usage(&["--scene", "moon"], "--scene 'moon': unknown scene, expected default, spheres or cube");
+    usage(&["--scene", "moon"], "--scene 'moon': unknown scene, expected default, spheres, cube or furnace");
 }
 
 #[test]
@@ -53,6 +53,9 @@ fn bad_paths_exit_2_before_gl() {
 
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
+    if let Some(parent) = p.parent() {
+        std::fs::create_dir_all(parent).unwrap();
+    }
     std::fs::write(&p, text).unwrap();
     p.display().to_string()
 }
@@ -87,14 +90,14 @@ fn missing_texture_renders_with_a_warning() {
 #[test]
 fn shader_include_cycle_and_missing_include_name_the_file_and_line() {
     let d = temp_dir("shaders");
-    write(&d, "sky.glsl", "#include \"loop.glsl\"\n#VERTEX\nvoid main() {}\n#FRAGMENT\nvoid main() {}\n");
-    write(&d, "loop.glsl", "#include \"sky.glsl\"\n");
+    write(&d, "sky/sky.glsl", "#include \"loop.glsl\"\n#VERTEX\nvoid main() {}\n#FRAGMENT\nvoid main() {}\n");
+    write(&d, "sky/loop.glsl", "#include \"sky.glsl\"\n");
     let (code, err) = demo(&["--scene", "cube", "--shader-dir", &d.display().to_string()]);
-    assert!(err.contains("loop.glsl:1: include cycle: sky.glsl -> loop.glsl -> sky.glsl"), "{err}");
+    assert!(err.contains("sky/loop.glsl:1: include cycle: sky/sky.glsl -> sky/loop.glsl -> sky/sky.glsl"), "{err}");
     assert_eq!(code, 1, "a shader that does not build is a runtime error: {err}");
-    write(&d, "loop.glsl", "#include \"gone.glsl\"\n");
+    write(&d, "sky/loop.glsl", "#include \"gone.glsl\"\n");
     let (code, err) = demo(&["--scene", "cube", "--shader-dir", &d.display().to_string()]);
-    assert!(err.contains("loop.glsl:1: included file \"gone.glsl\" not found"), "{err}");
+    assert!(err.contains("sky/loop.glsl:1: included file \"sky/gone.glsl\" not found"), "{err}");
     assert_eq!(code, 1);
 }
 
@@ -134,4 +137,59 @@ fn a_gltf_model_renders_and_bad_gltf_exits_2_naming_the_file() {
     let (code, err) = demo(&["--model", &p]);
     assert_eq!(code, 2, "{err}");
     assert_eq!(err.trim_end(), format!("error: --model {p}: a GLB header of 8 bytes (12 expected): truncated"));
+}
+
+#[test]
+fn bad_environment_files_exit_2_naming_the_file() {
+    let d = temp_dir("hdr");
+    let ds = d.display().to_string();
+    usage(
+        &["--environment", &format!("{ds}/none.hdr")],
+        &format!("--environment {ds}/none.hdr: no such file or folder"),
+    );
+    usage(
+        &["--environment", "sky.png"],
+        "--environment sky.png: expected sky, none, uniform or a path to a Radiance .hdr file",
+    );
+    let p = write(&d, "text.hdr", "not an image\n");
+    usage(
+        &["--environment", &p],
+        &format!("--environment {p}: not a Radiance .hdr file (it does not start with \"#?\")"),
+    );
+    // A valid header and half of the RLE scanlines.
+    let mut bytes = b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X 16\n".to_vec();
+    bytes.extend([2, 2, 0, 16, 128 + 16, 100]);
+    let p = d.join("truncated.hdr");
+    std::fs::write(&p, &bytes).unwrap();
+    let (code, err) = demo(&["--environment", &p.display().to_string()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.starts_with(&format!("error: --environment {}: cannot decode the image", p.display())), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+}
+
+#[test]
+fn an_hdr_environment_lights_the_scene_and_is_the_sky() {
+    // A 16x8 equirect: the upper half bright blue, the lower half dark.
+    let d = temp_dir("hdr-ok");
+    let rgb: Vec<f32> = (0..16 * 8).flat_map(|i| if i < 64 { [0.2, 0.4, 1.0] } else { [0.05, 0.05, 0.05] }).collect();
+    let p = d.join("sky.hdr");
+    std::fs::write(&p, glfx_core::hdr_file::encode_hdr(16, 8, &rgb).unwrap()).unwrap();
+    let shot = d.join("shot.png");
+    let (code, err) = demo(&[
+        "--scene",
+        "cube",
+        "--environment",
+        &p.display().to_string(),
+        "-w",
+        "96",
+        "-h",
+        "64",
+        "--screenshot",
+        &shot.display().to_string(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let img = image::open(&shot).unwrap().to_rgba8();
+    // The top row is the image's sky: blue, not the gradient's pale horizon.
+    let top = img.get_pixel(2, 0).0;
+    assert!(top[2] > top[0] + 40, "the skybox is the .hdr: {top:?}");
 }

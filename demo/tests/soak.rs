@@ -17,6 +17,6 @@ fn soak_300_frames_keeps_the_object_count() {
     assert!(stdout.contains("0 reports with GL errors"), "{stdout}");
     // The broken shader was reported and the good one reloaded, each cycle.
     assert!(stderr.matches("shader reload failed").count() >= 2, "{stderr}");
-    assert!(stderr.matches("shader reloaded: sky.glsl").count() >= 2, "{stderr}");
+    assert!(stderr.matches("shader reloaded: sky/sky.glsl").count() >= 2, "{stderr}");
     eprintln!("soak took {:?}", t.elapsed());
 }

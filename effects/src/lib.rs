@@ -120,7 +120,7 @@ macro_rules! effects {
 }
 
 effects! {
-    modules: [common, pbr, shadow, hdr, tonemap, debug, motion, ao],
+    modules: [common, pbr, shadow, hdr, tonemap, debug, motion, ao, ibl, sky],
     stages: [
         bloom::Bloom,
         scattering::Scattering,

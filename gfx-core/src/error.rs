@@ -27,6 +27,14 @@ pub enum CoreError {
         /// What went wrong (naming the buffer, accessor, image or node).
         message: String,
     },
+    /// An image file (an environment `.hdr`) could not be read or decoded.
+    #[error("{}: {message}", path.display())]
+    Image {
+        /// The file that failed.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
     /// A [`crate::MeshData`] is inconsistent (attribute lengths, indices out of range, ...).
     #[error("invalid mesh{}: {message}", name_suffix(name))]
     InvalidMesh {

@@ -9,6 +9,7 @@ use crate::debug;
 use crate::error::{GlError, Result};
 use crate::state::Kind;
 use crate::texture::{Texture2D, TextureDesc, TextureFormat};
+use crate::texture_cube::TextureCube;
 
 /// A framebuffer object with its colour and depth textures. Completeness is checked on
 /// creation; the FBO is deleted on drop, and so are its textures unless they are borrowed.
@@ -45,6 +46,54 @@ impl Framebuffer {
         Framebuffer::attach(ctx, vec![texture.level_view(level)], None, level as i32, label)
     }
 
+    /// An FBO drawing into face `face` (0..6, GL order) of mip `level` of `cube`, its viewport
+    /// that level's size. It does not own the cube map (keep the cube as long as the
+    /// framebuffer) and has no colour texture to hand out: `color_count()` is 0.
+    pub fn cube_face(ctx: &Context, cube: &TextureCube, face: u32, level: u32, label: &str) -> Result<Framebuffer> {
+        if face >= 6 || level >= cube.mip_levels() {
+            return Err(GlError::Invalid {
+                what: format!("framebuffer '{label}'"),
+                message: format!("face {face}, level {level} of a cube map with {} levels", cube.mip_levels()),
+            });
+        }
+        let _guard = ctx.guard();
+        let n = cube.level_size(level) as i32;
+        let fb = Framebuffer::generate(ctx, Vec::new(), None, [0, 0, n, n], label);
+        unsafe {
+            gl::FramebufferTexture2D(
+                gl::FRAMEBUFFER,
+                gl::COLOR_ATTACHMENT0,
+                gl::TEXTURE_CUBE_MAP_POSITIVE_X + face,
+                cube.id(),
+                level as i32,
+            );
+            gl::DrawBuffer(gl::COLOR_ATTACHMENT0);
+            let status = gl::CheckFramebufferStatus(gl::FRAMEBUFFER);
+            if status != gl::FRAMEBUFFER_COMPLETE {
+                return Err(GlError::IncompleteFramebuffer { label: label.into(), status: status_name(status) });
+            }
+        }
+        Ok(fb)
+    }
+
+    /// A new, bound, labelled FBO owning `colors` and `depth` (not yet attached).
+    fn generate(
+        ctx: &Context,
+        colors: Vec<Texture2D>,
+        depth: Option<Texture2D>,
+        viewport: [i32; 4],
+        label: &str,
+    ) -> Framebuffer {
+        let mut id = 0;
+        unsafe {
+            gl::GenFramebuffers(1, &mut id);
+            gl::BindFramebuffer(gl::FRAMEBUFFER, id);
+        }
+        ctx.track(1);
+        debug::label(gl::FRAMEBUFFER, id, label);
+        Framebuffer { ctx: ctx.clone(), id, colors, depth, viewport, label: label.into(), owned: true }
+    }
+
     fn attach(
         ctx: &Context,
         colors: Vec<Texture2D>,
@@ -63,15 +112,7 @@ impl Framebuffer {
                 message: "attachment sizes differ".into(),
             });
         }
-        let mut id = 0;
-        unsafe {
-            gl::GenFramebuffers(1, &mut id);
-            gl::BindFramebuffer(gl::FRAMEBUFFER, id);
-        }
-        ctx.track(1);
-        debug::label(gl::FRAMEBUFFER, id, label);
-        let viewport = [0, 0, size.0 as i32, size.1 as i32];
-        let fb = Framebuffer { ctx: ctx.clone(), id, colors, depth, viewport, label: label.into(), owned: true };
+        let fb = Framebuffer::generate(ctx, colors, depth, [0, 0, size.0 as i32, size.1 as i32], label);
         unsafe {
             for (i, c) in fb.colors.iter().enumerate() {
                 gl::FramebufferTexture2D(

@@ -29,6 +29,7 @@ pub mod sampler;
 pub mod shader_lib;
 pub mod state;
 pub mod texture;
+pub mod texture_cube;
 pub mod timing;
 pub mod vertex_array;
 #[cfg(feature = "sdl")]
@@ -46,6 +47,7 @@ pub use sampler::Sampler;
 pub use shader_lib::{Shader, ShaderLibrary};
 pub use state::StateGuard;
 pub use texture::{Filter, Texture2D, TextureDesc, TextureFormat, Wrap};
+pub use texture_cube::TextureCube;
 pub use timing::{PassTimer, TimingMode};
 pub use vertex_array::VertexArray;
 #[cfg(feature = "sdl")]

@@ -4,7 +4,7 @@
 //! baseline every glfx pass assumes: no scissor, stencil, blending, depth test, culling, depth
 //! clamp, polygon offset, logic op, clip distances, rasterizer discard, primitive restart,
 //! alpha-to-coverage or sample mask; fill polygons; all colour channels and depth writable;
-//! `GL_FRAMEBUFFER_SRGB` off; GL's default depth, blend, cull, front-face and polygon-offset
+//! `GL_FRAMEBUFFER_SRGB` off; `GL_TEXTURE_CUBE_MAP_SEAMLESS` on; GL's default depth, blend, cull, front-face and polygon-offset
 //! functions; the `[0, 1]` depth range; where the context has `glClipControl`, the lower-left
 //! clip origin and the `[-1, 1]` depth mode; no VAO, program, pixel buffer or sampler bound; default pixel-store state;
 //! texture unit 0 active. Dropping the guard writes every recorded value back.
@@ -12,8 +12,8 @@
 //! What is recorded is listed in [`Saved`]: framebuffer bindings, viewport, scissor box, the
 //! enables above, depth/blend/cull/polygon funcs and modes, the depth range, colour and depth
 //! masks, clear values, program, VAO, the generic and indexed (0..[`SAVED_BUFFER_INDICES`]) uniform and
-//! storage buffer bindings, pixel-store state, the active unit, the 2-D texture and sampler
-//! on units 0..[`SAVED_UNITS`], unit 0's multisample texture, and the clip origin and depth mode
+//! storage buffer bindings, pixel-store state, the active unit, the 2-D texture, cube map and
+//! sampler on units 0..[`SAVED_UNITS`], seamless cube map filtering, unit 0's multisample texture, and the clip origin and depth mode
 //! where they exist.
 //!
 //! **Record once.** Guards nest: only the outermost one of a context records and restores, so a
@@ -34,7 +34,7 @@ use gl::types::{GLboolean, GLenum, GLfloat, GLint, GLuint};
 use crate::context::Context;
 
 /// Texture units whose 2-D binding and sampler are recorded (glfx passes use units below this).
-pub const SAVED_UNITS: u32 = 8;
+pub const SAVED_UNITS: u32 = 10;
 /// Indexed uniform and storage buffer binding points recorded (glfx uses binding 0 and 1).
 pub const SAVED_BUFFER_INDICES: u32 = 2;
 
@@ -104,7 +104,10 @@ pub struct Saved {
     clear_depth: [GLfloat; 1],
     depth_range: [f64; 2],
     polygon_offset: [GLfloat; 2],
-    units: Vec<(GLint, GLint)>,
+    /// Per unit: the 2-D texture, the cube map and the sampler.
+    units: Vec<(GLint, GLint, GLint)>,
+    /// `GL_TEXTURE_CUBE_MAP_SEAMLESS` (the baseline turns it on).
+    seamless: bool,
     /// Unit 0's `GL_TEXTURE_2D_MULTISAMPLE` binding (glfx binds multisample textures there only).
     multisample0: GLint,
     /// (target, index) -> (buffer, start, size)
@@ -243,6 +246,7 @@ impl Saved {
             }
         }
         unsafe {
+            s.seamless = gl::IsEnabled(gl::TEXTURE_CUBE_MAP_SEAMLESS) == gl::TRUE;
             gl::GetIntegerv(gl::VIEWPORT, s.viewport.as_mut_ptr());
             gl::GetIntegerv(gl::SCISSOR_BOX, s.scissor.as_mut_ptr());
             gl::GetIntegerv(gl::POLYGON_MODE, s.polygon_mode.as_mut_ptr());
@@ -256,7 +260,11 @@ impl Saved {
             gl::GetFloatv(gl::POLYGON_OFFSET_UNITS, &mut s.polygon_offset[1]);
             for u in 0..SAVED_UNITS {
                 gl::ActiveTexture(gl::TEXTURE0 + u);
-                s.units.push((get_i(gl::TEXTURE_BINDING_2D), get_i(gl::SAMPLER_BINDING)));
+                s.units.push((
+                    get_i(gl::TEXTURE_BINDING_2D),
+                    get_i(gl::TEXTURE_BINDING_CUBE_MAP),
+                    get_i(gl::SAMPLER_BINDING),
+                ));
                 if u == 0 {
                     s.multisample0 = get_i(gl::TEXTURE_BINDING_2D_MULTISAMPLE);
                 }
@@ -307,9 +315,13 @@ impl Saved {
         if kind == Kind::Texture && self.multisample0 == id {
             self.multisample0 = 0;
         }
-        for (tex, sampler) in &mut self.units {
-            let slot = if kind == Kind::Texture { tex } else { sampler };
-            if matches!(kind, Kind::Texture | Kind::Sampler) && *slot == id {
+        for (tex, cube, sampler) in &mut self.units {
+            let slots = match kind {
+                Kind::Texture => vec![tex, cube],
+                Kind::Sampler => vec![sampler],
+                _ => vec![],
+            };
+            for slot in slots.into_iter().filter(|s| **s == id) {
                 *slot = 0;
             }
         }
@@ -330,6 +342,7 @@ impl Saved {
         for (i, &on) in self.clip.iter().enumerate() {
             enable(gl::CLIP_DISTANCE0 + i as u32, on);
         }
+        enable(gl::TEXTURE_CUBE_MAP_SEAMLESS, self.seamless);
         if let Some([origin, depth_mode]) = self.clip_control {
             unsafe { gl::ClipControl(origin as GLenum, depth_mode as GLenum) }; // GL 4.5 where present (GlInfo::clip_control)
         }
@@ -341,9 +354,10 @@ impl Saved {
                     gl::BindBufferBase(target, i, buffer as GLuint);
                 }
             }
-            for (u, &(tex, sampler)) in self.units.iter().enumerate() {
+            for (u, &(tex, cube, sampler)) in self.units.iter().enumerate() {
                 gl::ActiveTexture(gl::TEXTURE0 + u as u32);
                 gl::BindTexture(gl::TEXTURE_2D, tex as GLuint);
+                gl::BindTexture(gl::TEXTURE_CUBE_MAP, cube as GLuint);
                 if u == 0 {
                     gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, self.multisample0 as GLuint);
                 }
@@ -425,6 +439,8 @@ fn baseline(clip_control: bool) {
     for i in 0..CLIP_DISTANCES {
         enable(gl::CLIP_DISTANCE0 + i, false);
     }
+    // Cube maps filter across face edges (image-based lighting reads them at every mip).
+    enable(gl::TEXTURE_CUBE_MAP_SEAMLESS, true);
     unsafe {
         gl::ColorMask(gl::TRUE, gl::TRUE, gl::TRUE, gl::TRUE);
         gl::DepthMask(gl::TRUE);

@@ -11,6 +11,7 @@
 pub mod ao_reference;
 pub mod compare;
 pub mod half;
+pub mod ibl_reference;
 pub mod quad;
 pub mod raytrace;
 

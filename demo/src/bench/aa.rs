@@ -71,7 +71,15 @@ pub struct AaReport {
 
 /// The features of the measured frame: lit, normal maps, shadows; no layer stage.
 pub(super) fn lit_only() -> Features {
-    Features { lighting: true, normal_maps: true, shadows: true, ao: false, post: PostFeatures::NONE, msaa: 1 }
+    Features {
+        lighting: true,
+        normal_maps: true,
+        shadows: true,
+        ao: false,
+        ibl: false,
+        post: PostFeatures::NONE,
+        msaa: 1,
+    }
 }
 
 /// A renderer of `config` for `args`' size and timing mode.

@@ -49,8 +49,15 @@ pub struct Step {
 }
 
 fn steps() -> Vec<(&'static str, Features)> {
-    let base =
-        Features { lighting: false, normal_maps: false, shadows: false, ao: false, post: PostFeatures::NONE, msaa: 1 };
+    let base = Features {
+        lighting: false,
+        normal_maps: false,
+        shadows: false,
+        ao: false,
+        ibl: false,
+        post: PostFeatures::NONE,
+        msaa: 1,
+    };
     let pbr = Features { lighting: true, normal_maps: true, ..base.clone() };
     let shadows = Features { shadows: true, ..pbr.clone() };
     let post = Features { post: PostFeatures::defaults(), ..shadows.clone() };
@@ -169,6 +176,9 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         // Ambient occlusion (its depth prepass and GTAO at the preset) on top of +post.
         let step = measure(&ctx, &args, &scene, Features { ao: true, ..steps()[3].1.clone() }, frames)?;
         rows.push(named("+post +ao", Step { name: "+post +ao".into(), ..step }));
+        // Image-based lighting (the environment baked once, the lit pass's IBL) on top of +post.
+        let step = measure(&ctx, &args, &scene, Features { ibl: true, ..steps()[3].1.clone() }, frames)?;
+        rows.push(named("+post +ibl", Step { name: "+post +ibl".into(), ..step }));
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();

@@ -161,9 +161,46 @@ pub fn combination(a: &Args) -> Result<(), UsageError> {
     Ok(())
 }
 
-/// Checks every path named on the command line: the model is a readable file, the shader
-/// folder a folder, and the outputs' folders exist.
+/// `on` or `off`.
+pub fn on_off(flag: &str, s: &str) -> Result<bool, UsageError> {
+    match s.trim().to_ascii_lowercase().as_str() {
+        "on" => Ok(true),
+        "off" => Ok(false),
+        other => Err(usage!("{flag} {other}: expected on or off")),
+    }
+}
+
+/// `--environment`: `sky`, `none`, `uniform` or a path ending in `.hdr`.
+pub fn environment(v: Result<OsString, lexopt::Error>) -> Result<super::EnvironmentArg, UsageError> {
+    use super::EnvironmentArg as E;
+    let v = path("--environment", v)?.into_os_string();
+    match v.to_str().map(str::trim) {
+        Some(s) if s.eq_ignore_ascii_case("sky") => Ok(E::Sky),
+        Some(s) if s.eq_ignore_ascii_case("none") => Ok(E::None),
+        Some(s) if s.eq_ignore_ascii_case("uniform") => Ok(E::Uniform),
+        _ => {
+            let p = std::path::PathBuf::from(v);
+            let hdr = p.extension().is_some_and(|e| e.eq_ignore_ascii_case("hdr"));
+            if !hdr {
+                return Err(usage!(
+                    "--environment {}: expected sky, none, uniform or a path to a Radiance .hdr file",
+                    p.display()
+                ));
+            }
+            Ok(E::Hdr(p))
+        }
+    }
+}
+
+/// Checks every path named on the command line: the model and environment are readable files,
+/// the shader folder a folder, and the outputs' folders exist.
 pub fn check_files(a: &Args) -> Result<(), UsageError> {
+    if let Some(super::EnvironmentArg::Hdr(h)) = &a.environment {
+        let meta = std::fs::metadata(h).map_err(|e| usage!("--environment {}: {}", h.display(), io_cause(&e)))?;
+        if meta.is_dir() {
+            return Err(usage!("--environment {}: is a folder, expected a .hdr file", h.display()));
+        }
+    }
     if let Some(m) = &a.model {
         let meta = std::fs::metadata(m).map_err(|e| usage!("--model {}: {}", m.display(), io_cause(&e)))?;
         if meta.is_dir() {

@@ -9,6 +9,7 @@ mod check;
 mod names;
 
 pub use check::check_files;
+
 pub use names::{
     all_effects, default_effects, Aa, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing, ToneMapper,
     GAMMA_RANGE,
@@ -54,6 +55,11 @@ pub struct Args {
     pub tick_rate: f64,
     pub scene: SceneName,
     pub model: Option<PathBuf>,
+    /// `--environment`: the light the scene gets from its surroundings (None: the scene's
+    /// default, [`Args::environment`]).
+    pub environment: Option<EnvironmentArg>,
+    /// `--multi-scatter on|off`: image-based lighting's energy compensation (default on).
+    pub multi_scatter: bool,
     pub preset: PresetName,
     pub effects: Vec<Effect>,
     /// `--aa`: the anti-aliasing method (None: the preset's).
@@ -97,6 +103,8 @@ impl Default for Args {
             tick_rate: 60.0,
             scene: SceneName::Default,
             model: None,
+            environment: None,
+            multi_scatter: true,
             preset: PresetName::High,
             effects: default_effects(),
             aa: None,
@@ -129,7 +137,34 @@ impl Args {
     pub fn has(&self, e: Effect) -> bool {
         self.effects.contains(&e)
     }
+
+    /// The environment: `--environment`, else the white furnace's uniform one for
+    /// `--scene furnace` and the baked sky for every other scene.
+    pub fn environment(&self) -> EnvironmentArg {
+        match (&self.environment, self.scene) {
+            (Some(e), _) => e.clone(),
+            (None, SceneName::Furnace) => EnvironmentArg::Uniform,
+            (None, _) => EnvironmentArg::Sky,
+        }
+    }
 }
+
+/// `--environment`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvironmentArg {
+    /// The sky pass baked into a cube map (re-baked when the sun changes).
+    Sky,
+    /// No image-based lighting: the scene's constant ambient.
+    None,
+    /// A constant radiance of [`UNIFORM_RADIANCE`] in every direction (the white furnace).
+    Uniform,
+    /// An equirectangular Radiance `.hdr` image, also drawn as the skybox.
+    Hdr(PathBuf),
+}
+
+/// The radiance of `--environment uniform`: mid-grey after the exact sRGB encode (188 of 255),
+/// so that a sphere brighter or darker than the background shows either way.
+pub const UNIFORM_RADIANCE: f32 = 0.5;
 
 /// The largest accepted width and height.
 pub const MAX_SIZE: u32 = 16384;
@@ -152,6 +187,10 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("tick-rate") => a.tick_rate = check::tick_rate(&text(&mut p, "--tick-rate")?)?,
             Long("scene") => a.scene = check::named("--scene", &text(&mut p, "--scene")?)?,
             Long("model") => a.model = Some(check::path("--model", p.value())?),
+            Long("environment") => a.environment = Some(check::environment(p.value())?),
+            Long("multi-scatter") => {
+                a.multi_scatter = check::on_off("--multi-scatter", &text(&mut p, "--multi-scatter")?)?
+            }
             Long("preset") => a.preset = check::named("--preset", &text(&mut p, "--preset")?)?,
             Long("effects") => {
                 a.effects = check::effects(&text(&mut p, "--effects")?)?;
@@ -211,6 +250,11 @@ OPTIONS:
         --tick-rate <HZ>      fixed update rate (default 60)
         --scene <NAME>        {scenes} (default: default)
         --model <PATH>        view an OBJ, glTF or GLB file, auto-framed, with the default lights
+        --environment <ENV>   image-based lighting: sky (the sky baked, the default), none (constant
+                              ambient), uniform (radiance 0.5 everywhere; furnace's default) or an
+                              equirect PATH.hdr (also drawn as the sky)
+        --multi-scatter <ON>  on (default) or off: the environment's multi-scatter energy
+                              compensation (off: rough metals lose energy in --scene furnace)
         --preset <P>          {presets} (default high)
         --effects <LIST>      comma list of {effects}; all; none
                               (default: each one that is on by default)
@@ -244,7 +288,7 @@ KEYS:
     wheel or +/- speed; Esc quits; F12 screenshot
     Alt+D overlay (FPS, passes, camera, scene); Ctrl+D vertex debug view; Ctrl+N TBN vectors
     Ctrl+B intermediate buffers; Ctrl+I NaN/Inf view
-    N normal maps, H shadows, {keys}, X next anti-aliasing method, T next tone mapper",
+    N normal maps, H shadows, I image-based lighting, {keys}, X next anti-aliasing method, T next tone mapper",
         scenes = SceneName::choices(),
         presets = PresetName::choices(),
         effects = Effect::choices(),

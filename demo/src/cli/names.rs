@@ -56,6 +56,9 @@ named!(
         Spheres = "spheres",
         /// One lit, spinning cube.
         Cube = "cube",
+        /// The white furnace: rows of albedo-1 spheres, metallic 0 and 1, roughness 0 to 1,
+        /// lit by the environment alone.
+        Furnace = "furnace",
     }
 );
 
@@ -125,6 +128,8 @@ pub enum Effect {
     Shadows,
     /// Ambient occlusion (GTAO from a depth prepass) on the ambient term.
     Ao,
+    /// Image-based lighting from `--environment` (off: the scene's constant ambient).
+    Ibl,
     /// The post-chain stage of this index in `STAGES`.
     Stage(usize),
 }
@@ -132,7 +137,9 @@ pub enum Effect {
 impl Effect {
     /// Every effect, in `--help` order: the renderer's, then the chain's stages.
     pub fn every() -> impl Iterator<Item = Effect> {
-        [Effect::NormalMaps, Effect::Shadows, Effect::Ao].into_iter().chain((0..STAGES.len()).map(Effect::Stage))
+        [Effect::NormalMaps, Effect::Shadows, Effect::Ao, Effect::Ibl]
+            .into_iter()
+            .chain((0..STAGES.len()).map(Effect::Stage))
     }
 
     /// The effect's name.
@@ -141,6 +148,7 @@ impl Effect {
             Effect::NormalMaps => "normal-maps",
             Effect::Shadows => "shadows",
             Effect::Ao => "ao",
+            Effect::Ibl => "ibl",
             Effect::Stage(i) => STAGES[i].info.name,
         }
     }

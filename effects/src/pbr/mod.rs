@@ -4,7 +4,8 @@
 //! visibility (in the `V` form, so no `1/(4·n·v·n·l)` division) and Schlick Fresnel with
 //! `F0 = mix(0.04, albedo, metallic)`, plus Lambert diffuse scaled by `(1-F)(1-metallic)`.
 //! Point lights use Karis' inverse-square falloff with a smooth range window; ambient is a
-//! constant environment, `ambient · mix(albedo, F0, metallic)`.
+//! constant environment, `ambient · mix(albedo, F0, metallic)`, or with [`Frame::ibl`] the
+//! environment's image-based lighting ([`crate::ibl`]).
 //!
 //! The diffuse term at fractional metallic, `(1-F)(1-metallic)·albedo/π`, is the glTF Sample
 //! Viewer's choice, not the glTF specification's: the spec (Appendix B) mixes whole BRDFs,
@@ -90,12 +91,15 @@ pub struct Frame<'a> {
     /// The target's depth already holds this view's geometry ([`Pbr::render_depth`]): the lit
     /// pass then tests `GL_LEQUAL` without writing depth, so each pixel is shaded once.
     pub depth_prepass: bool,
+    /// Image-based lighting ([`crate::ibl::Ibl`], baked): the environment then replaces the
+    /// scene's constant ambient, and AO multiplies its diffuse and specular terms.
+    pub ibl: Option<&'a crate::ibl::Ibl>,
 }
 
 impl<'a> Frame<'a> {
     /// A frame with no ambient occlusion and no depth prepass.
     pub fn new(scene: &'a Scene, camera: &'a Camera, shadow: Option<&'a dyn ShadowSource>) -> Frame<'a> {
-        Frame { scene, camera, shadow, ao: None, depth_prepass: false }
+        Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None }
     }
 }
 
@@ -108,6 +112,8 @@ struct SceneVariant {
     shadow: Vec<(&'static str, String)>,
     /// The ambient term reads the AO texture.
     ao: bool,
+    /// The environment's defines ([`crate::ibl::Ibl::defines`]); empty without IBL.
+    ibl: Vec<(&'static str, String)>,
     /// The tone mapper's defines when the pass writes display colour.
     display: Vec<(&'static str, String)>,
 }
@@ -192,7 +198,11 @@ impl Pbr {
             _ => Vec::new(),
         };
         let display = self.display.as_ref().map(|(_, d)| d.clone()).unwrap_or_default();
-        SceneVariant { lit, sun, points, shadow, ao: lit && frame.ao.is_some(), display }
+        let ibl = match frame.ibl {
+            Some(i) if lit => i.defines(),
+            _ => Vec::new(),
+        };
+        SceneVariant { lit, sun, points, shadow, ao: lit && frame.ao.is_some(), ibl, display }
     }
 
     /// The maps a group samples under the current settings.
@@ -221,6 +231,7 @@ impl Pbr {
             defines.push(("HAS_AO", String::new()));
         }
         defines.extend(scene.shadow.iter().cloned());
+        defines.extend(scene.ibl.iter().cloned());
         defines.extend(scene.display.iter().cloned());
         let shader = crate::shader(&self.ctx, "pbr/pbr.glsl", &defines)?;
         self.programs.entry(scene.clone()).or_default().insert(features, shader.clone());
@@ -346,6 +357,9 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
     if let (true, Some(ao)) = (key.ao, frame.ao) {
         ao.bind(units::AO);
         p.set_i32("u_ao", units::AO as i32);
+    }
+    if let (false, Some(ibl)) = (key.ibl.is_empty(), frame.ibl) {
+        ibl.bind_uniforms(p);
     }
 }
 

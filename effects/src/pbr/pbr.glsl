@@ -6,6 +6,8 @@
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
 //   UNLIT                                                                - albedo only (no lighting)
 //   HAS_AO                                                               - u_ao darkens the ambient term
+//   HAS_IBL (+ ibl/ibl.glsl's defines)                                   - the environment replaces
+//                                         the constant ambient
 //   DISPLAY_OUTPUT (+ the tone mapper's defines)                         - write display-encoded
 //                                         colour (tonemap/display.glsl) instead of linear HDR
 #include "../common/object.glsl"
@@ -50,6 +52,9 @@ void main() {
 #endif
 #ifdef HAS_SHADOWS
 #include "../shadow/shadow_sample.glsl"
+#endif
+#ifdef HAS_IBL
+#include "../ibl/ibl.glsl"
 #endif
 
 in vec3 v_world;
@@ -134,11 +139,16 @@ void main() {
     o_color = vec4(output_color(albedo + u_emissive), 1.0);
     return;
 #endif
-    // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
-    vec3 ambient = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal);
+    float ao = 1.0;
 #ifdef HAS_AO
     // Occlusion darkens the ambient term only: never the sun's or a point light's direct term.
-    ambient *= texelFetch(u_ao, ivec2(gl_FragCoord.xy), 0).r;
+    ao = texelFetch(u_ao, ivec2(gl_FragCoord.xy), 0).r;
+#endif
+#ifdef HAS_IBL
+    vec3 ambient = ibl_lighting(n, v, albedo, rough, metal, ao);
+#else
+    // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
+    vec3 ambient = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) * ao;
 #endif
     vec3 color = ambient + u_emissive;
 #ifdef HAS_SUN

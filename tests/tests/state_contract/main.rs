@@ -18,10 +18,12 @@ use glfx_effects::common::sun::sun_screen;
 use glfx_effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
 use glfx_effects::flare::{Flare, FlareSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::ibl::{environment, Ibl, IblSettings};
 use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
 use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
 use glfx_effects::scattering::{Scattering, ScatteringSettings};
 use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::sky::{Sky, SkySource};
 use glfx_effects::tonemap::{Blit, Tonemap, TonemapSettings};
 use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::quad::target;
@@ -284,6 +286,34 @@ fn depth_prepass_ao_and_the_lit_pass_with_ao() {
         check("Ao::apply", &out, || {
             ao.apply(&input, &out).unwrap();
             out.read_rgba_f32(0)
+        });
+    });
+}
+
+#[test]
+fn sky_and_image_based_lighting() {
+    with_gl(|ctx| {
+        let scene = lit_scene();
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+        let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        let sky = Sky::new(ctx).unwrap();
+        let cube = glfx_gl::TextureCube::new(ctx, 16, TextureFormat::Rgba16f, 0, "contract-env").unwrap();
+        let mut ibl = Ibl::new(ctx, IblSettings::LOW).unwrap();
+        check("Sky::bake + Ibl::bake + Pbr::render with IBL + Sky::draw", hdr.framebuffer(), || {
+            sky.bake(&cube, scene.sun).unwrap();
+            ibl.bake(&cube).unwrap();
+            hdr.clear();
+            let mut frame = Frame::new(&scene, &scene.camera, None);
+            frame.ibl = Some(&ibl);
+            pbr.render(&gpu, &frame, hdr.framebuffer()).unwrap();
+            sky.draw(hdr.framebuffer(), &scene.camera, SkySource::Environment(&cube, 1.0), None).unwrap();
+            hdr.framebuffer().read_rgba_f32(0)
+        });
+        check_state("the IBL and sky constructors, environment::uniform", || {
+            let _ = Ibl::new(ctx, IblSettings::ULTRA).unwrap();
+            let _ = Sky::new(ctx).unwrap();
+            let _ = environment::uniform(ctx, glam::Vec3::ONE).unwrap();
         });
     });
 }
