@@ -63,5 +63,6 @@ fn spheres_vanish_into_a_uniform_environment() {
     assert!(all <= BOUND_CODES, "a sphere differs from the background by {all} codes (bound {BOUND_CODES})");
     let (off, w) = furnace("off");
     let (_, rough) = worst(&off, w);
-    assert!(rough >= 10, "without compensation the rough metals should lose energy: {rough} codes");
+    println!("furnace: worst {all} codes with compensation; rough metals {rough} codes without");
+    assert!(rough >= 30, "without compensation the rough metals should lose energy: {rough} codes");
 }
