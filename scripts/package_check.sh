@@ -55,7 +55,7 @@ print(next(p['manifest_path'] for p in json.load(sys.stdin)['packages'] if p['na
     while IFS= read -r f; do
         case "$f" in
         Cargo.toml.orig | .cargo_vcs_info.json | Cargo.lock) continue ;; # written by cargo
-        *.png | *.jpg | *.jpeg | *.obj | *.ply | *.svg | tests/*)
+        *.png | *.jpg | *.jpeg | *.obj | *.ply | *.svg | *.gltf | *.glb | *.hdr | tests/*)
             echo "FAIL: $c packages $f (a test asset or screenshot)"
             exit 1
             ;;

@@ -74,7 +74,7 @@ fn textured_material(scene: &mut Scene, set: TextureSet, size: u32) -> MaterialI
         metallic: 1.0,
         metallic_map,
         normal_map,
-        emissive: Vec3::ZERO,
+        ..Material::default()
     })
 }
 
@@ -174,7 +174,7 @@ pub fn showcase(aspect: f32) -> Scene {
 /// lights them and is their background. In a uniform environment a lossless BRDF makes every
 /// sphere vanish into it.
 pub fn furnace(aspect: f32) -> Scene {
-    let mut s = Scene::new(camera(Vec3::new(0.0, 0.0, 6.2), Vec3::new(0.0, 0.0, 0.0), aspect));
+    let mut s = Scene::new(camera(Vec3::new(0.0, 0.0, 4.2), Vec3::new(0.0, 0.0, 0.0), aspect));
     let sphere = s.add_mesh(primitives::uv_sphere(0.4, 48, 24));
     for (row, metallic) in [(0, 0.0f32), (1, 1.0)] {
         for col in 0..FURNACE_COLUMNS {

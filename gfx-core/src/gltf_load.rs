@@ -2,14 +2,17 @@
 //! (files beside it or `data:` URIs), or a `.glb`. Every node's mesh comes out in world space
 //! (the node hierarchy's transforms applied), one [`ObjMesh`] per triangle primitive, with its
 //! `pbrMetallicRoughness` material: base colour, metallic and roughness factors and textures
-//! (the metallic-roughness texture split into glfx's two single-channel maps), the normal
-//! texture, the emissive factor (times `KHR_materials_emissive_strength`).
+//! (the metallic-roughness texture split into glfx's two single-channel maps), the normal,
+//! occlusion (with its strength) and emissive textures, the emissive factor (times
+//! `KHR_materials_emissive_strength`), the alpha mode (mask with its cutoff, blend) and
+//! `KHR_texture_transform` (one transform a material: glfx's maps share their coordinates).
 //!
 //! Bad input is an error naming the file and the cause, checked before anything is read:
 //! a truncated or malformed file, a buffer shorter than its views, an accessor past its view,
 //! an index past the vertices, a missing or undecodable image, a non-finite transform. What
-//! glfx does not draw (alpha modes, other extensions, texture transforms, non-triangle
-//! primitives, a second UV set) is a warning naming it, and the model still loads.
+//! glfx does not draw (other extensions, maps of one material with different texture
+//! transforms, non-triangle primitives, a second UV set) is a warning naming it, and the model
+//! still loads.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -19,8 +22,9 @@ use gltf::buffer::Source as BufferSource;
 
 use crate::error::CoreError;
 use crate::mesh::MeshData;
+use crate::mikktspace::mikktspace_tangents;
 use crate::obj::ObjMesh;
-use crate::scene::{Material, TextureDesc, TextureSource};
+use crate::scene::{AlphaMode, Material, TextureDesc, TextureSource};
 use crate::texture_file::decode_image;
 
 mod checks;
@@ -54,10 +58,14 @@ pub struct GltfMaps {
     pub metallic: Option<usize>,
     /// Tangent-space normals.
     pub normal: Option<usize>,
+    /// Emission (sRGB).
+    pub emissive: Option<usize>,
+    /// Ambient occlusion (R).
+    pub occlusion: Option<usize>,
 }
 
 /// Extensions whose data glfx reads.
-const SUPPORTED: [&str; 1] = ["KHR_materials_emissive_strength"];
+const SUPPORTED: [&str; 2] = ["KHR_materials_emissive_strength", "KHR_texture_transform"];
 
 /// Loads a `.gltf` or `.glb` file (at most 1 GiB).
 pub fn load_gltf(path: &Path) -> Result<GltfModel, CoreError> {
@@ -145,6 +153,8 @@ enum Use {
     Roughness,
     Metallic,
     Normal,
+    Emissive,
+    Occlusion,
 }
 
 impl Images<'_> {
@@ -178,10 +188,11 @@ impl Images<'_> {
                 let v = p[2];
                 p[..3].fill(v)
             }),
-            Use::Albedo | Use::Normal => {}
+            Use::Albedo | Use::Normal | Use::Emissive | Use::Occlusion => {}
         }
         let source = TextureSource::Rgba8 { width: img.width, height: img.height, pixels };
-        model.textures.push(TextureDesc { source, srgb: use_ == Use::Albedo, label });
+        let srgb = matches!(use_, Use::Albedo | Use::Emissive);
+        model.textures.push(TextureDesc { source, srgb, label });
         let i = model.textures.len() - 1;
         self.made.insert((image.index(), use_), i);
         Ok(i)
@@ -190,35 +201,57 @@ impl Images<'_> {
 
 fn material(model: &mut GltfModel, m: &gltf::Material, images: &mut Images) -> Result<GltfMaps, String> {
     let name = m.name().map_or_else(|| format!("material {}", m.index().unwrap_or(0)), str::to_string);
-    if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
-        model.warnings.push(format!("{name}: alpha mode {:?} is drawn opaque", m.alpha_mode()));
-    }
     let pbr = m.pbr_metallic_roughness();
-    let [r, g, b, _] = pbr.base_color_factor();
+    let [r, g, b, a] = pbr.base_color_factor();
+    let alpha_mode = match m.alpha_mode() {
+        gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+        gltf::material::AlphaMode::Mask => AlphaMode::Mask { cutoff: m.alpha_cutoff().unwrap_or(0.5) },
+        gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+    };
     let emissive = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    let occlusion = m.occlusion_texture();
+    let mut uses: Vec<(gltf::Texture, u32, Use, Option<Mat3>)> = Vec::new();
+    let transform =
+        |t: Option<gltf::texture::TextureTransform>| t.map(|t| uv_transform(t.offset(), t.rotation(), t.scale()));
+    if let Some(i) = pbr.base_color_texture() {
+        uses.push((i.texture(), i.tex_coord(), Use::Albedo, transform(i.texture_transform())));
+    }
+    if let Some(i) = pbr.metallic_roughness_texture() {
+        let t = transform(i.texture_transform());
+        uses.push((i.texture(), i.tex_coord(), Use::Roughness, t));
+        uses.push((i.texture(), i.tex_coord(), Use::Metallic, t));
+    }
+    if let Some(i) = m.normal_texture() {
+        uses.push((i.texture(), i.tex_coord(), Use::Normal, None));
+    }
+    if let Some(i) = &occlusion {
+        uses.push((i.texture(), i.tex_coord(), Use::Occlusion, None));
+    }
+    if let Some(i) = m.emissive_texture() {
+        uses.push((i.texture(), i.tex_coord(), Use::Emissive, transform(i.texture_transform())));
+    }
+    let uv_transform = uses.iter().find_map(|u| u.3);
     model.materials.push(Material {
         name: name.clone(),
         albedo: Vec3::new(r, g, b),
         roughness: pbr.roughness_factor(),
         metallic: pbr.metallic_factor(),
         emissive,
+        opacity: a.clamp(0.0, 1.0),
+        alpha_mode,
+        occlusion_strength: occlusion.as_ref().map_or(1.0, |o| o.strength().clamp(0.0, 1.0)),
+        uv_transform,
         ..Material::default()
     });
     let mut maps = GltfMaps::default();
-    let mut uses: Vec<(gltf::Texture, u32, Use)> = Vec::new();
-    if let Some(i) = pbr.base_color_texture() {
-        uses.push((i.texture(), i.tex_coord(), Use::Albedo));
-    }
-    if let Some(i) = pbr.metallic_roughness_texture() {
-        uses.push((i.texture(), i.tex_coord(), Use::Roughness));
-        uses.push((i.texture(), i.tex_coord(), Use::Metallic));
-    }
-    if let Some(i) = m.normal_texture() {
-        uses.push((i.texture(), i.tex_coord(), Use::Normal));
-    }
-    for (tex, set, use_) in uses {
+    for (tex, set, use_, t) in uses {
         if set != 0 {
             model.warnings.push(format!("{name}: its {use_:?} texture uses UV set {set}; glfx reads set 0"));
+        }
+        if t.is_some() && t != uv_transform {
+            model.warnings.push(format!(
+                "{name}: its {use_:?} texture has its own texture transform; glfx applies the material's first"
+            ));
         }
         let i = images.texture(model, tex.source(), use_, format!("{name}/{use_:?}"))?;
         let slot = match use_ {
@@ -226,13 +259,24 @@ fn material(model: &mut GltfModel, m: &gltf::Material, images: &mut Images) -> R
             Use::Roughness => &mut maps.roughness,
             Use::Metallic => &mut maps.metallic,
             Use::Normal => &mut maps.normal,
+            Use::Emissive => &mut maps.emissive,
+            Use::Occlusion => &mut maps.occlusion,
         };
         *slot = Some(i);
     }
-    if m.occlusion_texture().is_some() || m.emissive_texture().is_some() {
-        model.warnings.push(format!("{name}: occlusion and emissive textures are not drawn (their factors are)"));
-    }
     Ok(maps)
+}
+
+/// `KHR_texture_transform`'s matrix `T · R · S`: `uv' = M (u, v, 1)`, the rotation
+/// counter-clockwise in UV space as the extension defines it.
+pub fn uv_transform(offset: [f32; 2], rotation: f32, scale: [f32; 2]) -> Mat3 {
+    let [ox, oy] = offset;
+    let [sx, sy] = scale;
+    let (s, c) = rotation.sin_cos();
+    let translation = Mat3::from_cols(Vec3::X, Vec3::Y, Vec3::new(ox, oy, 1.0));
+    let rotation = Mat3::from_cols(Vec3::new(c, -s, 0.0), Vec3::new(s, c, 0.0), Vec3::Z);
+    let scale = Mat3::from_diagonal(Vec3::new(sx, sy, 1.0));
+    translation * rotation * scale
 }
 
 /// Adds `node`'s meshes and its children's, under `parent`. A node reached twice (`seen`) is
@@ -310,7 +354,8 @@ fn primitive(p: &gltf::Primitive, buffers: &[Vec<u8>], world: &Mat4) -> Result<M
     if flip {
         m.indices.chunks_exact_mut(3).for_each(|t| t.swap(1, 2));
     }
-    if m.uvs.len() != n {
+    let has_uvs = m.uvs.len() == n;
+    if !has_uvs {
         m.uvs = vec![Vec2::ZERO; n];
     }
     match tangents {
@@ -318,6 +363,8 @@ fn primitive(p: &gltf::Primitive, buffers: &[Vec<u8>], world: &Mat4) -> Result<M
             m.tangents =
                 ts.iter().map(|t| (Mat3::from_mat4(*world) * t.truncate()).normalize_or_zero().extend(t.w)).collect()
         }
+        // glTF 2.0: without TANGENT, clients should compute MikkTSpace (what normal maps are baked in).
+        _ if has_uvs => m.tangents = mikktspace_tangents(&m.positions, &m.normals, &m.uvs, &m.indices),
         _ => m.compute_tangents(),
     }
     m.validate().map_err(|e| e.to_string())?;

@@ -41,6 +41,7 @@ pub mod image_diff;
 pub mod light;
 pub mod lod;
 pub mod mesh;
+pub mod mikktspace;
 pub mod obj;
 mod obj_scan;
 pub mod primitives;
@@ -62,6 +63,6 @@ pub use light::LightMatrices;
 pub use mesh::{MeshData, Vertex};
 pub use obj::{load_obj, parse_obj, ObjMesh, ObjModel};
 pub use scene::{
-    DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun, TextureDesc, TextureId,
-    TextureSource,
+    AlphaMode, DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun, TextureDesc,
+    TextureId, TextureSource,
 };

@@ -68,10 +68,41 @@ pub struct Material {
     pub normal_map: Option<TextureId>,
     /// Emitted radiance, linear RGB.
     pub emissive: Vec3,
+    /// sRGB emissive texture, multiplying `emissive`.
+    pub emissive_map: Option<TextureId>,
+    /// Linear ambient-occlusion texture (red channel): darkens the ambient or environment
+    /// light only, never a light's.
+    pub occlusion_map: Option<TextureId>,
+    /// How much of the occlusion map applies, `[0, 1]` (glTF's `strength`): `1 + s (map − 1)`.
+    /// Default 1.
+    pub occlusion_strength: f32,
+    /// Opacity (glTF's base-colour alpha factor), times the albedo map's alpha, `[0, 1]`.
+    /// Default 1.
+    pub opacity: f32,
+    /// How opacity is used. Default [`AlphaMode::Opaque`].
+    pub alpha_mode: AlphaMode,
+    /// The texture-coordinate transform every map reads through (`KHR_texture_transform`):
+    /// `uv' = M (u, v, 1)`. `None` is the identity (no shader code).
+    pub uv_transform: Option<glam::Mat3>,
+}
+
+/// How a material's opacity is used (glTF's `alphaMode`).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum AlphaMode {
+    /// Opacity is ignored.
+    #[default]
+    Opaque,
+    /// Pixels with opacity below the cutoff are discarded; the rest are opaque.
+    Mask {
+        /// glTF's `alphaCutoff` (default 0.5).
+        cutoff: f32,
+    },
+    /// Blended over what is behind, drawn after the opaque objects, back to front.
+    Blend,
 }
 
 impl Default for Material {
-    /// Albedo 0.8 grey, roughness 0.5, metallic 0, no maps, no emission.
+    /// Albedo 0.8 grey, roughness 0.5, metallic 0, no maps, no emission, opaque.
     fn default() -> Self {
         Material {
             name: "default".to_owned(),
@@ -83,6 +114,12 @@ impl Default for Material {
             metallic_map: None,
             normal_map: None,
             emissive: Vec3::ZERO,
+            emissive_map: None,
+            occlusion_map: None,
+            occlusion_strength: 1.0,
+            opacity: 1.0,
+            alpha_mode: AlphaMode::Opaque,
+            uv_transform: None,
         }
     }
 }

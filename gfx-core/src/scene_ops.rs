@@ -144,6 +144,8 @@ impl Scene {
             material.roughness_map = id(maps.roughness);
             material.metallic_map = id(maps.metallic);
             material.normal_map = id(maps.normal);
+            material.emissive_map = id(maps.emissive);
+            material.occlusion_map = id(maps.occlusion);
             material_ids.push(self.add_material(material));
         }
         self.add_meshes(model.meshes, &material_ids, Mat4::IDENTITY)
@@ -209,6 +211,8 @@ impl Scene {
                 ("roughness", m.roughness_map),
                 ("metallic", m.metallic_map),
                 ("normal", m.normal_map),
+                ("emissive", m.emissive_map),
+                ("occlusion", m.occlusion_map),
             ] {
                 if let Some(id) = map.filter(|id| self.texture(*id).is_none()) {
                     return Err(CoreError::scene(format!(
@@ -220,7 +224,37 @@ impl Scene {
                 }
             }
         }
+        self.validate_materials()?;
         self.validate_items()
+    }
+
+    /// Every material's scalars finite and in range.
+    fn validate_materials(&self) -> Result<(), CoreError> {
+        for (i, m) in self.materials.iter().enumerate() {
+            let cutoff = match m.alpha_mode {
+                crate::scene::AlphaMode::Mask { cutoff } => cutoff,
+                _ => 0.5,
+            };
+            let in_unit = |x: f32| (0.0..=1.0).contains(&x);
+            let bad = if !in_unit(m.opacity) {
+                Some(format!("opacity {}", m.opacity))
+            } else if !in_unit(m.occlusion_strength) {
+                Some(format!("occlusion strength {}", m.occlusion_strength))
+            } else if !cutoff.is_finite() {
+                Some(format!("alpha cutoff {cutoff}"))
+            } else if m.uv_transform.is_some_and(|t| !t.is_finite()) {
+                Some("a non-finite texture transform".into())
+            } else {
+                None
+            };
+            if let Some(b) = bad {
+                return Err(CoreError::scene(format!(
+                    "material {i} '{}' has {b} (opacity and strength are 0..=1)",
+                    m.name
+                )));
+            }
+        }
+        Ok(())
     }
 
     fn validate_items(&self) -> Result<(), CoreError> {

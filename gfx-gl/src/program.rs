@@ -87,6 +87,11 @@ impl Program {
         unsafe { gl::Uniform4f(self.location(name), v.x, v.y, v.z, v.w) };
     }
 
+    /// Sets a `mat3` uniform.
+    pub fn set_mat3(&self, name: &str, m: &glam::Mat3) {
+        unsafe { gl::UniformMatrix3fv(self.location(name), 1, gl::FALSE, m.as_ref().as_ptr()) };
+    }
+
     /// Sets a `mat4` uniform.
     pub fn set_mat4(&self, name: &str, m: &Mat4) {
         unsafe { gl::UniformMatrix4fv(self.location(name), 1, gl::FALSE, m.as_ref().as_ptr()) };

@@ -34,7 +34,7 @@ use gl::types::{GLboolean, GLenum, GLfloat, GLint, GLuint};
 use crate::context::Context;
 
 /// Texture units whose 2-D binding and sampler are recorded (glfx passes use units below this).
-pub const SAVED_UNITS: u32 = 10;
+pub const SAVED_UNITS: u32 = 12;
 /// Indexed uniform and storage buffer binding points recorded (glfx uses binding 0 and 1).
 pub const SAVED_BUFFER_INDICES: u32 = 2;
 

@@ -10,10 +10,12 @@
 
 pub mod ao_reference;
 pub mod compare;
+pub mod gltf_write;
 pub mod half;
 pub mod ibl_reference;
 pub mod quad;
 pub mod raytrace;
+pub mod test_models;
 
 use std::sync::Mutex;
 

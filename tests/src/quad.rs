@@ -35,3 +35,23 @@ pub fn draw_fullscreen(ctx: &Context, fb: &Framebuffer) {
 
 /// Re-export so tests can call GL directly.
 pub use glfx_gl::gl;
+
+/// The lit pass's frame of `scene` from its camera at `n`², RGBA32F with a depth buffer cleared
+/// to 0 and 1, with the depth prepass first when `prepass` (read back, bottom row first).
+pub fn lit_frame(ctx: &Context, scene: &glfx_core::Scene, n: u32, prepass: bool) -> Vec<f32> {
+    use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+    use glfx_gl::{Texture2D, TextureDesc};
+    let color = Texture2D::new(ctx, &TextureDesc::target(n, n, TextureFormat::Rgba32f, "lit-color")).expect("colour");
+    let depth = Texture2D::new(ctx, &TextureDesc::target(n, n, TextureFormat::Depth24, "lit-depth")).expect("depth");
+    let fb = Framebuffer::new(ctx, vec![color], Some(depth), "lit-frame").expect("target");
+    fb.clear([0.0; 4]);
+    let gpu = GpuScene::new(ctx, scene).expect("upload");
+    let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).expect("lit pass");
+    let mut frame = Frame::new(scene, &scene.camera, None);
+    if prepass {
+        pbr.render_depth(&gpu, &frame, &fb).expect("prepass");
+        frame.depth_prepass = true;
+    }
+    pbr.render(&gpu, &frame, &fb).expect("lit pass");
+    fb.read_rgba_f32(0)
+}

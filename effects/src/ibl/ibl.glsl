@@ -4,6 +4,7 @@
 //   IBL_SH             diffuse from 9 SH coefficients (else the irradiance cube)
 //   IBL_DFG_LUT        DFG from the LUT (else Karis' analytic fit)
 //   IBL_MULTI_SCATTER  multi-scatter energy compensation (Fdez-Aguera 2019)
+//   IBL_OCCLUSION      ibl_lighting's ao argument applies (the includer defines it)
 uniform samplerCube u_ibl_specular;
 uniform float u_ibl_max_lod;    // the specular cube's last level: roughness 1
 uniform float u_ibl_intensity;
@@ -54,8 +55,8 @@ float ibl_specular_occlusion(float n_dot_v, float ao, float rough) {
 }
 
 // The environment's outgoing radiance toward v: diffuse (1 - E) albedo (1 - metallic) E(n)/pi
-// (times ao with HAS_AO), and specular E prefiltered(r) times the energy compensation (and with
-// HAS_AO the specular occlusion), with E = F0 A + B.
+// (times ao with IBL_OCCLUSION), and specular E prefiltered(r) times the energy compensation (and
+// with IBL_OCCLUSION the specular occlusion), with E = F0 A + B.
 vec3 ibl_lighting(vec3 n, vec3 v, vec3 albedo, float perceptual_roughness, float metallic, float ao) {
     float nv = clamp(dot(n, v), 1e-4, 1.0);
     float rough = clamp(perceptual_roughness, 0.045, 1.0);
@@ -67,7 +68,7 @@ vec3 ibl_lighting(vec3 n, vec3 v, vec3 albedo, float perceptual_roughness, float
     spec *= 1.0 + f0 * (1.0 / max(ab.x + ab.y, 1e-4) - 1.0);
 #endif
     vec3 diffuse = (1.0 - e) * (1.0 - metallic) * albedo * ibl_diffuse(n);
-#ifdef HAS_AO
+#ifdef IBL_OCCLUSION
     spec *= ibl_specular_occlusion(nv, ao, rough);
     diffuse *= ao;
 #endif

@@ -1,9 +1,9 @@
 //! Which maps a material samples, and how its textures fall back.
 
-use glfx_core::{Material, Scene, TextureId};
+use glfx_core::{AlphaMode, Material, Scene, TextureId};
 
-/// The maps a material samples. Each set bit becomes a `#define` of the lit program, so a
-/// material without, say, a normal map runs no TBN code.
+/// The maps a material samples and how it uses opacity. Each set field becomes a `#define` of
+/// the lit program, so a material without, say, a normal map runs no TBN code.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct MaterialFeatures {
     /// Samples an sRGB albedo map (`HAS_ALBEDO_MAP`).
@@ -14,6 +14,16 @@ pub struct MaterialFeatures {
     pub roughness_map: bool,
     /// Samples a metallic map (`HAS_METALLIC_MAP`).
     pub metallic_map: bool,
+    /// Samples an sRGB emissive map (`HAS_EMISSIVE_MAP`).
+    pub emissive_map: bool,
+    /// Samples an occlusion map (`HAS_OCCLUSION_MAP`).
+    pub occlusion_map: bool,
+    /// Reads every map through a texture transform (`HAS_UV_TRANSFORM`).
+    pub uv_transform: bool,
+    /// Discards below the alpha cutoff (`ALPHA_MASK`).
+    pub alpha_mask: bool,
+    /// Blended, drawn after the opaque groups (`ALPHA_BLEND`).
+    pub alpha_blend: bool,
 }
 
 impl MaterialFeatures {
@@ -24,15 +34,30 @@ impl MaterialFeatures {
             normal_map: m.normal_map.is_some(),
             roughness_map: m.roughness_map.is_some(),
             metallic_map: m.metallic_map.is_some(),
+            emissive_map: m.emissive_map.is_some(),
+            occlusion_map: m.occlusion_map.is_some(),
+            uv_transform: m.uv_transform.is_some(),
+            alpha_mask: matches!(m.alpha_mode, AlphaMode::Mask { .. }),
+            alpha_blend: m.alpha_mode == AlphaMode::Blend,
         }
     }
 
     /// A compact sort key.
-    pub fn bits(self) -> u8 {
-        self.albedo_map as u8
-            | (self.normal_map as u8) << 1
-            | (self.roughness_map as u8) << 2
-            | (self.metallic_map as u8) << 3
+    pub fn bits(self) -> u16 {
+        [
+            self.albedo_map,
+            self.normal_map,
+            self.roughness_map,
+            self.metallic_map,
+            self.emissive_map,
+            self.occlusion_map,
+            self.uv_transform,
+            self.alpha_mask,
+            self.alpha_blend,
+        ]
+        .iter()
+        .enumerate()
+        .fold(0, |b, (i, &on)| b | (on as u16) << i)
     }
 
     /// The defines for these features.
@@ -43,6 +68,11 @@ impl MaterialFeatures {
             (self.normal_map, "HAS_NORMAL_MAP"),
             (self.roughness_map, "HAS_ROUGHNESS_MAP"),
             (self.metallic_map, "HAS_METALLIC_MAP"),
+            (self.emissive_map, "HAS_EMISSIVE_MAP"),
+            (self.occlusion_map, "HAS_OCCLUSION_MAP"),
+            (self.uv_transform, "HAS_UV_TRANSFORM"),
+            (self.alpha_mask, "ALPHA_MASK"),
+            (self.alpha_blend, "ALPHA_BLEND"),
         ] {
             if on {
                 d.push((name, String::new()));

@@ -75,6 +75,10 @@ pub mod units {
     pub const SHADOW: u32 = 4;
     /// Ambient occlusion.
     pub const AO: u32 = 5;
+    /// Emissive map (after the image-based lighting's units 6 to 8).
+    pub const EMISSIVE: u32 = 9;
+    /// Occlusion map.
+    pub const OCCLUSION: u32 = 10;
 }
 
 /// What one lit frame needs besides the geometry.
@@ -212,6 +216,7 @@ impl Pbr {
         f.normal_map &= self.settings.normal_maps && lit;
         f.roughness_map &= lit;
         f.metallic_map &= lit;
+        f.occlusion_map &= lit;
         f
     }
 
@@ -267,9 +272,14 @@ impl Pbr {
         let mut current: Option<MaterialFeatures> = None;
         let view_projection = frame.camera.view_projection();
         self.drawn = 0;
-        for g in gpu.draw_order(frame.camera.position) {
+        let mut order = gpu.draw_order(frame.camera.position);
+        // Blended groups sort last (their feature bit is the highest): back to front.
+        let opaque = order.iter().take_while(|&&g| !gpu.groups()[g].features.alpha_blend).count();
+        order[opaque..].reverse();
+        for g in order {
             let group = &gpu.groups()[g];
             let features = self.features(group);
+            set_alpha_state(&features, frame.depth_prepass);
             let shader = self.program(&scene, features)?;
             let program = shader.bind();
             if current != Some(features) {
@@ -290,6 +300,7 @@ impl Pbr {
         unsafe {
             gl::Disable(gl::CULL_FACE);
             gl::Disable(gl::FRAMEBUFFER_SRGB);
+            gl::Disable(gl::BLEND);
             gl::DepthMask(gl::TRUE);
             gl::DepthFunc(gl::LESS);
         }
@@ -320,7 +331,9 @@ impl Pbr {
         let view_projection = frame.camera.view_projection();
         let program = self.depth.as_ref().expect("built above").bind();
         program.set_mat4("u_view_proj", &view_projection);
-        for group in gpu.groups() {
+        // Masked and blended groups are not in the prepass: their depth depends on the alpha the
+        // lit pass computes (a masked group writes its depth there).
+        for group in gpu.groups().iter().filter(|g| !g.features.alpha_mask && !g.features.alpha_blend) {
             if self.settings.cull_objects {
                 gpu.draw_group_in(group, &view_projection);
             } else {
@@ -363,17 +376,42 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
     }
 }
 
+/// Blending and depth writes for a group: a blended one blends over what is behind without
+/// writing depth; a masked one writes its depth even after a depth prepass (it is not in it).
+fn set_alpha_state(f: &MaterialFeatures, depth_prepass: bool) {
+    unsafe {
+        if f.alpha_blend {
+            gl::Enable(gl::BLEND);
+            gl::BlendFuncSeparate(gl::SRC_ALPHA, gl::ONE_MINUS_SRC_ALPHA, gl::ONE, gl::ONE_MINUS_SRC_ALPHA);
+            gl::DepthMask(gl::FALSE);
+        } else {
+            gl::Disable(gl::BLEND);
+            gl::DepthMask(if depth_prepass && !f.alpha_mask { gl::FALSE } else { gl::TRUE });
+        }
+    }
+}
+
 fn set_material(p: &Program, gpu: &GpuScene, scene: &Scene, group: &DrawGroup, f: &MaterialFeatures) {
     let m = &scene.materials[group.material.0 as usize];
     p.set_vec3("u_albedo", m.albedo);
     p.set_f32("u_roughness", m.roughness);
     p.set_f32("u_metallic", m.metallic);
     p.set_vec3("u_emissive", m.emissive);
+    p.set_f32("u_opacity", m.opacity);
+    if let glfx_core::AlphaMode::Mask { cutoff } = m.alpha_mode {
+        p.set_f32("u_alpha_cutoff", cutoff);
+    }
+    p.set_f32("u_occlusion_strength", m.occlusion_strength);
+    if let Some(t) = m.uv_transform {
+        p.set_mat3("u_uv_transform", &t);
+    }
     let maps = [
         (f.albedo_map, m.albedo_map, units::ALBEDO, "u_albedo_map"),
         (f.normal_map, m.normal_map, units::NORMAL, "u_normal_map"),
         (f.roughness_map, m.roughness_map, units::ROUGHNESS, "u_roughness_map"),
         (f.metallic_map, m.metallic_map, units::METALLIC, "u_metallic_map"),
+        (f.emissive_map, m.emissive_map, units::EMISSIVE, "u_emissive_map"),
+        (f.occlusion_map, m.occlusion_map, units::OCCLUSION, "u_occlusion_map"),
     ];
     for (on, id, unit, name) in maps {
         if let (true, Some(tex)) = (on, id.and_then(|id| gpu.texture(id))) {

@@ -1,6 +1,10 @@
 // Forward physically based lighting: Cook-Torrance GGX, metallic/roughness (Karis 2013).
 // Variants (set by glfx_effects::pbr from the material and the scene):
-//   HAS_ALBEDO_MAP, HAS_NORMAL_MAP, HAS_ROUGHNESS_MAP, HAS_METALLIC_MAP  - material maps
+//   HAS_ALBEDO_MAP, HAS_NORMAL_MAP, HAS_ROUGHNESS_MAP, HAS_METALLIC_MAP,
+//   HAS_EMISSIVE_MAP, HAS_OCCLUSION_MAP                                  - material maps
+//   HAS_UV_TRANSFORM                                                     - maps read at u_uv_transform * uv
+//   ALPHA_MASK, ALPHA_BLEND                                              - opacity: discard below the
+//                                         cutoff, or blend (the pass draws those groups last)
 //   HAS_SUN                                                              - a sun above the horizon
 //   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
@@ -54,6 +58,9 @@ void main() {
 #include "../shadow/shadow_sample.glsl"
 #endif
 #ifdef HAS_IBL
+#if defined(HAS_AO) || defined(HAS_OCCLUSION_MAP)
+#define IBL_OCCLUSION
+#endif
 #include "../ibl/ibl.glsl"
 #endif
 
@@ -77,6 +84,16 @@ uniform sampler2D u_albedo_map;
 uniform sampler2D u_normal_map;
 uniform sampler2D u_roughness_map;
 uniform sampler2D u_metallic_map;
+uniform sampler2D u_emissive_map;
+uniform sampler2D u_occlusion_map;
+uniform float u_occlusion_strength;
+uniform float u_opacity;
+#ifdef ALPHA_MASK
+uniform float u_alpha_cutoff;
+#endif
+#ifdef HAS_UV_TRANSFORM
+uniform mat3 u_uv_transform;
+#endif
 #ifdef HAS_SUN
 uniform vec3 u_sun_to_light;  // unit vector toward the sun
 uniform vec3 u_sun_radiance;  // colour * intensity
@@ -92,13 +109,13 @@ vec3 safe_normalize(vec3 v, vec3 fallback) {
     return l2 > 1e-20 ? v * inversesqrt(l2) : fallback;
 }
 
-vec3 shading_normal(vec3 v) {
+vec3 shading_normal(vec3 v, vec2 uv) {
     vec3 n = safe_normalize(v_normal, v);
 #ifdef HAS_NORMAL_MAP
     vec3 t = v_tangent.xyz - n * dot(n, v_tangent.xyz);
     t = safe_normalize(t, abs(n.x) < 0.9 ? normalize(cross(n, vec3(1, 0, 0))) : normalize(cross(n, vec3(0, 1, 0))));
     vec3 b = cross(n, t) * (v_tangent.w < 0.0 ? -1.0 : 1.0);
-    vec3 m = texture(u_normal_map, v_uv).xyz * 2.0 - 1.0;
+    vec3 m = texture(u_normal_map, uv).xyz * 2.0 - 1.0;
     m = safe_normalize(m, vec3(0.0, 0.0, 1.0));
     n = safe_normalize(mat3(t, b, n) * m, n);
 #endif
@@ -120,29 +137,55 @@ vec3 light_contribution(vec3 n, vec3 v, vec3 l, vec3 albedo, float rough, float 
 }
 
 void main() {
-    vec3 v = safe_normalize(u_camera_pos - v_world, vec3(0.0, 0.0, 1.0));
-    vec3 n = shading_normal(v);
+#ifdef HAS_UV_TRANSFORM
+    vec2 uv = (u_uv_transform * vec3(v_uv, 1.0)).xy;
+#else
+    vec2 uv = v_uv;
+#endif
     vec3 albedo = u_albedo;
+    float alpha = u_opacity;
     float rough = u_roughness;
     float metal = u_metallic;
 #ifdef HAS_ALBEDO_MAP
-    albedo *= texture(u_albedo_map, v_uv).rgb;
+    vec4 base = texture(u_albedo_map, uv);
+    albedo *= base.rgb;
+    alpha *= base.a;
 #endif
-#ifdef HAS_ROUGHNESS_MAP
-    rough *= texture(u_roughness_map, v_uv).r;
+#ifdef ALPHA_MASK
+    if (alpha < u_alpha_cutoff) {
+        discard;
+    }
 #endif
-#ifdef HAS_METALLIC_MAP
-    metal *= texture(u_metallic_map, v_uv).r;
+#ifdef ALPHA_BLEND
+    float out_alpha = clamp(alpha, 0.0, 1.0);
+#else
+    float out_alpha = 1.0;
 #endif
-    metal = clamp(metal, 0.0, 1.0);
+    vec3 emissive = u_emissive;
+#ifdef HAS_EMISSIVE_MAP
+    emissive *= texture(u_emissive_map, uv).rgb;
+#endif
 #ifdef UNLIT
-    o_color = vec4(output_color(albedo + u_emissive), 1.0);
+    o_color = vec4(output_color(albedo + emissive), out_alpha);
     return;
 #endif
+    vec3 v = safe_normalize(u_camera_pos - v_world, vec3(0.0, 0.0, 1.0));
+    vec3 n = shading_normal(v, uv);
+#ifdef HAS_ROUGHNESS_MAP
+    rough *= texture(u_roughness_map, uv).r;
+#endif
+#ifdef HAS_METALLIC_MAP
+    metal *= texture(u_metallic_map, uv).r;
+#endif
+    metal = clamp(metal, 0.0, 1.0);
     float ao = 1.0;
 #ifdef HAS_AO
     // Occlusion darkens the ambient term only: never the sun's or a point light's direct term.
     ao = texelFetch(u_ao, ivec2(gl_FragCoord.xy), 0).r;
+#endif
+#ifdef HAS_OCCLUSION_MAP
+    // glTF's occlusion: 1 + strength (map - 1), on the ambient and environment light only.
+    ao *= 1.0 + u_occlusion_strength * (texture(u_occlusion_map, uv).r - 1.0);
 #endif
 #ifdef HAS_IBL
     vec3 ambient = ibl_lighting(n, v, albedo, rough, metal, ao);
@@ -150,7 +193,7 @@ void main() {
     // Ambient: a constant environment, diffuse for dielectrics and F0 tint for metals.
     vec3 ambient = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) * ao;
 #endif
-    vec3 color = ambient + u_emissive;
+    vec3 color = ambient + emissive;
 #ifdef HAS_SUN
     float vis = 1.0;
 #ifdef HAS_SHADOWS
@@ -168,5 +211,5 @@ void main() {
         color += falloff * u_point_radiance[i].rgb * light_contribution(n, v, l, albedo, rough, metal);
     }
 #endif
-    o_color = vec4(output_color(color), 1.0);
+    o_color = vec4(output_color(color), out_alpha);
 }

@@ -300,3 +300,17 @@ fn an_embedded_texture_is_decoded_and_the_metallic_roughness_map_split() {
     assert_eq!(pixels(maps.metallic), vec![200, 200, 200, 255, 10, 10, 10, 255], "B into R");
     assert!(m.textures[maps.albedo.unwrap()].srgb && !m.textures[maps.roughness.unwrap()].srgb);
 }
+
+#[test]
+fn texture_transform_follows_the_extensions_example() {
+    // KHR_texture_transform's example: offset (0, 1), rotation 90°, scale 0.5 "utilizes only
+    // the lower left quadrant of the source image, rotated clockwise 90°" (UV origin top left).
+    let m = super::uv_transform([0.0, 1.0], std::f32::consts::FRAC_PI_2, [0.5, 0.5]);
+    for (u, v) in [(0.0f32, 0.0f32), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0), (0.3, 0.7)] {
+        let p = m * glam::Vec3::new(u, v, 1.0);
+        assert!((-1e-6..=0.5 + 1e-6).contains(&p.x) && (0.5 - 1e-6..=1.0 + 1e-6).contains(&p.y), "({u}, {v}) -> {p}");
+    }
+    // The image's top-left corner (0, 0) lands at the quadrant's bottom-left (0, 1): clockwise.
+    let corner = m * glam::Vec3::new(0.0, 0.0, 1.0);
+    assert!((corner - glam::Vec3::new(0.0, 1.0, 1.0)).length() < 1e-6, "{corner}");
+}

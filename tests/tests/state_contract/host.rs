@@ -15,7 +15,7 @@ pub struct Host {
     program: GLuint,
     /// A multisample texture the host keeps bound on unit 0 (glfx's MSAA resolve binds one there).
     multisample: GLuint,
-    /// Cube maps the host keeps bound on units 0..10 (image-based lighting binds cubes).
+    /// Cube maps the host keeps bound on units 0..12 (image-based lighting binds cubes).
     cubes: Vec<GLuint>,
 }
 
@@ -34,26 +34,26 @@ impl Host {
     pub fn new() -> Host {
         let mut h = Host {
             fbos: [0; 2],
-            textures: vec![0; 12],
+            textures: vec![0; 14],
             samplers: [0; 2],
             vao: 0,
             buffers: [0; 3],
             program: 0,
             multisample: 0,
-            cubes: vec![0; 10],
+            cubes: vec![0; 12],
         };
         unsafe {
             gl::GenTextures(1, &mut h.multisample);
             gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, h.multisample);
             gl::TexStorage2DMultisample(gl::TEXTURE_2D_MULTISAMPLE, 4, gl::RGBA8, 16, 16, gl::TRUE);
             gl::BindTexture(gl::TEXTURE_2D_MULTISAMPLE, 0);
-            gl::GenTextures(10, h.cubes.as_mut_ptr());
+            gl::GenTextures(12, h.cubes.as_mut_ptr());
             for &c in &h.cubes {
                 gl::BindTexture(gl::TEXTURE_CUBE_MAP, c);
                 gl::TexStorage2D(gl::TEXTURE_CUBE_MAP, 1, gl::RGBA8, 4, 4);
             }
             gl::BindTexture(gl::TEXTURE_CUBE_MAP, 0);
-            gl::GenTextures(12, h.textures.as_mut_ptr());
+            gl::GenTextures(14, h.textures.as_mut_ptr());
             for &t in &h.textures {
                 gl::BindTexture(gl::TEXTURE_2D, t);
                 gl::TexStorage2D(gl::TEXTURE_2D, 1, gl::RGBA8, 16, 16);
@@ -61,7 +61,7 @@ impl Host {
             gl::GenFramebuffers(2, h.fbos.as_mut_ptr());
             for (i, &f) in h.fbos.iter().enumerate() {
                 gl::BindFramebuffer(gl::FRAMEBUFFER, f);
-                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, h.textures[10 + i], 0);
+                gl::FramebufferTexture2D(gl::FRAMEBUFFER, gl::COLOR_ATTACHMENT0, gl::TEXTURE_2D, h.textures[12 + i], 0);
             }
             gl::GenSamplers(2, h.samplers.as_mut_ptr());
             for &s in &h.samplers {
@@ -118,7 +118,7 @@ impl Host {
             gl::BindBuffer(gl::DRAW_INDIRECT_BUFFER, self.buffers[1]);
             gl::BindBufferBase(gl::SHADER_STORAGE_BUFFER, 0, self.buffers[2]);
             gl::BindBufferRange(gl::UNIFORM_BUFFER, 1, self.buffers[1], 0, 64);
-            for u in 0..10 {
+            for u in 0..12 {
                 gl::ActiveTexture(gl::TEXTURE0 + u);
                 gl::BindTexture(gl::TEXTURE_2D, self.textures[u as usize]);
                 gl::BindTexture(gl::TEXTURE_CUBE_MAP, self.cubes[u as usize]);
@@ -294,7 +294,7 @@ fn units_and_indexed(out: &mut Vec<(String, Vec<f64>)>) {
     unsafe {
         let mut active = 0;
         gl::GetIntegerv(gl::ACTIVE_TEXTURE, &mut active);
-        for u in 0..10 {
+        for u in 0..12 {
             gl::ActiveTexture(gl::TEXTURE0 + u);
             let (mut t, mut s, mut c) = (0, 0, 0);
             gl::GetIntegerv(gl::TEXTURE_BINDING_2D, &mut t);
