@@ -186,6 +186,30 @@ fn compile_error_names_the_original_file_and_line() {
     });
 }
 
+#[test]
+fn errors_after_a_conditional_include_name_their_own_line() {
+    // An include inside an #ifdef the driver drops (and one it keeps): the error after the
+    // #endif is still reported at its own line (the driver skips the include's #line
+    // directives with the branch; the preprocessor re-synchronises after the #endif).
+    with_gl(|ctx| {
+        let lib: String = (1..=40).map(|i| format!("// library line {i}\n")).collect();
+        let lib: &'static str = Box::leak(lib.into_boxed_str());
+        let main = "#VERTEX\nvoid main() { gl_Position = vec4(0.0); }\n#FRAGMENT\n#ifdef NOT_DEFINED\n#include \"lib.glsl\"\n#else\n#include \"lib.glsl\"\n#endif\nout vec4 o;\nvoid main() { o = vec4(1.0); }\n#error broken at line 11\n";
+        ctx.shaders().borrow_mut().add_embedded(&[("ifdeftest/main.glsl", main), ("ifdeftest/lib.glsl", lib)]);
+        for defines in [vec![], vec![("NOT_DEFINED".to_string(), String::new())]] {
+            let err = match Shader::load(ctx, "ifdeftest/main.glsl", &defines) {
+                Ok(_) => panic!("a broken shader compiled"),
+                Err(e) => e.to_string(),
+            };
+            assert!(
+                err.contains("ifdeftest/main.glsl:11: "),
+                "{defines:?}: the error should be at main.glsl:11:\n{err}"
+            );
+        }
+        ctx.check_gl_errors().unwrap();
+    });
+}
+
 const HOT_A: &str = "#VERTEX\nvoid main(){ vec2 p = vec2((gl_VertexID<<1)&2, gl_VertexID&2); gl_Position = vec4(p*2.0-1.0,0,1); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = vec4(1.0, 0.0, 0.0, 1.0); }\n";
 const HOT_B: &str = "#VERTEX\nvoid main(){ vec2 p = vec2((gl_VertexID<<1)&2, gl_VertexID&2); gl_Position = vec4(p*2.0-1.0,0,1); }\n#FRAGMENT\nout vec4 o;\nvoid main(){ o = vec4(0.0, 1.0, 0.0, 1.0); /* changed */ }\n";
 const HOT_BROKEN: &str =

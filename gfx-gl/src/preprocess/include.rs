@@ -53,6 +53,11 @@ impl Ctx<'_> {
             out.files.len() - 1
         });
         writeln!(out.source, "{}", super::line_directive(index, first)).unwrap();
+        // Once an include has been expanded here, every `#else`, `#elif` and `#endif` is
+        // followed by a `#line`: the driver skips the directives inside a branch it drops, the
+        // include's own `#line`s and the one back to this file with them, so without it the
+        // lines after the conditional would be numbered from before the include.
+        let mut included = false;
         for (i, line) in lines.iter().enumerate() {
             let n = first + i as u32;
             if out.source.len() > MAX_STAGE_BYTES {
@@ -77,6 +82,9 @@ impl Ctx<'_> {
             if !directive_is(d, "include") {
                 out.source.push_str(line);
                 out.source.push('\n');
+                if included && ["else", "elif", "endif"].iter().any(|w| directive_is(d, w)) {
+                    writeln!(out.source, "{}", super::line_directive(index, n + 1)).unwrap();
+                }
                 continue;
             }
             let arg = d["include".len()..].trim();
@@ -105,13 +113,14 @@ impl Ctx<'_> {
                 out.source.push('\n'); // keeps the following lines' numbers
                 continue;
             }
-            let included: Vec<&str> = text.lines().collect();
-            if included.iter().any(|l| is_pragma_once(l)) {
+            let lines_of_target: Vec<&str> = text.lines().collect();
+            if lines_of_target.iter().any(|l| is_pragma_once(l)) {
                 out.once.insert(target.clone());
             }
             stack.push(target.clone());
-            self.expand(out, stack, &target, 1, &included)?;
+            self.expand(out, stack, &target, 1, &lines_of_target)?;
             stack.pop();
+            included = true;
             writeln!(out.source, "{}", super::line_directive(index, n + 1)).unwrap();
         }
         Ok(())
