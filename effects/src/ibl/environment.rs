@@ -55,7 +55,7 @@ pub fn from_equirect(ctx: &Context, image: &HdrImage, size: u32) -> Result<Textu
         mip_levels: 0,
         filter: Filter::Linear,
         wrap: Wrap::Repeat,
-        ..TextureDesc::target(image.width, image.height, TextureFormat::Rgba32f, "env-equirect")
+        ..TextureDesc::target(image.width, image.height, TextureFormat::Rgba16f, "env-equirect")
     };
     let tex = Texture2D::new(ctx, &desc)?;
     let rgba: Vec<f32> = image.rgb.chunks_exact(3).flat_map(|c| [c[0], c[1], c[2], 1.0]).collect();

@@ -113,3 +113,42 @@ fn one_hot_pixel_makes_no_firefly() {
         assert!(worst < 3.5, "a firefly {worst:.2}x the ideal peak (quoted {HOT_PIXEL_PEAK_RATIO})");
     });
 }
+
+#[test]
+fn an_equirect_image_becomes_the_cube_of_the_same_directions() {
+    // A smooth function of direction written into a 256 × 128 equirect image (pixel centres at
+    // `ibl::environment::equirect_uv`'s coordinates), resampled into a 32² cube: every texel
+    // holds the function at its own direction within the bilinear interpolation's error.
+    with_gl(|ctx| {
+        let f = |d: Vec3| Vec3::new(0.5 + 0.4 * d.x, 0.5 + 0.4 * d.y, 0.5 + 0.4 * d.z);
+        let (w, h) = (256u32, 128u32);
+        let mut rgb = Vec::with_capacity((w * h * 3) as usize);
+        for j in 0..h {
+            for i in 0..w {
+                let (u, v) = ((i as f32 + 0.5) / w as f32, (j as f32 + 0.5) / h as f32);
+                // The inverse of equirect_uv: azimuth from -Z toward +X, polar angle from +Y.
+                let (phi, theta) = ((u - 0.5) * std::f32::consts::TAU, v * std::f32::consts::PI);
+                let d = Vec3::new(theta.sin() * phi.sin(), theta.cos(), -theta.sin() * phi.cos());
+                let (uu, vv) = environment::equirect_uv(d);
+                assert!((uu - u).abs() < 1e-4 && (vv - v).abs() < 1e-4, "the inverse is exact");
+                rgb.extend(f(d).to_array());
+            }
+        }
+        let image = glfx_core::HdrImage { width: w, height: h, rgb, replaced: 0 };
+        let n = 32;
+        let cube = environment::from_equirect(ctx, &image, n).unwrap();
+        let mut worst: f32 = 0.0;
+        for face in 0..6 {
+            let px = cube.read_face_rgba_f32(face, 0).unwrap();
+            for j in 0..n {
+                for i in 0..n {
+                    let k = ((j * n + i) * 4) as usize;
+                    let want = f(glfx_effects::ibl::sh::texel_direction(face, i, j, n));
+                    worst = worst.max((Vec3::new(px[k], px[k + 1], px[k + 2]) - want).abs().max_element());
+                }
+            }
+        }
+        println!("equirect to cube: worst {worst:.4}");
+        assert!(worst < 0.005, "a cube texel is {worst} off the function at its direction (measured 0.0012)");
+    });
+}
