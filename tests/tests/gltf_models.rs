@@ -8,17 +8,46 @@ use glfx_core::{AlphaMode, Camera, Material, Scene, Sun};
 use glfx_tests::test_models::{self, generated_dir};
 use glfx_tests::with_gl;
 
+/// The largest difference between two loaded models' vertex data, or `None` when their shape,
+/// materials or textures differ.
+fn model_difference(a: &glfx_core::GltfModel, b: &glfx_core::GltfModel) -> Option<f32> {
+    let same = a.meshes.len() == b.meshes.len()
+        && a.materials == b.materials
+        && a.material_textures == b.material_textures
+        && a.textures == b.textures
+        && a.meshes.iter().zip(&b.meshes).all(|(x, y)| x.data.indices == y.data.indices && x.material == y.material);
+    if !same {
+        return None;
+    }
+    let mut worst: f32 = 0.0;
+    for (x, y) in a.meshes.iter().zip(&b.meshes) {
+        let (x, y) = (&x.data, &y.data);
+        for (p, q) in x.positions.iter().zip(&y.positions).chain(x.normals.iter().zip(&y.normals)) {
+            worst = worst.max((*p - *q).abs().max_element());
+        }
+        for (p, q) in x.uvs.iter().zip(&y.uvs) {
+            worst = worst.max((*p - *q).abs().max_element());
+        }
+    }
+    Some(worst)
+}
+
 #[test]
 fn generated_files_are_what_the_code_writes() {
+    // Compared as loaded models: the meshes come from sin, cos and atan2, whose last bit
+    // differs between C libraries (the Windows build's mingw against glibc), so the bytes
+    // may too. Everything else must match exactly, the vertex data within 1e-5.
     for (name, text) in test_models::all() {
         let path = generated_dir().join(name);
         if std::env::var_os("GLFX_REGENERATE").is_some() {
             std::fs::write(&path, &text).unwrap();
         }
-        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        let written = glfx_core::gltf_load::parse_gltf(text.as_bytes(), &path).unwrap_or_else(|e| panic!("{e}"));
+        let committed = glfx_core::load_gltf(&path).unwrap_or_else(|e| panic!("{e}"));
+        let diff = model_difference(&written, &committed);
         assert!(
-            committed == text,
-            "{} differs from what glfx_tests::test_models writes; rerun with GLFX_REGENERATE=1 to rewrite it",
+            diff.is_some_and(|d| d < 1e-5),
+            "{} differs from what glfx_tests::test_models writes ({diff:?}); rerun with GLFX_REGENERATE=1 to rewrite it",
             path.display()
         );
         assert!(text.len() < 400_000, "{name}: {} bytes", text.len());
