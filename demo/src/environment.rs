@@ -37,8 +37,7 @@ pub fn load(args: &Args) -> Result<EnvSource> {
         EnvironmentArg::None => EnvSource::None,
         EnvironmentArg::Uniform => EnvSource::Uniform(Vec3::splat(UNIFORM_RADIANCE)),
         EnvironmentArg::Hdr(path) => {
-            if let Some((p, img)) = LOADED.get().filter(|(p, _)| *p == path) {
-                let _ = p;
+            if let Some((_, img)) = LOADED.get().filter(|(p, _)| *p == path) {
                 return Ok(EnvSource::Image(img.clone()));
             }
             let img = glfx_core::load_hdr(&path).map_err(|e| anyhow::anyhow!("--environment {e}"))?;
@@ -69,14 +68,12 @@ pub struct Lighting {
     cube: Option<TextureCube>,
     ibl: Option<Ibl>,
     baked: Option<BakeKey>,
-    /// Bakes done (the sky re-bakes when the sun changes).
-    pub bakes: u64,
 }
 
 impl Lighting {
     /// Allocates nothing yet: the maps are made on the first [`Lighting::update`].
     pub fn new(source: EnvSource) -> Lighting {
-        Lighting { source, cube: None, ibl: None, baked: None, bakes: 0 }
+        Lighting { source, cube: None, ibl: None, baked: None }
     }
 
     /// Makes or re-bakes the maps for `settings` and `sun` when needed.
@@ -109,7 +106,6 @@ impl Lighting {
         }
         self.ibl.as_mut().expect("made above").bake(cube)?;
         self.baked = Some(key);
-        self.bakes += 1;
         Ok(())
     }
 

@@ -46,6 +46,24 @@ pub fn with_gl<R>(f: impl FnOnce(&Context) -> R) -> R {
     with_gl_sized(64, 64, f)
 }
 
+/// Every texel of `level` of `cube` as (the unit direction through its centre, its RGB), face
+/// by face in GL order, rows bottom first.
+pub fn cube_texels(cube: &glfx_gl::TextureCube, level: u32) -> Vec<(glam::Vec3, glam::Vec3)> {
+    let n = cube.level_size(level);
+    let mut out = Vec::with_capacity((6 * n * n) as usize);
+    for face in 0..6 {
+        let px = cube.read_face_rgba_f32(face, level).expect("a face of the cube");
+        for j in 0..n {
+            for i in 0..n {
+                let k = ((j * n + i) * 4) as usize;
+                let dir = glfx_effects::ibl::sh::texel_direction(face, i, j, n);
+                out.push((dir, glam::Vec3::new(px[k], px[k + 1], px[k + 2])));
+            }
+        }
+    }
+    out
+}
+
 /// Where tests write their output images: `$GLFX_TEST_OUTPUT` when set, else the source tree's
 /// `target/test-output/` (a path fixed at build time), else, for a test binary run away from its
 /// checkout, `glfx-test-output/` in the system's temporary folder.

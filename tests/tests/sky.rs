@@ -3,10 +3,9 @@
 
 use glam::Vec3;
 use glfx_core::Sun;
-use glfx_effects::ibl::sh::texel_direction;
 use glfx_effects::sky::{radiance, Sky};
 use glfx_gl::{TextureCube, TextureFormat};
-use glfx_tests::with_gl;
+use glfx_tests::{cube_texels, with_gl};
 
 #[test]
 fn baked_sky_matches_the_cpu_sky() {
@@ -22,17 +21,10 @@ fn baked_sky_matches_the_cpu_sky() {
         ] {
             sky.bake(&cube, sun).unwrap();
             let mut worst: f32 = 0.0;
-            for face in 0..6 {
-                let px = cube.read_face_rgba_f32(face, 0).unwrap();
-                for j in 0..n {
-                    for i in 0..n {
-                        let k = ((j * n + i) * 4) as usize;
-                        let got = Vec3::new(px[k], px[k + 1], px[k + 2]);
-                        assert!(got.is_finite(), "face {face} ({i}, {j}) of {sun:?}");
-                        let want = radiance(texel_direction(face, i, j, n), sun, false);
-                        worst = worst.max(((got - want).abs() / want.max(Vec3::splat(0.05))).max_element());
-                    }
-                }
+            for (dir, got) in cube_texels(&cube, 0) {
+                assert!(got.is_finite(), "the texel toward {dir} of {sun:?}");
+                let want = radiance(dir, sun, false);
+                worst = worst.max(((got - want).abs() / want.max(Vec3::splat(0.05))).max_element());
             }
             // fp16 storage (2^-11 relative) and the GPU's float rounding in the c^1024 glow.
             assert!(worst < 5e-3, "{sun:?}: worst relative difference {worst}");

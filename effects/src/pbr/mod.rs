@@ -270,6 +270,7 @@ impl Pbr {
             unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
         }
         let mut current: Option<MaterialFeatures> = None;
+        let mut alpha: Option<(bool, bool)> = None;
         let view_projection = frame.camera.view_projection();
         self.drawn = 0;
         let mut order = gpu.draw_order(frame.camera.position);
@@ -279,7 +280,11 @@ impl Pbr {
         for g in order {
             let group = &gpu.groups()[g];
             let features = self.features(group);
-            set_alpha_state(&features, frame.depth_prepass);
+            let state = (features.alpha_blend, features.alpha_mask);
+            if alpha != Some(state) {
+                set_alpha_state(&features, frame.depth_prepass);
+                alpha = Some(state);
+            }
             let shader = self.program(&scene, features)?;
             let program = shader.bind();
             if current != Some(features) {

@@ -137,17 +137,10 @@ fn an_equirect_image_becomes_the_cube_of_the_same_directions() {
         let image = glfx_core::HdrImage { width: w, height: h, rgb, replaced: 0 };
         let n = 32;
         let cube = environment::from_equirect(ctx, &image, n).unwrap();
-        let mut worst: f32 = 0.0;
-        for face in 0..6 {
-            let px = cube.read_face_rgba_f32(face, 0).unwrap();
-            for j in 0..n {
-                for i in 0..n {
-                    let k = ((j * n + i) * 4) as usize;
-                    let want = f(glfx_effects::ibl::sh::texel_direction(face, i, j, n));
-                    worst = worst.max((Vec3::new(px[k], px[k + 1], px[k + 2]) - want).abs().max_element());
-                }
-            }
-        }
+        let worst = glfx_tests::cube_texels(&cube, 0)
+            .into_iter()
+            .map(|(dir, got)| (got - f(dir)).abs().max_element())
+            .fold(0.0f32, f32::max);
         println!("equirect to cube: worst {worst:.4}");
         assert!(worst < 0.005, "a cube texel is {worst} off the function at its direction (measured 0.0012)");
     });
