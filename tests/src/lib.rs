@@ -78,9 +78,20 @@ pub fn output_dir() -> std::path::PathBuf {
     dir
 }
 
-/// Median and minimum of `runs` timings of `f`, each between two `glFinish` calls, in ms: the
-/// way the cost tests time a pass on llvmpipe, whose timer queries read near zero.
-pub fn time_ms(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
+/// Median and minimum of `runs` timings of `f` (at least one), each between two `glFinish`
+/// calls, wall clock, in ms: the way the cost tests time a pass on llvmpipe, whose timer queries
+/// read near zero. The median of an even count is the mean of the middle two; with `runs == 1`
+/// both are that one timing.
+pub fn time_ms(runs: usize, f: impl FnMut()) -> (f64, f64) {
+    time_ms_warm(0, runs, f)
+}
+
+/// [`time_ms`] after `warm_up` untimed calls of `f`, so that first-use work (llvmpipe compiles a
+/// shader variant on its first draw) is not timed.
+pub fn time_ms_warm(warm_up: usize, runs: usize, mut f: impl FnMut()) -> (f64, f64) {
+    for _ in 0..warm_up {
+        f();
+    }
     let mut t: Vec<f64> = (0..runs.max(1))
         .map(|_| {
             unsafe { glfx_gl::gl::Finish() };
@@ -91,5 +102,7 @@ pub fn time_ms(runs: usize, mut f: impl FnMut()) -> (f64, f64) {
         })
         .collect();
     t.sort_by(f64::total_cmp);
-    (t[t.len() / 2], t[0])
+    let n = t.len();
+    let median = if n.is_multiple_of(2) { (t[n / 2 - 1] + t[n / 2]) / 2.0 } else { t[n / 2] };
+    (median, t[0])
 }

@@ -314,18 +314,10 @@ fn cost_at_1280x720() {
         let out = target(ctx, w, h, TextureFormat::Rgba16f);
         let sun = sun_at(SUN_UV);
         let time = |flare: &mut Flare, sun: &SunScreen| {
-            let mut t: Vec<f64> = (0..20)
-                .map(|_| {
-                    unsafe { gl::Finish() };
-                    let start = std::time::Instant::now();
-                    flare.query_visibility(&scene, sun);
-                    flare.apply(scene.color(0), sun, SUN_COLOR, &out).unwrap();
-                    unsafe { gl::Finish() };
-                    start.elapsed().as_secs_f64() * 1000.0
-                })
-                .collect();
-            t.sort_by(f64::total_cmp);
-            (t[10], t[0])
+            glfx_tests::time_ms(20, || {
+                flare.query_visibility(&scene, sun);
+                flare.apply(scene.color(0), sun, SUN_COLOR, &out).unwrap();
+            })
         };
         for (name, preset) in FlareSettings::PRESETS {
             let mut flare = Flare::new(ctx, (w, h), preset).unwrap();

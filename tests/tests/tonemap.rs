@@ -338,19 +338,9 @@ fn copy_pass_reproduces_its_input_and_drops_nan() {
     });
 }
 
-fn median_ms(mut f: impl FnMut(), runs: usize) -> f64 {
-    f();
-    unsafe { gl::Finish() };
-    let mut t: Vec<f64> = (0..runs)
-        .map(|_| {
-            let start = std::time::Instant::now();
-            f();
-            unsafe { gl::Finish() };
-            start.elapsed().as_secs_f64() * 1e3
-        })
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t[runs / 2]
+/// Median ms of 20 runs after one warm-up run (glFinish around each).
+fn median_ms(f: impl FnMut()) -> f64 {
+    glfx_tests::time_ms_warm(1, 20, f).0
 }
 
 /// `cargo test -p glfx-tests --release --test tonemap -- --ignored --nocapture tonemap_cost`
@@ -365,8 +355,8 @@ fn tonemap_cost_at_1280x720() {
         let hdr_out = target(ctx, w, h, TextureFormat::Rgba16f);
         println!("renderer: {}", ctx.info().renderer);
         let blit = Blit::new(ctx).unwrap();
-        println!("copy RGBA16F -> RGBA8: {:.3} ms", median_ms(|| blit.copy(&input, &out), 20));
-        println!("copy RGBA16F -> RGBA16F: {:.3} ms", median_ms(|| blit.copy(&input, &hdr_out), 20));
+        println!("copy RGBA16F -> RGBA8: {:.3} ms", median_ms(|| blit.copy(&input, &out)));
+        println!("copy RGBA16F -> RGBA16F: {:.3} ms", median_ms(|| blit.copy(&input, &hdr_out)));
         let presets = [
             ("THESIS", TonemapSettings::THESIS),
             ("THESIS_REINHARD", TonemapSettings::THESIS_REINHARD),
@@ -378,7 +368,7 @@ fn tonemap_cost_at_1280x720() {
         ];
         for (name, s) in presets {
             let mut tm = Tonemap::new(ctx, (w, h), s).unwrap();
-            println!("tonemap {name}: {:.3} ms", median_ms(|| tm.apply(&input, &out).unwrap(), 20));
+            println!("tonemap {name}: {:.3} ms", median_ms(|| tm.apply(&input, &out).unwrap()));
         }
     });
 }

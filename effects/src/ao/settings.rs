@@ -33,7 +33,8 @@ pub struct AoSettings {
     /// Depth samples along each half of a slice, `[1, 16]`. Default (HIGH) 6.
     pub steps: u32,
     /// Full or half resolution. Default (every preset) half: at full resolution the same
-    /// samples cost 2× and measured no better (docs/effects/ao.md).
+    /// samples cost more and measured no better (docs/effects/ao.md, "Presets chosen by these
+    /// figures").
     pub resolution: AoResolution,
 }
 
@@ -50,12 +51,12 @@ impl AoSettings {
     };
     /// 2 slices × 3 steps at half resolution.
     pub const MEDIUM: AoSettings = AoSettings { slices: 2, steps: 3, ..AoSettings::LOW };
-    /// 2 slices × 6 steps at half resolution (the default). 3 × 3 at full resolution cost
-    /// 1.6× as much for more error, and more slices gained less than more steps: the denoise
-    /// averages 16 slice angles already (docs/effects/ao.md).
+    /// 2 slices × 6 steps at half resolution (the default). 3 × 3 at full resolution cost more
+    /// for more error, and more slices gained less than more steps: the denoise averages 16
+    /// slice angles already (docs/effects/ao.md, "Presets chosen by these figures").
     pub const HIGH: AoSettings = AoSettings { steps: 6, ..AoSettings::MEDIUM };
-    /// 2 slices × 10 steps at half resolution (4 × 8 at full resolution cost 3.5× as much
-    /// for no less error).
+    /// 2 slices × 10 steps at half resolution (4 × 8 at full resolution cost more for no less
+    /// error: docs/effects/ao.md).
     pub const ULTRA: AoSettings = AoSettings { steps: 10, ..AoSettings::HIGH };
 
     /// Checks every field against its documented range.

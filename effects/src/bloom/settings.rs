@@ -112,7 +112,8 @@ impl BloomSettings {
 
     /// The thesis' bloom at its own resolution: Gaussian at half resolution, σ = 8 px (25
     /// texels read by 13 shared taps). Not a preset: it is no more accurate than LOW against
-    /// the mip chain's look (whose half-resolution Gaussian it does not share) and costs 3×.
+    /// the mip chain's look (whose half-resolution Gaussian it does not share) and costs several
+    /// times as much (docs/effects/bloom.md, "Presets").
     pub const THESIS: BloomSettings =
         BloomSettings { resolution: BloomResolution::Half, sigma: 8.0, tap_sharing: true, ..BloomSettings::LOW };
     /// Mip chain of 5 R11G11B10F mips from a quarter of the resolution: HIGH without its

@@ -58,9 +58,9 @@ impl FxaaSettings {
     /// Preset 29 with the high-quality thresholds (the default).
     pub const HIGH: FxaaSettings =
         FxaaSettings { preset: FxaaPreset::P29, subpixel: 0.75, edge_threshold: 0.125, edge_threshold_min: 0.0625 };
-    /// HIGH's settings. Preset 39 with the lowest thresholds (0.063, 0.0312) was dominated at
-    /// 1280×720: more edge error than HIGH (12.43 against 12.19 codes) at the same cost
-    /// (docs/effects/aa.md), so it is not a preset.
+    /// HIGH's settings. Preset 39 with the lowest thresholds (0.063, 0.0312) was dominated: more
+    /// edge error than HIGH at the same cost (docs/effects/aa.md, "Dominated settings"), so it
+    /// is not a preset.
     pub const ULTRA: FxaaSettings = FxaaSettings::HIGH;
 
     /// Checks every field against its documented range.

@@ -32,8 +32,8 @@ pub enum Dfg {
         samples: u32,
     },
     /// Karis' analytic fit: no texture, but fitted to UE4's Schlick-Smith visibility, so off
-    /// from this BRDF's integral by up to about 0.3 (rough, grazing; `math` tests). No preset
-    /// uses it.
+    /// from this BRDF's integral at rough, grazing angles (docs/effects/ibl.md gives by how
+    /// much; `math` tests). No preset uses it.
     Analytic,
 }
 

@@ -81,16 +81,16 @@ pub struct ShadowSettings {
     /// Render back faces only into the map (closed meshes stop self-shadowing; single-sided
     /// geometry such as a ground plane then casts nothing). Default false.
     pub cull_front_faces: bool,
-    /// Cull the back faces of closed meshes in the pass ([`DepthCulling`](super::DepthCulling)):
+    /// Cull the back faces of closed meshes in the pass ([`DepthCulling`](crate::scene::DepthCulling)):
     /// seen from the sun, a closed mesh's nearest surface faces it, so the map is the same
     /// with half the triangles rasterised (open meshes are drawn double-sided as before).
     /// Ignored with `cull_front_faces`. Default true.
     pub cull_closed_back_faces: bool,
-    /// Skip, per cascade, the casters wholly outside its light box ([`DepthCulling`](super::DepthCulling)):
+    /// Skip, per cascade, the casters wholly outside its light box ([`DepthCulling`](crate::scene::DepthCulling)):
     /// the map is the same (a skipped caster covers no texel of it). Default true.
     pub cull_casters: bool,
     /// Skip flat casters (a ground) that every other caster stands in front of, as the sun
-    /// sees them ([`DepthCulling`](super::DepthCulling)): they shadow nothing, so the shadows
+    /// sees them ([`DepthCulling`](crate::scene::DepthCulling)): they shadow nothing, so the shadows
     /// are the same while the map loses the plane's texels (on the spheres scene, the pass
     /// stops filling the whole 2048² map). Default true.
     pub cull_receiver_planes: bool,
@@ -114,8 +114,8 @@ pub struct ShadowSettings {
     /// 2014), instead of looking up both and mixing them. Every pixel then pays one lookup:
     /// a CPU rasteriser (llvmpipe) runs both sides of a branch for all lanes of its SIMD
     /// group, so the mix's second lookup cost every pixel of the frame, not only the band's
-    /// (HIGH's lit pass 37.5 → 27.8 ms on the spheres scene). The band shows the mix as an ordered
-    /// dither; outside it the result is the same. Default true (HIGH); ULTRA mixes.
+    /// (docs/effects/shadow.md, "Cascade blending", gives the cost). The band shows the mix as
+    /// an ordered dither; outside it the result is the same. Default true (HIGH); ULTRA mixes.
     pub dither_cascade_blend: bool,
     /// Keep the map while the sun, the casters ([`ShadowCaster::revision`](super::ShadowCaster))
     /// and every cascade's fitted matrices are unchanged: the pass is skipped and the map is the
@@ -149,8 +149,8 @@ impl ShadowSettings {
     pub const MEDIUM: ShadowSettings =
         ShadowSettings { map_size: 2048, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
     /// 4096×2048 atlas, two 2048² cascades blended over 10% of the first by dithering, the 3×3
-    /// grid (4 paired compares). The 16-tap Poisson disk it had cost twice the sampling and
-    /// misclassified more pixels (docs/effects/shadow.md).
+    /// grid (4 paired compares). The 16-tap Poisson disk it had cost more to sample and
+    /// misclassified more pixels (docs/effects/shadow.md, "Presets").
     pub const HIGH: ShadowSettings =
         ShadowSettings { map_size: 4096, cascades: 2, pcf: PcfKernel::Grid3x3, ..ShadowSettings::LOW };
     /// 4096² atlas, four 2048² cascades each mixed into the next over 10% of its depth range
@@ -197,8 +197,8 @@ impl ShadowSettings {
 
 impl Default for ShadowSettings {
     /// [`ShadowSettings::HIGH`]: the thesis targets a GTX 1060-class GPU at 60–120 FPS, where
-    /// the HIGH pass and its 16 taps cost well under a millisecond; LOW and MEDIUM are for
-    /// software rasterisers and integrated GPUs.
+    /// the HIGH pass and its 4–8 compares a pixel cost well under a millisecond; LOW and MEDIUM
+    /// are for software rasterisers and integrated GPUs.
     fn default() -> Self {
         ShadowSettings::HIGH
     }

@@ -25,9 +25,9 @@ pub struct SmaaSettings {
 }
 
 impl SmaaSettings {
-    /// The paper's low preset (threshold 0.15, 4 steps, no corner detection), measured and
-    /// dominated: it cost what HIGH costs and had more edge error (docs/effects/aa.md), so it
-    /// is not a preset; see [`SmaaSettings::LOW`].
+    /// The paper's low preset (threshold 0.15, 4 steps, no corner detection), dominated: it
+    /// cost what HIGH costs and had more edge error (docs/effects/aa.md, "Dominated settings"),
+    /// so it is not a preset; see [`SmaaSettings::LOW`].
     pub const PAPER_LOW: SmaaSettings =
         SmaaSettings { threshold: 0.15, local_contrast: 2.0, max_search_steps: 4, corner_rounding: 1.0 };
     /// The paper's medium preset (threshold 0.1, 8 steps, no corner detection), dominated by
@@ -37,9 +37,9 @@ impl SmaaSettings {
     /// Threshold 0.1, 16 steps, corners kept at 25% of their rounding (the default).
     pub const HIGH: SmaaSettings =
         SmaaSettings { max_search_steps: 16, corner_rounding: 0.25, ..SmaaSettings::PAPER_MEDIUM };
-    /// HIGH's settings: the search steps and the corner test run only on edge pixels (about 2%
-    /// of the default view), so the paper's cheaper presets cost the same here and did worse
-    /// (1280×720: 13.88 and 12.52 edge codes against HIGH's 12.03, all about 27 ms).
+    /// HIGH's settings: the search steps and the corner test run only on edge pixels (a small
+    /// share of the frame), so the paper's cheaper presets cost the same here and had more edge
+    /// error (docs/effects/aa.md, "Dominated settings").
     pub const LOW: SmaaSettings = SmaaSettings::HIGH;
     /// HIGH's settings (see [`SmaaSettings::LOW`]).
     pub const MEDIUM: SmaaSettings = SmaaSettings::HIGH;

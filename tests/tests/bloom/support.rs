@@ -1,9 +1,7 @@
 //! Shared helpers for the bloom tests: texture upload, the test scene, peak / point-spread /
-//! NaN-spread measurements and the timing loop.
+//! NaN-spread measurements.
 
-use glfx_effects::bloom::Bloom;
-use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
-use glfx_tests::quad::gl;
+use glfx_gl::{Context, Texture2D, TextureDesc, TextureFormat};
 
 pub(crate) fn upload(ctx: &Context, w: u32, h: u32, format: TextureFormat, px: &[f32]) -> Texture2D {
     let t = Texture2D::new(ctx, &TextureDesc::target(w, h, format, "bloom-test-input")).unwrap();
@@ -92,22 +90,4 @@ pub(crate) fn spread_stats(
         }
     }
     st
-}
-
-/// (median, minimum) of 10 timed runs after 2 warm-up runs, glFinish around each, in ms.
-pub(crate) fn median_ms(ctx: &Context, bloom: &mut Bloom, input: &Texture2D, out: &Framebuffer) -> (f64, f64) {
-    for _ in 0..2 {
-        bloom.apply(input, out).unwrap();
-    }
-    let mut t = Vec::new();
-    for _ in 0..10 {
-        unsafe { gl::Finish() };
-        let start = std::time::Instant::now();
-        bloom.apply(input, out).unwrap();
-        unsafe { gl::Finish() };
-        t.push(start.elapsed().as_secs_f64() * 1e3);
-    }
-    let _ = ctx;
-    t.sort_by(f64::total_cmp);
-    ((t[4] + t[5]) / 2.0, t[0])
 }

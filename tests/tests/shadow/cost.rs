@@ -1,10 +1,7 @@
 //! The cost measurement's scene and timers (run with
 //! `cargo test -p glfx-tests --test shadow -- --ignored --nocapture`).
 
-use std::time::Instant;
-
 use glfx_core::glam::{Mat4, Vec3};
-use glfx_tests::quad::gl;
 
 use crate::scene::{boxed, ground, Object, Shape};
 
@@ -27,18 +24,10 @@ pub(crate) fn cost_scene() -> Vec<Object> {
     objs
 }
 
-/// Wall-clock milliseconds of `f` between two `glFinish`es.
-pub(crate) fn time_ms(f: &mut dyn FnMut()) -> f64 {
-    unsafe { gl::Finish() };
-    let t = Instant::now();
-    f();
-    unsafe { gl::Finish() };
-    t.elapsed().as_secs_f64() * 1e3
-}
-
 /// Runs the closures in turn `runs` times (after one warm-up round: llvmpipe compiles shader
-/// variants on first use) and returns each one's best time. Interleaving keeps a load spike
-/// from other processes from landing on one closure only.
+/// variants on first use) and returns each one's best time, each run timed by
+/// [`glfx_tests::time_ms`] (between two `glFinish`es). Interleaving keeps a load spike from
+/// other processes from landing on one closure only.
 pub(crate) fn best_interleaved(fs: &mut [&mut dyn FnMut()], runs: usize) -> Vec<f64> {
     for f in fs.iter_mut() {
         f();
@@ -46,7 +35,7 @@ pub(crate) fn best_interleaved(fs: &mut [&mut dyn FnMut()], runs: usize) -> Vec<
     let mut best = vec![f64::INFINITY; fs.len()];
     for _ in 0..runs {
         for (b, f) in best.iter_mut().zip(fs.iter_mut()) {
-            *b = b.min(time_ms(*f));
+            *b = b.min(glfx_tests::time_ms(1, &mut **f).1);
         }
     }
     best
