@@ -85,6 +85,7 @@ pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
     let mut renderer =
         Renderer::new(&ctx, &scene, (args.width, args.height), features, Preset::from_args(args), timer)?;
     apply_debug_flag(&args.debug, &mut renderer)?;
+    renderer.debug.feature_view = args.debug_feature.map(|i| Effect::Feature(i).name());
     let mut events = window(&ctx)?.sdl().event_pump().map_err(anyhow::Error::msg)?;
     let (mut input, mut clock) = (FlyInput::new(), FixedTick::new(args.tick_rate));
     let animated = args.scene == SceneName::Cube && args.model.is_none();
@@ -139,7 +140,6 @@ fn apply_debug_flag(views: &[DebugView], r: &mut Renderer) -> Result<()> {
             DebugView::Uvs => r.debug.vertex = Some(A::Uv),
             DebugView::Tbn => r.debug.tbn = true,
             DebugView::Buffers => r.debug.buffers = true,
-            DebugView::Ao => r.debug.ao = true,
         }
     }
     Ok(())
@@ -208,11 +208,14 @@ fn handle_event(
     Ok(true)
 }
 
-/// The post stage toggled by `key` (each stage declares its key, `StageInfo::key`).
-fn stage_of_key(key: Keycode) -> Option<Effect> {
+/// The effect toggled by `key` (each scene feature and post stage declares its key).
+fn effect_of_key(key: Keycode) -> Option<Effect> {
     let name = key.name().to_ascii_lowercase();
-    let i = glfx_effects::post::STAGES.iter().position(|e| e.info.key.is_some_and(|k| name == k.to_string()))?;
-    Some(Effect::Stage(i))
+    let mut chars = name.chars();
+    match (chars.next(), chars.next()) {
+        (Some(k), None) => Effect::of_key(k),
+        _ => None,
+    }
 }
 
 fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mut FlyInput) -> Result<()> {
@@ -230,11 +233,8 @@ fn on_key(key: Keycode, keymod: Mod, ctx: &Context, r: &mut Renderer, input: &mu
         }
         Keycode::Plus | Keycode::KpPlus | Keycode::Equals => input.scale_speed(1.25),
         Keycode::Minus | Keycode::KpMinus => input.scale_speed(0.8),
-        Keycode::N if !ctrl => r.features.flip(Effect::NormalMaps),
-        Keycode::H => r.features.shadows = !r.features.shadows,
-        Keycode::I if !ctrl => r.features.flip(Effect::Ibl),
         Keycode::X => eprintln!("anti-aliasing: {}", r.features.next_aa().name()),
-        k if !ctrl && stage_of_key(k).is_some() => r.features.flip(stage_of_key(k).expect("checked")),
+        k if !ctrl && effect_of_key(k).is_some() => r.features.flip(effect_of_key(k).expect("checked")),
         Keycode::T => eprintln!("tone mapper: {:?}", r.post().next_operator()?),
         Keycode::F12 => {
             let name = format!(

@@ -7,7 +7,7 @@ use glam::Mat4;
 use glfx_gl::{Context, Framebuffer, Texture2D};
 
 use glfx_effects::debug::{BufferOverlay, OverlayMode, TbnLines, TextOverlay, VertexAttribute, VertexView};
-use glfx_effects::pbr::GpuScene;
+use glfx_effects::scene::GpuScene;
 
 /// Which debug views are on, and their lazily built passes.
 #[derive(Default)]
@@ -20,8 +20,9 @@ pub struct DebugViews {
     pub hud: bool,
     /// The intermediate-buffer overlay.
     pub buffers: bool,
-    /// The AO term full screen, linearly (code = 255 × AO), over the frame.
-    pub ao: bool,
+    /// The scene feature whose debug view covers the frame, linearly (code = 255 × value;
+    /// `--debug NAME`, for a feature that declares one).
+    pub feature_view: Option<&'static str>,
     vertex_view: Option<VertexView>,
     tbn_lines: Option<TbnLines>,
     text: Option<TextOverlay>,
@@ -71,14 +72,15 @@ impl DebugViews {
         Ok(replaced)
     }
 
-    /// Draws `ao` over all of `target`, linearly: the frame's pixels are the AO buffer's codes.
-    pub fn draw_ao(&mut self, ctx: &Context, target: &Framebuffer, ao: &Texture2D) -> Result<()> {
+    /// Draws `texture`'s red channel over all of `target`, linearly: the frame's pixels are its
+    /// codes.
+    pub fn draw_full_screen(&mut self, ctx: &Context, target: &Framebuffer, texture: &Texture2D) -> Result<()> {
         if self.overlay.is_none() {
             self.overlay = Some(BufferOverlay::new(ctx)?);
         }
         let (w, h) = target.size();
         target.bind();
-        self.overlay.as_ref().expect("created above").draw(ao, [0, 0, w, h], OverlayMode::Depth { power: 1.0 });
+        self.overlay.as_ref().expect("created above").draw(texture, [0, 0, w, h], OverlayMode::Depth { power: 1.0 });
         target.bind();
         Ok(())
     }

@@ -1,10 +1,9 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
 use glfx_effects::ao::AoSettings;
-use glfx_effects::ibl::IblSettings;
-
-use crate::environment::EnvSource;
+use glfx_effects::features::{Environment, SceneSettings};
 use glfx_effects::hdr::HdrFormat;
+use glfx_effects::ibl::IblSettings;
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::shadow::ShadowSettings;
 use glfx_effects::tonemap::{Encode, Operator};
@@ -15,8 +14,8 @@ use glfx_effects::post::{PostSettings, Quality};
 /// The quality preset of every effect.
 #[derive(Clone, Debug)]
 pub struct Preset {
-    /// Shadow maps.
-    pub shadow: ShadowSettings,
+    /// Every scene feature's settings (shadow maps, AO, image-based lighting, ...).
+    pub scene: SceneSettings,
     /// Post effects and tone mapping.
     pub post: PostSettings,
     /// The scene's HDR target (RGBA16F; R11G11B10F at low: half the bandwidth, 1.5-3% colour
@@ -29,12 +28,8 @@ pub struct Preset {
     /// The anti-aliasing method (`--aa` overrides it), picked by the measurements in
     /// docs/effects/aa.md.
     pub aa: Aa,
-    /// Ambient occlusion, when `--effects ao` turns it on (`--ao-radius`, `--ao-falloff`).
-    pub ao: AoSettings,
-    /// Image-based lighting's maps (the preset's quality).
-    pub ibl: IblSettings,
     /// What the scene is lit by besides its lights (`--environment`; the baked sky by default).
-    pub environment: EnvSource,
+    pub environment: Environment,
 }
 
 /// Each preset's anti-aliasing method, by name (low, medium, high, ultra), as measured in
@@ -53,20 +48,14 @@ impl Preset {
             PresetName::High => 0.5,
             PresetName::Ultra => 0.0,
         };
-        let (quality, shadow, hdr_format, ao, ibl) = match name {
-            PresetName::Low => {
-                (Quality::Low, ShadowSettings::LOW, HdrFormat::R11g11b10f, AoSettings::LOW, IblSettings::LOW)
-            }
-            PresetName::Medium => {
-                (Quality::Medium, ShadowSettings::MEDIUM, HdrFormat::Rgba16f, AoSettings::MEDIUM, IblSettings::MEDIUM)
-            }
-            PresetName::High => {
-                (Quality::High, ShadowSettings::HIGH, HdrFormat::Rgba16f, AoSettings::HIGH, IblSettings::HIGH)
-            }
-            PresetName::Ultra => {
-                (Quality::Ultra, ShadowSettings::ULTRA, HdrFormat::Rgba16f, AoSettings::ULTRA, IblSettings::ULTRA)
-            }
+        let (quality, hdr_format) = match name {
+            PresetName::Low => (Quality::Low, HdrFormat::R11g11b10f),
+            PresetName::Medium => (Quality::Medium, HdrFormat::Rgba16f),
+            PresetName::High => (Quality::High, HdrFormat::Rgba16f),
+            PresetName::Ultra => (Quality::Ultra, HdrFormat::Rgba16f),
         };
+        // Every scene feature at this quality (the features' registry lists them).
+        let scene = SceneSettings::preset(quality);
         // Every post stage at this quality (the chain's registry lists them).
         let mut post = PostSettings::preset(quality);
         // The showcase's sun disc is small; a wider, brighter source makes the shafts readable.
@@ -74,7 +63,7 @@ impl Preset {
             post.set(ScatteringSettings { sun_radius: 0.045, sun_intensity: 2.0, ..s.clone() });
         }
         let aa = Aa::from_name(AA[name as usize]).unwrap_or(Aa::NONE);
-        Preset { shadow, post, hdr_format, lod_error_px, aa, ao, ibl, environment: EnvSource::Sky }
+        Preset { scene, post, hdr_format, lod_error_px, aa, environment: Environment::Sky }
     }
 
     /// The preset named by `--preset`, with `--tonemap`, `--exposure` and `--gamma` applied.
@@ -83,19 +72,12 @@ impl Preset {
         // main read the file already (a bad one exits 2 there), so this reads the cached image.
         p.environment = crate::environment::load(args).unwrap_or_else(|e| {
             eprintln!("warning: {e:#}; lighting with the sky");
-            EnvSource::Sky
+            Environment::Sky
         });
-        p.ibl.multi_scatter = args.multi_scatter;
-        p.shadow.cache = args.static_shadows;
         if let Some(px) = args.lod {
             p.lod_error_px = px;
         }
-        p.ao.radius = args.ao_radius.unwrap_or(p.ao.radius);
-        p.ao.falloff = args.ao_falloff.unwrap_or(p.ao.falloff);
-        if args.scene == SceneName::Spheres && args.model.is_none() {
-            // The benchmark scene is specified with 2048² shadow maps (per cascade).
-            p.shadow.map_size = if p.shadow.cascades == 1 { 2048 } else { 4096 };
-        }
+        p.feature_options(args);
         let t = &mut p.post.tonemap;
         if let Some(op) = args.tonemap {
             t.operator = operator(op);
@@ -106,6 +88,27 @@ impl Preset {
             Gamma::Power(g) => Encode::Gamma(g),
         };
         p
+    }
+}
+
+impl Preset {
+    /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`,
+    /// `--ao-radius`, `--ao-falloff`, and the benchmark scene's shadow-map size.
+    pub fn feature_options(&mut self, args: &Args) {
+        if let Some(ibl) = self.scene.get_mut::<IblSettings>() {
+            ibl.multi_scatter = args.multi_scatter;
+        }
+        if let Some(shadow) = self.scene.get_mut::<ShadowSettings>() {
+            shadow.cache = args.static_shadows;
+            if args.scene == SceneName::Spheres && args.model.is_none() {
+                // The benchmark scene is specified with 2048² shadow maps (per cascade).
+                shadow.map_size = if shadow.cascades == 1 { 2048 } else { 4096 };
+            }
+        }
+        if let Some(ao) = self.scene.get_mut::<AoSettings>() {
+            ao.radius = args.ao_radius.unwrap_or(ao.radius);
+            ao.falloff = args.ao_falloff.unwrap_or(ao.falloff);
+        }
     }
 }
 

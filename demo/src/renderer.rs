@@ -4,19 +4,17 @@ use anyhow::Result;
 use glfx_core::{Camera, Scene};
 use glfx_gl::{gl, Context, Framebuffer, PassTimer, Texture2D, TextureDesc, TextureFormat};
 
-use glfx_effects::ao::{Ao, AoInput};
-use glfx_effects::debug::OverlayMode;
+use glfx_effects::features::{FeatureSet, SceneFeatures, SceneFrame, SCENE_FEATURES};
 use glfx_effects::hdr::{HdrTarget, MsaaResolve, MsaaTarget};
 use glfx_effects::motion::{MotionCameras, MotionVectors};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use glfx_effects::shadow::ShadowMap;
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 
-use glfx_effects::post::{PostChain, PostFeatures, PostInput, SceneDepth, STAGES};
+use glfx_effects::post::{Group, PostChain, PostFeatures, PostInput, SceneDepth, STAGES};
 
 use glfx::cli::{Aa, Effect};
 
 use crate::debug_views::{DebugViews, Shown};
-use crate::environment::Lighting;
 use crate::presets::Preset;
 use glfx_effects::sky::Sky;
 
@@ -27,12 +25,8 @@ pub struct Features {
     pub lighting: bool,
     /// Normal maps.
     pub normal_maps: bool,
-    /// Sun shadows.
-    pub shadows: bool,
-    /// Ambient occlusion (a depth prepass, GTAO, the lit pass's ambient term).
-    pub ao: bool,
-    /// Image-based lighting from the environment (off: the scene's constant ambient).
-    pub ibl: bool,
+    /// The scene features (shadows, AO, image-based lighting, ...; the registry's).
+    pub scene: SceneFeatures,
     /// The post chain's stages.
     pub post: PostFeatures,
     /// Samples per pixel of the lit pass (1: no MSAA).
@@ -47,14 +41,18 @@ impl Features {
         for (i, e) in STAGES.iter().enumerate() {
             post = post.set(e.info.name, has(Effect::Stage(i))).expect("a registered name");
         }
-        let (normal_maps, shadows, ao) = (has(Effect::NormalMaps), has(Effect::Shadows), has(Effect::Ao));
-        Features { lighting: true, normal_maps, shadows, ao, ibl: has(Effect::Ibl), post, msaa: 1 }
+        let scene = (0..SCENE_FEATURES.len()).fold(SceneFeatures::NONE, |f, i| f.set_index(i, has(Effect::Feature(i))));
+        Features { lighting: true, normal_maps: has(Effect::NormalMaps), scene, post, msaa: 1 }
     }
 
     /// From `--effects` with the anti-aliasing method `aa` (replacing any in the list).
     pub fn from_effects_and_aa(list: &[Effect], aa: Aa) -> Features {
-        let list: Vec<Effect> =
-            list.iter().copied().filter(|e| e.group() != Some("aa")).chain(aa.stage.map(Effect::Stage)).collect();
+        let list: Vec<Effect> = list
+            .iter()
+            .copied()
+            .filter(|e| e.group() != Some(Group::AntiAliasing))
+            .chain(aa.stage.map(Effect::Stage))
+            .collect();
         Features { msaa: aa.msaa, ..Features::from_effects(&list) }
     }
 
@@ -90,13 +88,20 @@ impl Features {
         next
     }
 
+    /// The scene features that run: none when unlit.
+    pub fn scene_on(&self) -> SceneFeatures {
+        if self.lighting {
+            self.scene
+        } else {
+            SceneFeatures::NONE
+        }
+    }
+
     /// Flips effect `e`.
     pub fn flip(&mut self, e: Effect) {
         match e {
             Effect::NormalMaps => self.normal_maps = !self.normal_maps,
-            Effect::Shadows => self.shadows = !self.shadows,
-            Effect::Ao => self.ao = !self.ao,
-            Effect::Ibl => self.ibl = !self.ibl,
+            Effect::Feature(i) => self.scene = self.scene.set_index(i, !self.scene.has_index(i)),
             Effect::Stage(i) => {
                 let name = STAGES[i].info.name;
                 self.post = self.post.set(name, !self.post.has_name(name)).expect("a registered name");
@@ -117,7 +122,8 @@ pub struct Renderer {
     size: (u32, u32),
     gpu: GpuScene,
     pbr: Pbr,
-    shadow: Option<ShadowMap>,
+    /// The scene features made so far (each on its first frame on).
+    scene_features: FeatureSet,
     preset: Preset,
     hdr: HdrTarget,
     sky: Sky,
@@ -137,10 +143,6 @@ pub struct Renderer {
     motion: Option<MotionVectors>,
     /// The lit pass's multisampled target while `features.msaa > 1`.
     msaa: Option<MsaaTarget>,
-    /// Ambient occlusion, made when `features.ao` first turns it on.
-    ao: Option<Ao>,
-    /// The environment and its image-based lighting.
-    lighting: Lighting,
     /// How MSAA samples resolve (docs/effects/aa.md measures both).
     pub msaa_resolve: MsaaResolve,
     /// Whether TAA gets moving objects' motion vectors (off: everything reprojects with the
@@ -177,13 +179,12 @@ impl Renderer {
         let sky = Sky::new(ctx)?;
         let ldr = ldr_target(ctx, size)?;
         let debug = DebugViews::default();
-        let lighting = Lighting::new(preset.environment.clone());
         Ok(Renderer {
             ctx: ctx.clone(),
             size,
             gpu,
             pbr,
-            shadow: None,
+            scene_features: FeatureSet::new(ctx, size),
             preset,
             hdr,
             sky,
@@ -196,8 +197,6 @@ impl Renderer {
             frame: 0,
             motion: None,
             msaa: None,
-            ao: None,
-            lighting,
             msaa_resolve: MSAA_RESOLVE,
             motion_vectors: true,
             previous: None,
@@ -231,9 +230,7 @@ impl Renderer {
         if let Some(m) = &mut self.msaa {
             m.resize(size)?;
         }
-        if let Some(a) = &mut self.ao {
-            a.resize(size)?;
-        }
+        self.scene_features.resize(size)?;
         self.ldr = ldr_target(&self.ctx, size)?;
         Ok(())
     }
@@ -242,7 +239,8 @@ impl Renderer {
         if !self.features.lighting {
             return PbrSettings::UNLIT;
         }
-        PbrSettings { normal_maps: self.features.normal_maps, shadows: self.features.shadows, ..PbrSettings::HIGH }
+        let shadows = self.features.scene.has_name("shadows");
+        PbrSettings { normal_maps: self.features.normal_maps, shadows, ..PbrSettings::HIGH }
     }
 
     /// The tone mapping for the lit and sky shaders when nothing runs between them and the
@@ -255,26 +253,14 @@ impl Renderer {
         }
         let t = self.post.tonemap().settings().clone();
         glfx_effects::tonemap::display_defines(&t)?;
-        self.sky.supports_display(&t, &self.ldr, self.lighting.sky_source(None)).then_some(t)
+        self.sky.supports_display(&t, &self.ldr, self.scene_features.sky_source(None)).then_some(t)
     }
 
-    /// Runs the shadow pass when shadows are on and the sun is up; the map is created on first
-    /// use, so a scene without shadows never allocates one.
-    fn shadow_pass(&mut self, scene: &Scene, camera: &Camera) -> Result<bool> {
-        let Some(sun) = scene.sun.filter(|_| self.features.shadows && self.features.lighting) else {
-            return Ok(false);
-        };
-        if !sun.is_above_horizon() {
-            return Ok(false);
-        }
-        if self.shadow.is_none() {
-            self.shadow = Some(ShadowMap::new(&self.ctx, self.preset.shadow.clone())?);
-        }
-        let (shadow, gpu) = (self.shadow.as_mut().expect("created above"), &self.gpu);
-        Ok(self.timer.time("shadow", || shadow.render(gpu, &sun, camera)))
-    }
-
-    /// Renders one frame into the window's framebuffer.
+    /// Renders one frame into the window's framebuffer. The order is fixed here, in one place
+    /// (docs/ARCHITECTURE.md): the level of detail; a depth prepass when a scene feature needs
+    /// one; the scene features in registry order; the lit pass and the sky; then, unless the lit
+    /// and sky shaders tone-map straight into the display target, the MSAA resolve, the motion
+    /// vectors and the post chain.
     pub fn render(&mut self, scene: &Scene, camera: &Camera) -> Result<()> {
         if self.size.0 == 0 || self.size.1 == 0 {
             return Ok(());
@@ -288,61 +274,45 @@ impl Renderer {
         self.frame += 1;
         let jittered = if jitter == glam::Vec2::ZERO { *camera } else { camera.jittered(jitter, self.size) };
         self.gpu.select_lod(scene, camera, self.size.1, self.preset.lod_error_px);
+        // Nothing between the lit pass and the display: the lit and sky shaders tone-map into
+        // the LDR target; no HDR target, no tone-mapping pass.
         let display = self.display_output();
         self.pbr.set_display_output(display.as_ref())?;
-        let shadows = self.shadow_pass(scene, camera)?;
-        let shadow = self.shadow.as_ref().filter(|_| shadows).map(|s| s as &dyn ShadowSource);
-        let sun = scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting);
-        let ao_on = self.features.ao && self.features.lighting;
-        if ao_on && self.ao.is_none() {
-            self.ao = Some(Ao::new(&self.ctx, self.size, self.preset.ao.clone())?);
-        }
-        if let Some(a) = self.ao.as_mut().filter(|a| ao_on && a.settings() != &self.preset.ao) {
-            a.set_settings(self.preset.ao.clone())?;
-        }
-        let ibl_on = self.features.lighting && self.features.ibl;
-        if ibl_on {
-            let (lighting, sky, ibl, ctx) = (&mut self.lighting, &self.sky, &self.preset.ibl, &self.ctx);
-            self.timer.time("ibl-bake", || lighting.update(ctx, sky, ibl, scene.sun))?;
-        }
+        let on = self.features.scene_on();
+        self.scene_features.begin(on, &self.preset.scene)?;
+        let (hdr, ldr, msaa) = (&self.hdr, &self.ldr, self.msaa.as_ref());
+        // The lit pass's target (the multisampled one under MSAA, resolved into `hdr` below)
+        // and the single-sample target a depth prepass fills.
+        let (target, prepass_target): (&Framebuffer, &Framebuffer) = match (&display, msaa) {
+            (Some(_), _) => (ldr, ldr),
+            (None, Some(m)) => (m.framebuffer(), hdr.framebuffer()),
+            (None, None) => (hdr.framebuffer(), hdr.framebuffer()),
+        };
+        let clear = || match (&display, msaa) {
+            (Some(_), _) => ldr.clear([0.0, 0.0, 0.0, 1.0]),
+            (None, Some(m)) => m.clear_to(SKY_CLEAR),
+            (None, None) => hdr.clear_to(SKY_CLEAR),
+        };
+        self.timer.time("clear", clear);
         let (pbr, gpu, sky) = (&mut self.pbr, &self.gpu, &self.sky);
-        let ao = self.ao.as_mut().filter(|_| ao_on);
-        let ibl = self.lighting.ibl().filter(|_| ibl_on);
-        let sky_source = self.lighting.sky_source(sun);
-        if let Some(t) = &display {
-            // Nothing between the lit pass and the display: the lit and sky shaders tone-map
-            // into the LDR target; no HDR target, no tone-mapping pass.
-            let ldr = &self.ldr;
-            self.timer.time("clear", || ldr.clear([0.0, 0.0, 0.0, 1.0]));
-            let mut frame = Frame::new(scene, &jittered, shadow);
-            frame.ibl = ibl;
-            let timer = &mut self.timer;
-            if let Some(ao) = ao {
-                frame.ao = ao_pass(timer, pbr, gpu, ao, &frame, ldr, ldr.depth())?;
-                frame.depth_prepass = true;
-            }
-            self.timer.time("lit", || pbr.render(gpu, &frame, ldr))?;
-            self.timer.time("sky", || sky.draw(ldr, &jittered, sky_source, Some(t)))?;
-        } else {
-            let hdr = &self.hdr;
-            let msaa = self.msaa.as_ref();
-            // The scene's target: the multisampled one under MSAA, resolved into `hdr` below.
-            let (scene_fb, clear): (&Framebuffer, &dyn Fn()) = match msaa {
-                Some(m) => (m.framebuffer(), &|| m.clear_to(SKY_CLEAR)),
-                None => (hdr.framebuffer(), &|| hdr.clear_to(SKY_CLEAR)),
-            };
-            self.timer.time("clear", clear);
-            let mut frame = Frame::new(scene, &jittered, shadow);
-            frame.ibl = ibl;
-            if let Some(ao) = ao {
-                // Under MSAA the prepass fills the single-sample HDR depth for the AO only (the
-                // resolve overwrites it); otherwise the lit pass tests against it.
-                let timer = &mut self.timer;
-                frame.ao = ao_pass(timer, pbr, gpu, ao, &frame, hdr.framebuffer(), Some(hdr.depth()))?;
-                frame.depth_prepass = msaa.is_none();
-            }
-            self.timer.time("lit", || pbr.render(gpu, &frame, scene_fb))?;
-            self.timer.time("sky", || sky.draw(scene_fb, &jittered, sky_source, None))?;
+        let depth_texture = prepass_target.depth().filter(|_| FeatureSet::needs(on).depth_prepass);
+        if depth_texture.is_some() {
+            let frame = Frame::new(scene, &jittered, None);
+            self.timer.time("depth-prepass", || pbr.render_depth(gpu, &frame, prepass_target))?;
+        }
+        let sun = scene.sun.filter(|s| s.is_above_horizon() && self.features.lighting);
+        let environment = &self.preset.environment;
+        let depth = depth_texture.map(SceneDepth::standard);
+        let features_frame = SceneFrame { gpu, scene, camera, jittered: &jittered, sun, depth, sky, environment };
+        self.scene_features.prepare(&features_frame, Some(&mut self.timer))?;
+        let mut frame = Frame::new(scene, &jittered, None).with_features(&self.scene_features);
+        // Under MSAA the prepass filled the single-sample depth for the features only (the
+        // resolve overwrites it); otherwise the lit pass tests against it.
+        frame.depth_prepass = depth_texture.is_some() && (display.is_some() || msaa.is_none());
+        let sky_source = self.scene_features.sky_source(sun);
+        self.timer.time("lit", || pbr.render(gpu, &frame, target))?;
+        self.timer.time("sky", || sky.draw(target, &jittered, sky_source, display.as_ref()))?;
+        if display.is_none() {
             if let Some(m) = self.msaa.as_mut() {
                 let (mode, exposure) = (self.msaa_resolve, self.post.settings().tonemap.exposure);
                 self.timer.time("msaa-resolve", || m.resolve(&self.hdr, mode, exposure))?;
@@ -359,7 +329,7 @@ impl Renderer {
             };
             self.post.apply_timed(&input, &self.ldr, &mut self.timer)?;
         }
-        self.debug_pass(scene, camera, shadows)?;
+        self.debug_pass(scene, camera)?;
         let (w, h) = self.size;
         let ldr = &self.ldr;
         self.timer.time("present", || blit(ldr, 0, (w, h), gl::COLOR_BUFFER_BIT, gl::LINEAR));
@@ -407,24 +377,19 @@ impl Renderer {
         Ok(self.timer.time("motion", || m.render(gpu, depth, &cameras, &moved))?.is_some())
     }
 
-    fn debug_pass(&mut self, scene: &Scene, camera: &Camera, shadows: bool) -> Result<()> {
+    fn debug_pass(&mut self, scene: &Scene, camera: &Camera) -> Result<()> {
         let vp = camera.view_projection();
         if self.debug.tbn && self.debug.vertex.is_none() {
             // The scene depth, so debug lines hide behind geometry (same depth format).
             blit(self.hdr.framebuffer(), self.ldr.id(), self.ldr.size(), gl::DEPTH_BUFFER_BIT, gl::NEAREST);
         }
         self.debug.draw_scene_views(&self.ctx, &self.gpu, &vp, &self.ldr)?;
-        if let Some(ao) = self.ao.as_ref().filter(|_| self.debug.ao && self.features.ao).and_then(Ao::texture) {
-            self.debug.draw_ao(&self.ctx, &self.ldr, ao)?;
+        if let Some(t) = self.debug.feature_view.and_then(|name| self.scene_features.debug_view(name)) {
+            self.debug.draw_full_screen(&self.ctx, &self.ldr, t)?;
         }
-        let mut shown = Vec::new();
-        if let Some(s) = self.shadow.as_ref().filter(|_| shadows) {
-            shown.push(Shown {
-                name: "shadow depth",
-                texture: s.depth_texture(),
-                mode: OverlayMode::Depth { power: 1.0 },
-            });
-        }
+        let features = self.scene_features.debug_textures().into_iter();
+        let mut shown: Vec<Shown> =
+            features.map(|d| Shown { name: d.name, texture: d.texture, mode: d.mode }).collect();
         shown.extend(post_shown(&self.post));
         let lines = if self.debug.hud { self.hud_lines(scene, camera) } else { Vec::new() };
         self.debug.draw_overlays(&self.ctx, &self.ldr, &shown, &lines)
@@ -464,22 +429,6 @@ impl Renderer {
 /// The chain's intermediate buffers for the debug overlay (each stage names its own).
 fn post_shown(post: &PostChain) -> Vec<Shown<'_>> {
     post.debug_textures().into_iter().map(|d| Shown { name: d.name, texture: d.texture, mode: d.mode }).collect()
-}
-
-/// The depth prepass into `target` (whose depth is `depth`) and the AO of it; the AO texture.
-fn ao_pass<'a>(
-    timer: &mut PassTimer,
-    pbr: &mut Pbr,
-    gpu: &GpuScene,
-    ao: &'a mut Ao,
-    frame: &Frame,
-    target: &Framebuffer,
-    depth: Option<&Texture2D>,
-) -> Result<Option<&'a Texture2D>> {
-    let Some(depth) = depth else { return Ok(None) };
-    timer.time("depth-prepass", || pbr.render_depth(gpu, frame, target))?;
-    let input = AoInput { depth: SceneDepth::standard(depth), projection: frame.camera.projection(), normals: None };
-    Ok(timer.time("ao", || ao.render(&input))?)
 }
 
 /// Blits all of `src` onto framebuffer `dst` (0 = the window) scaled to `w` x `h`.

@@ -132,10 +132,13 @@ fn every_method_beats_none_as_quoted() {
     // derived, not listed), and every registered method is in it.
     let methods: Vec<&str> = points.as_array().unwrap().iter().map(|p| p["method"].as_str().unwrap()).collect();
     for m in &methods {
-        let registered = glfx_effects::post::STAGES.iter().any(|e| e.info.name == *m && e.info.group == Some("aa"));
+        let registered = glfx_effects::post::STAGES
+            .iter()
+            .any(|e| e.info.name == *m && e.info.group == Some(glfx_effects::post::Group::AntiAliasing));
         assert!(*m == "none" || m.starts_with("msaa") || registered, "unexpected method {m}");
     }
-    for e in glfx_effects::post::STAGES.iter().filter(|e| e.info.group == Some("aa")) {
+    for e in glfx_effects::post::STAGES.iter().filter(|e| e.info.group == Some(glfx_effects::post::Group::AntiAliasing))
+    {
         assert!(methods.contains(&e.info.name), "{} is not measured", e.info.name);
     }
 }

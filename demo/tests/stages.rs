@@ -51,3 +51,35 @@ fn every_stage_is_in_help_bench_and_soak() {
         assert!(flips.split([':', ',']).any(|f| f.trim() == *n), "the soak does not flip {n}: {flips}");
     }
 }
+
+/// Every declared scene feature reaches the demo's lists without being named in the demo:
+/// `--help` (`--effects` and the key help), a bench row of its passes, and the soak's flips.
+#[test]
+fn every_scene_feature_is_in_help_bench_and_soak() {
+    use glfx_effects::features::SCENE_FEATURES;
+    let (help, _) = glfx(&["--help"]);
+    let effects_line = help.lines().find(|l| l.contains("--effects <LIST>")).expect("--help has --effects");
+    for e in SCENE_FEATURES {
+        let n = e.info.name;
+        assert!(effects_line.contains(&format!(",{n},")), "--effects does not list feature {n}: {effects_line}");
+        if let Some(k) = e.info.key {
+            let key = format!("{} {}", k.to_ascii_uppercase(), e.info.label);
+            assert!(help.contains(&key), "--help's keys do not list {key}");
+        }
+        let list = format!("normal-maps,{n}");
+        let (bench, _) =
+            glfx(&["bench", "-w", "48", "-h", "32", "--frames", "1", "--only-selected", "--effects", &list]);
+        for pass in e.info.passes {
+            assert!(bench.contains(&format!("| {pass} |")), "bench --effects {list}: no pass row {pass}\n{bench}");
+        }
+    }
+    let (soak, _) = glfx(&["soak", "--frames", "2", "-w", "32", "-h", "32", "--preset", "low"]);
+    let flips = soak.lines().find(|l| l.starts_with("soak flips each cycle:")).expect("the soak lists its flips");
+    for e in SCENE_FEATURES {
+        assert!(
+            flips.split([':', ',']).any(|f| f.trim() == e.info.name),
+            "the soak does not flip {}: {flips}",
+            e.info.name
+        );
+    }
+}

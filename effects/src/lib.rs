@@ -55,23 +55,56 @@
 //!
 //! Every effect's `new`, `resize` and `apply` return `Result` (an invalid setting or a GL
 //! failure is an error, never a panic). The post chain's effects are also stages
-//! ([`post::Stage`], [`post::PostStage`]): `create(ctx, size, settings)`, `resize`, and one of
-//! `layer` (a texture folded into tone mapping) or `display` (a pass over the tone-mapped
-//! image); a new stage is one folder and one line in this file's `effects!` list
-//! (`docs/ADDING_AN_EFFECT.md`). Helpers that cannot fail ([`common::FullscreenTriangle`],
-//! [`flare::visibility::VisibilityRing`]) return their value directly.
+//! ([`post::Stage`], [`post::PostStage`]), and the scene's are scene features
+//! ([`features::SceneFeature`], [`features::DeclaredFeature`]): the registries make, resize and
+//! reconfigure both through [`post::stage::OneShape`] (implemented from the inherent `new`,
+//! `resize` and `set_settings` by one `one_shape!` line), and a stage adds one of `layer` (a
+//! texture folded into tone mapping) or `display` (a pass over the tone-mapped image), a
+//! feature its `prepare`. A new one is one folder and one line in this file's `effects!` list
+//! (`docs/ADDING_AN_EFFECT.md`).
 //!
-//! Where an effect departs from the shape, it is because its input is not one image:
-//! - [`shadow::ShadowMap::new`] takes no size: the map's resolution is a setting
-//!   ([`shadow::ShadowSettings::map_size`]), independent of the screen, and it renders the scene
-//!   ([`shadow::ShadowMap::render`]) rather than filtering an image.
+//! `apply`'s input is one value: the image, or one input struct where the pass reads more than
+//! an image ([`ao::Ao::apply`] takes an [`ao::AoInput`]). Where a type whose `new` takes the
+//! context departs from the shape, it is listed here with the reason; `effects/tests/one_shape.rs`
+//! reads the sources and fails when a type departs without being listed, or is listed but no
+//! longer departs.
+//! - [`shadow::ShadowMap`] is `new(ctx, settings)` and `render(caster, sun, camera) -> bool`:
+//!   the map's resolution is a setting ([`shadow::ShadowSettings::map_size`]), independent of the
+//!   screen; it renders the scene rather than filtering an image, and returns whether it redrew.
 //! - [`pbr::Pbr`] is `new(ctx, settings)` and `render(scene, frame, target)`: it draws geometry
 //!   into the target's own size, so it has nothing to resize.
 //! - [`flare::Flare`] needs a per-frame [`flare::Flare::query_visibility`] against the scene
-//!   depth before `apply`: the sun's visibility comes from an occlusion query read frames later.
+//!   depth before `apply`, which also takes the sun's screen position and colour: the sun's
+//!   visibility comes from an occlusion query read frames later.
 //! - [`scattering::Scattering::apply`] takes the scene depth and the sun (screen position and
 //!   colour) besides input and output; [`post::PostChain::apply`] bundles all of them in one
 //!   [`post::PostInput`].
+//! - [`smaa::Smaa::apply`] takes the input's display gamma: its blend runs in the linear light
+//!   the encoded input decodes to.
+//! - [`taa::Taa::apply`] takes a [`taa::TaaFrame`] (jitter, the cameras, motion vectors): the
+//!   history is reprojected with them.
+//! - [`ibl::Ibl`] and [`ibl::ImageLighting`] are `new(ctx, settings)` and bake on demand: the
+//!   cubes' sizes are settings, independent of the screen, and they are baked when the
+//!   environment changes, not filtered every frame.
+//! - [`sky::Sky`] is `new(ctx)`, `draw(target, camera, source, display)` and `bake(cube, sun)`:
+//!   the sky has no settings (the sun and the environment are the scene's) and draws where the
+//!   target's depth is still the far plane.
+//! - [`motion::MotionVectors`] is `new(ctx, size)` and `render(scene, depth, cameras, moved)`: no
+//!   settings; it draws the scene items that moved, not an image.
+//! - [`tonemap::LayerFold`] and [`tonemap::Blit`] are `new(ctx)` and one call each
+//!   (`apply(input, layers, output)`, `copy(input, output)`): building blocks of the chain's
+//!   tone-mapping pass, with no settings and no targets.
+//! - [`hdr::HdrTarget`] and [`hdr::MsaaTarget`] are targets, not passes: `new(ctx, size, format)`.
+//! - The debug views ([`debug::VertexView`], [`debug::TbnLines`], [`debug::BufferOverlay`],
+//!   [`debug::TextOverlay`]) are `new(ctx)` and `draw` into the bound target: overlays with no
+//!   settings and no targets.
+//! - [`scene::GpuScene`] is `new(ctx, scene)`: the scene's upload, which the passes draw from,
+//!   not a pass.
+//! - [`features::FeatureSet`] is `new(ctx, size)`, then `begin(on, settings)` and
+//!   `prepare(frame)` each frame: it holds the scene features, each made with its own settings
+//!   on first use, and cannot fail until one is made.
+//! - Helpers that cannot fail ([`common::FullscreenTriangle`],
+//!   [`flare::visibility::VisibilityRing`]) are `new(ctx)` and return their value directly.
 //!
 //! ## The GL state contract
 //!
@@ -102,16 +135,25 @@
 //! 0.003% of a 70 ms llvmpipe frame.
 #![warn(missing_docs)]
 
-/// Declares the effect modules, [`SHADERS`] and the post chain's stage registry
-/// ([`post::STAGES`]) from one list: a post-chain stage is its folder plus one line under
-/// `stages` (`docs/ADDING_AN_EFFECT.md`).
+/// Declares the effect modules, [`SHADERS`], the scene features' registry
+/// ([`features::SCENE_FEATURES`]) and the post chain's ([`post::STAGES`]) from one list: a
+/// scene feature is its folder plus one line under `features`, a post-chain stage its folder
+/// plus one line under `stages` (`docs/ADDING_AN_EFFECT.md`).
 macro_rules! effects {
-    (modules: [$($m:ident),* $(,)?], stages: [$($s:ident :: $t:ident),* $(,)?] $(,)?) => {
+    (
+        modules: [$($m:ident),* $(,)?],
+        features: [$($f:ident :: $ft:ident),* $(,)?],
+        stages: [$($s:ident :: $t:ident),* $(,)?] $(,)?
+    ) => {
         $(pub mod $m;)*
+        $(pub mod $f;)*
         $(pub mod $s;)*
 
         /// Every module's GLSL files, by logical name (the path under `src/`).
-        pub const SHADERS: &[&[(&str, &str)]] = &[$($m::SHADERS,)* $($s::SHADERS,)*];
+        pub const SHADERS: &[&[(&str, &str)]] = &[$($m::SHADERS,)* $($f::SHADERS,)* $($s::SHADERS,)*];
+
+        /// The scene features in the order their passes run.
+        pub(crate) const FEATURE_ENTRIES: &[features::FeatureEntry] = &[$(features::entry::<$f::$ft>(),)*];
 
         /// The post chain's stages in chain order: layer stages in the order their layers
         /// apply, then display stages in the order they run.
@@ -120,7 +162,8 @@ macro_rules! effects {
 }
 
 effects! {
-    modules: [common, pbr, shadow, hdr, tonemap, debug, motion, ao, ibl, sky],
+    modules: [common, scene, features, pbr, hdr, tonemap, debug, motion, sky],
+    features: [shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
     stages: [
         bloom::Bloom,
         scattering::Scattering,

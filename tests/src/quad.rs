@@ -39,7 +39,8 @@ pub use glfx_gl::gl;
 /// The lit pass's frame of `scene` from its camera at `n`², RGBA32F with a depth buffer cleared
 /// to 0 and 1, with the depth prepass first when `prepass` (read back, bottom row first).
 pub fn lit_frame(ctx: &Context, scene: &glfx_core::Scene, n: u32, prepass: bool) -> Vec<f32> {
-    use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+    use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+    use glfx_effects::scene::GpuScene;
     use glfx_gl::{Texture2D, TextureDesc};
     let color = Texture2D::new(ctx, &TextureDesc::target(n, n, TextureFormat::Rgba32f, "lit-color")).expect("colour");
     let depth = Texture2D::new(ctx, &TextureDesc::target(n, n, TextureFormat::Depth24, "lit-depth")).expect("depth");

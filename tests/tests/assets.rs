@@ -6,7 +6,8 @@ use glfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc, TextureSo
 use glfx_gl::{Framebuffer, Texture2D, TextureDesc as GlDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 
 fn file_texture(scene: &mut Scene, path: &str, srgb: bool) -> glfx_core::TextureId {
     scene.add_texture(TextureDesc { source: TextureSource::File(path.into()), srgb, label: path.into() })

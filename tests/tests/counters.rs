@@ -5,8 +5,9 @@
 use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
 use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
+use glfx_effects::scene::GpuScene;
 use glfx_gl::counters::{self, GlCounters};
 use glfx_tests::quad::target;
 use glfx_tests::with_gl;

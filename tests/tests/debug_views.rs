@@ -6,7 +6,7 @@ use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
 use glfx_effects::debug::{TbnLines, VertexAttribute, VertexView};
-use glfx_effects::pbr::GpuScene;
+use glfx_effects::scene::GpuScene;
 
 fn setup(ctx: &glfx_gl::Context) -> (Scene, GpuScene, Framebuffer) {
     let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 3.0, 0.5), Vec3::ZERO, 1.2, 1.0, 0.1, 10.0));

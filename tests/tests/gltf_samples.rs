@@ -9,7 +9,8 @@ use std::path::{Path, PathBuf};
 use glam::Vec3;
 use glfx_core::{AlphaMode, GltfModel, TextureSource};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 use glfx_tests::with_gl;
 
 /// The render target's side, in pixels.

@@ -11,8 +11,9 @@ use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::{assert_golden, with_gl, Tolerance};
 
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
+use glfx_effects::shadow::{ShadowMap, ShadowSettings, ShadowSource};
 use glfx_effects::tonemap::{Tonemap, TonemapSettings};
 
 const SIZE: u32 = 128;

@@ -8,7 +8,8 @@ use glfx_core::{primitives, Camera, Material, Scene, Sun, TextureDesc as CoreTex
 use glfx_gl::{Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 
 const SIZE: u32 = 128;
 const SUN: Vec3 = Vec3::new(-0.3, -1.0, -0.2);

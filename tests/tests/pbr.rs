@@ -8,7 +8,8 @@ use glfx_tests::quad::gl;
 use glfx_tests::with_gl;
 
 use glfx_effects::common::FullscreenTriangle;
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 
 const GRID: u32 = 256;
 

@@ -16,8 +16,9 @@ use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, PointLight, Scene, Sun, TextureDesc as SceneTexture, TextureSource};
 use glfx_effects::debug::{TbnLines, VertexAttribute, VertexView};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
-use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
+use glfx_effects::shadow::{ShadowMap, ShadowSettings, ShadowSource};
 use glfx_gl::{gl, Shader};
 use glfx_tests::with_gl;
 

@@ -69,17 +69,10 @@ pub struct AaReport {
     pub spinning: Vec<(String, f64, f64)>,
 }
 
-/// The features of the measured frame: lit, normal maps, shadows; no layer stage.
+/// The features of the measured frame: the bench's last step before `+post` (lit, normal
+/// maps, shadows); no layer stage.
 pub(super) fn lit_only() -> Features {
-    Features {
-        lighting: true,
-        normal_maps: true,
-        shadows: true,
-        ao: false,
-        ibl: false,
-        post: PostFeatures::NONE,
-        msaa: 1,
-    }
+    super::lit_step()
 }
 
 /// A renderer of `config` for `args`' size and timing mode.

@@ -57,7 +57,7 @@ fn dragon(args: &Args, file: &str, copies: usize) -> Result<Scene> {
 
 /// Median ms of a depth-only pass of `scene` from its camera.
 fn depth_pass(ctx: &Context, scene: &Scene, size: (u32, u32), frames: usize) -> Result<f64> {
-    let gpu = glfx_effects::pbr::GpuScene::new(ctx, scene)?;
+    let gpu = glfx_effects::scene::GpuScene::new(ctx, scene)?;
     let depth = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, glfx_effects::hdr::DEPTH_FORMAT, "p4-depth"))?;
     let fb = Framebuffer::new(ctx, Vec::new(), Some(depth), "p4-depth")?;
     let shader = glfx_effects::shader(ctx, "shadow/shadow_depth.glsl", &[])?;

@@ -20,6 +20,7 @@ use crate::app::{open_context, timing_mode};
 use crate::presets::Preset;
 use crate::renderer::{Features, Renderer};
 use glfx::cli::{Aa, Args, Named, PresetName};
+use glfx_effects::features::{BenchRow, SceneFeatures, SCENE_FEATURES};
 use glfx_effects::post::{PostFeatures, Slot, STAGES};
 
 pub mod aa;
@@ -48,20 +49,33 @@ pub struct Step {
     pub counts: GlCounters,
 }
 
+/// The thesis's cumulative rows: no effects, `+PBR`, one row per scene feature that declares
+/// a step ([`BenchRow::Step`]: `+shadows`), `+post`.
 fn steps() -> Vec<(&'static str, Features)> {
-    let base = Features {
-        lighting: false,
-        normal_maps: false,
-        shadows: false,
-        ao: false,
-        ibl: false,
-        post: PostFeatures::NONE,
-        msaa: 1,
-    };
-    let pbr = Features { lighting: true, normal_maps: true, ..base.clone() };
-    let shadows = Features { shadows: true, ..pbr.clone() };
-    let post = Features { post: PostFeatures::defaults(), ..shadows.clone() };
-    vec![("no effects", base), ("+PBR", pbr), ("+shadows", shadows), ("+post", post)]
+    let base =
+        Features { lighting: false, normal_maps: false, scene: SceneFeatures::NONE, post: PostFeatures::NONE, msaa: 1 };
+    let mut f = Features { lighting: true, normal_maps: true, ..base.clone() };
+    let mut rows = vec![("no effects", base), ("+PBR", f.clone())];
+    for (i, e) in SCENE_FEATURES.iter().enumerate() {
+        if let BenchRow::Step(label) = e.info.bench {
+            f.scene = f.scene.set_index(i, true);
+            rows.push((label, f.clone()));
+        }
+    }
+    rows.push(("+post", Features { post: PostFeatures::defaults(), ..f }));
+    rows
+}
+
+/// The `+post` row's features.
+fn post_step() -> Features {
+    steps().pop().expect("the +post row").1
+}
+
+/// The last step before `+post`: lit, with the stepped scene features, no post.
+pub(crate) fn lit_step() -> Features {
+    let mut rows = steps();
+    rows.truncate(rows.len() - 1);
+    rows.pop().expect("a row before +post").1
 }
 
 /// A renderer after [`run_frames`].
@@ -160,7 +174,7 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         // it is, the gap is their cost.
         let sun = sun_stages();
         let post = sun.iter().fold(PostFeatures::defaults(), |f, n| f.set(n, false).expect("registered"));
-        let step = measure(&ctx, &args, &scene, Features { post, ..steps()[3].1.clone() }, frames)?;
+        let step = measure(&ctx, &args, &scene, Features { post, ..post_step() }, frames)?;
         let name = format!("+post without {}", sun.join(" and "));
         rows.push(named(&name, Step { name: name.clone(), ..step }));
         // Each anti-aliasing method on top of +post.
@@ -169,16 +183,18 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
                 Some(i) => PostFeatures::defaults().set(STAGES[i].info.name, true).expect("registered"),
                 None => PostFeatures::defaults(),
             };
-            let step = measure(&ctx, &args, &scene, Features { post, msaa: aa.msaa, ..steps()[3].1.clone() }, frames)?;
+            let step = measure(&ctx, &args, &scene, Features { post, msaa: aa.msaa, ..post_step() }, frames)?;
             let name = format!("+post +{}", aa.name());
             rows.push(named(&name, Step { name: name.clone(), ..step }));
         }
-        // Ambient occlusion (its depth prepass and GTAO at the preset) on top of +post.
-        let step = measure(&ctx, &args, &scene, Features { ao: true, ..steps()[3].1.clone() }, frames)?;
-        rows.push(named("+post +ao", Step { name: "+post +ao".into(), ..step }));
-        // Image-based lighting (the environment baked once, the lit pass's IBL) on top of +post.
-        let step = measure(&ctx, &args, &scene, Features { ibl: true, ..steps()[3].1.clone() }, frames)?;
-        rows.push(named("+post +ibl", Step { name: "+post +ibl".into(), ..step }));
+        // Each scene feature with a row of its own ([`BenchRow::OnPost`]) on top of +post.
+        for (i, e) in SCENE_FEATURES.iter().enumerate().filter(|(_, e)| e.info.bench == BenchRow::OnPost) {
+            let post = post_step();
+            let features = Features { scene: post.scene.set_index(i, true), ..post };
+            let step = measure(&ctx, &args, &scene, features, frames)?;
+            let name = format!("+post +{}", e.info.name);
+            rows.push(named(&name, Step { name: name.clone(), ..step }));
+        }
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
@@ -187,8 +203,8 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         for n in [100, 1000, 10000] {
             submit.push(submit::submit_cost(&ctx, n)?);
         }
-        geometry = geometry::run(&ctx, &args, &steps()[2].1, frames)?;
-        lods = lod::sweep(&ctx, &args, &scene, &steps()[2].1, frames)?;
+        geometry = geometry::run(&ctx, &args, &lit_step(), frames)?;
+        lods = lod::sweep(&ctx, &args, &scene, &lit_step(), frames)?;
     }
     let info = ctx.info();
     let header = format!(
@@ -326,7 +342,7 @@ pub(crate) fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Resul
 
 /// Every pass's median cost for each preset with all effects on, in ms and in copy passes.
 fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_ms: f64) -> Result<String> {
-    let all = Features { post: PostFeatures::defaults(), ..steps()[2].1.clone() };
+    let all = post_step();
     let mut s = String::from("\nPer-pass cost by preset, all effects on (median ms, and x one copy pass):\n\n| pass |");
     let mut columns = Vec::new();
     for &(n, preset) in PresetName::NAMES {

@@ -17,6 +17,7 @@ use super::lod::frame_with;
 use crate::presets::Preset;
 use crate::renderer::Features;
 use glfx::cli::{Args, PresetName};
+use glfx_effects::features::SCENE_FEATURES;
 use glfx_effects::post::{Slot, StageInfo, STAGES};
 
 /// One point: `(series, label, ms of the passes the series changes, error)`.
@@ -34,16 +35,20 @@ const PRESETS: [(&str, PresetName); 4] = [
 fn with_one(base: &Preset, series: &str, p: &Preset) -> Preset {
     let mut out = base.clone();
     match series {
-        "shadows" => out.shadow = glfx_effects::shadow::ShadowSettings { cache: base.shadow.cache, ..p.shadow.clone() },
         "hdr format" => out.hdr_format = p.hdr_format,
-        "ao" => {
-            out.ao = glfx_effects::ao::AoSettings { radius: base.ao.radius, falloff: base.ao.falloff, ..p.ao.clone() }
-        }
-        stage => {
-            out.post.take_stage(stage, &p.post);
+        // A scene feature's (`p` has the same command-line options as `base`), else a stage's.
+        name => {
+            if !out.scene.take_feature(name, &p.scene) {
+                out.post.take_stage(name, &p.post);
+            }
         }
     }
     out
+}
+
+/// The scene features with a series (each declares the passes its presets change).
+fn feature_series() -> impl Iterator<Item = (&'static str, &'static [&'static str])> {
+    SCENE_FEATURES.iter().filter_map(|e| e.info.pareto.map(|passes| (e.info.name, passes)))
 }
 
 /// The post stages with a series: the layer stages (an anti-aliasing method is measured against
@@ -57,10 +62,11 @@ fn series_passes(series: &str) -> Vec<&'static str> {
     if let Some(stage) = stage_series().find(|i| i.name == series) {
         return stage.passes.iter().copied().chain(["tonemap"]).collect();
     }
+    if let Some((_, passes)) = feature_series().find(|(name, _)| *name == series) {
+        return passes.to_vec();
+    }
     match series {
-        "shadows" | "lod" => vec!["shadow", "lit"],
-        // Its prepass and its passes (the lit pass reads the texture at no extra cost).
-        "ao" => vec!["depth-prepass", "ao"],
+        "lod" => vec!["shadow", "lit"],
         _ => ["clear", "lit", "sky"]
             .into_iter()
             .chain(stage_series().flat_map(|i| i.passes.iter().copied()))
@@ -81,7 +87,8 @@ pub fn measure(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Resu
     let reference = frame_with(ctx, args, base.clone(), scene, &features, frames)?;
     let run = Run { ctx, args, scene, features: &features, frames, reference: &reference.pixels };
     let mut points: Vec<Point> = Vec::new();
-    let series_names = ["shadows", "ao"].into_iter().chain(stage_series().map(|i| i.name)).chain(["hdr format"]);
+    let series_names =
+        feature_series().map(|(name, _)| name).chain(stage_series().map(|i| i.name)).chain(["hdr format"]);
     for series in series_names {
         let configs = PRESETS
             .iter()

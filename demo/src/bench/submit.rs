@@ -66,7 +66,7 @@ fn counted(f: impl FnOnce() -> Result<()>) -> Result<(f64, GlCounters)> {
 /// The submit row for `n` objects.
 pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
     let scene = many_objects(n);
-    let gpu = glfx_effects::pbr::GpuScene::new(ctx, &scene)?;
+    let gpu = glfx_effects::scene::GpuScene::new(ctx, &scene)?;
     let mut pbr = glfx_effects::pbr::Pbr::new(ctx, glfx_effects::pbr::PbrSettings::HIGH)?;
     let target = crate::renderer::ldr_target(ctx, (320, 180))?;
     let naive =
@@ -101,7 +101,7 @@ pub fn submit_cost(ctx: &Context, n: usize) -> Result<SubmitRow> {
 /// before each of `n` draw calls.
 fn naive_loop(
     shader: &glfx_gl::Shader,
-    gpu: &glfx_effects::pbr::GpuScene,
+    gpu: &glfx_effects::scene::GpuScene,
     scene: &Scene,
     target: &glfx_gl::Framebuffer,
 ) {
@@ -113,11 +113,23 @@ fn naive_loop(
         p.set_vec3("u_sun_to_light", -sun.direction);
         p.set_vec3("u_sun_radiance", sun.color * sun.intensity);
     }
-    gpu.draw_naive(&p, |object| {
+    draw_naive(gpu, &p, |object| {
         let m = &scene.materials[scene.items[object].material.0 as usize];
         p.set_vec3("u_albedo", m.albedo);
         p.set_f32("u_roughness", m.roughness);
         p.set_f32("u_metallic", m.metallic);
+    });
+}
+
+/// The naive reference loop: `per_object(item)` (which sets that item's uniforms), one
+/// `glUniform` of the object index and one draw call per object, through
+/// [`GpuScene::draw_items`](glfx_effects::scene::GpuScene::draw_items). The program must be built
+/// with `NAIVE_DRAW` (it declares `uniform uint u_object` and reads the object buffer as the SSBO
+/// at binding 0).
+fn draw_naive(gpu: &glfx_effects::scene::GpuScene, program: &glfx_gl::Program, mut per_object: impl FnMut(usize)) {
+    gpu.draw_items(program, |item| {
+        per_object(item);
+        true
     });
 }
 

@@ -85,16 +85,25 @@ pub fn named<T: Named>(flag: &str, s: &str) -> Result<T, UsageError> {
     T::from_name(s).ok_or_else(|| usage!("{flag} '{s}': unknown {}, expected {}", T::WHAT, T::expected()))
 }
 
-/// A comma list of named values, without duplicates.
-pub fn list<T: Named>(flag: &str, s: &str) -> Result<Vec<T>, UsageError> {
-    let mut out = Vec::new();
+/// `--debug`: the built-in views, and at most one scene feature's full-screen view (its index
+/// in `SCENE_FEATURES`).
+pub fn debug(s: &str) -> Result<(Vec<DebugView>, Option<usize>), UsageError> {
+    let (mut views, mut feature) = (Vec::new(), None);
     for item in s.split(',') {
-        let v: T = named(flag, item)?;
-        if !out.contains(&v) {
-            out.push(v);
+        match super::feature_views().find(|(_, n)| n.eq_ignore_ascii_case(item.trim())) {
+            Some((i, _)) if feature.is_some_and(|f| f != i) => {
+                return Err(usage!("--debug: one scene feature's view at a time ('{}')", item.trim()));
+            }
+            Some((i, _)) => feature = Some(i),
+            None => {
+                let v: DebugView = named("--debug", item)?;
+                if !views.contains(&v) {
+                    views.push(v);
+                }
+            }
         }
     }
-    Ok(out)
+    Ok((views, feature))
 }
 
 /// `--effects`: `all`, `none` (or empty) or a list.
@@ -157,6 +166,10 @@ pub fn combination(a: &Args) -> Result<(), UsageError> {
     }
     if a.mode != Mode::Run && a.debug.contains(&DebugView::NanInf) {
         return Err(usage!("--debug naninf: only in the showcase, not in bench or soak"));
+    }
+    if let Some(i) = a.debug_feature.filter(|&i| !a.effects.contains(&Effect::Feature(i))) {
+        let name = Effect::Feature(i).name();
+        return Err(usage!("--debug {name}: {name} is not in --effects, so there is nothing to show"));
     }
     Ok(())
 }

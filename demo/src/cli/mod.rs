@@ -11,8 +11,8 @@ mod names;
 pub use check::check_files;
 
 pub use names::{
-    all_effects, default_effects, Aa, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing, ToneMapper,
-    GAMMA_RANGE,
+    all_effects, default_effects, feature_views, Aa, DebugView, Effect, Gamma, Named, PresetName, SceneName, Timing,
+    ToneMapper, GAMMA_RANGE,
 };
 
 /// A usage error: one line naming the input and what is wrong with it.
@@ -81,6 +81,8 @@ pub struct Args {
     pub timing: Timing,
     pub json: Option<PathBuf>,
     pub debug: Vec<DebugView>,
+    /// `--debug NAME` of a scene feature's full-screen view: its index in `SCENE_FEATURES`.
+    pub debug_feature: Option<usize>,
     pub all_presets: bool,
     /// (bench) Where `--all-presets` writes its SVG plot (default `pareto.svg`).
     pub plot: Option<PathBuf>,
@@ -122,6 +124,7 @@ impl Default for Args {
             timing: Timing::Auto,
             json: None,
             debug: Vec::new(),
+            debug_feature: None,
             all_presets: false,
             plot: None,
             static_shadows: true,
@@ -210,7 +213,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("shader-dir") => a.shader_dir = Some(check::path("--shader-dir", p.value())?),
             Long("timing") => a.timing = check::named("--timing", &text(&mut p, "--timing")?)?,
             Long("json") => a.json = Some(check::path("--json", p.value())?),
-            Long("debug") => a.debug = check::list("--debug", &text(&mut p, "--debug")?)?,
+            Long("debug") => (a.debug, a.debug_feature) = check::debug(&text(&mut p, "--debug")?)?,
             Long("all-presets") => a.all_presets = true,
             Long("plot") => a.plot = Some(check::path("--plot", p.value())?),
             Long("dynamic-shadows") => a.static_shadows = false,
@@ -288,21 +291,26 @@ KEYS:
     wheel or +/- speed; Esc quits; F12 screenshot
     Alt+D overlay (FPS, passes, camera, scene); Ctrl+D vertex debug view; Ctrl+N TBN vectors
     Ctrl+B intermediate buffers; Ctrl+I NaN/Inf view
-    N normal maps, H shadows, I image-based lighting, {keys}, X next anti-aliasing method, T next tone mapper",
+    {keys}, X next anti-aliasing method, T next tone mapper",
         scenes = SceneName::choices(),
         presets = PresetName::choices(),
         effects = Effect::choices(),
         aa = Aa::choices(),
-        keys = stage_keys(),
+        keys = effect_keys(),
         tonemaps = ToneMapper::choices(),
         timings = Timing::choices(),
-        debug = DebugView::NAMES.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(","),
+        debug = DebugView::NAMES
+            .iter()
+            .map(|(n, _)| *n)
+            .chain(feature_views().map(|(_, n)| n))
+            .collect::<Vec<_>>()
+            .join(","),
     )
 }
 
-/// `B bloom, V light scattering, ...`: each post stage's declared toggle key.
-fn stage_keys() -> String {
-    let keys = glfx_effects::post::STAGES.iter().filter_map(|e| e.info.key.map(|k| (k, e.info.label)));
+/// `N normal maps, H shadows, ..., B bloom, ...`: each effect's declared toggle key.
+fn effect_keys() -> String {
+    let keys = Effect::every().filter_map(|e| e.key().map(|k| (k, e.label())));
     keys.map(|(k, label)| format!("{} {label}", k.to_ascii_uppercase())).collect::<Vec<_>>().join(", ")
 }
 

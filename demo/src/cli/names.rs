@@ -1,7 +1,8 @@
 //! The named values of the command line. Each enum's names live in one table, [`Named::NAMES`],
 //! which both the parser and `--help` read: a name added there is parsed and listed.
 
-use glfx_effects::post::STAGES;
+use glfx_effects::features::SCENE_FEATURES;
+use glfx_effects::post::{Group, STAGES};
 
 /// An enum whose values have command-line names.
 pub trait Named: Copy + PartialEq + 'static {
@@ -91,9 +92,14 @@ named!(
         Tbn = "tbn",
         Buffers = "buffers",
         NanInf = "naninf",
-        Ao = "ao",
     }
 );
+
+/// The scene features that offer a full-screen debug view, as `--debug` names them: their
+/// index in `SCENE_FEATURES` and name.
+pub fn feature_views() -> impl Iterator<Item = (usize, &'static str)> {
+    SCENE_FEATURES.iter().enumerate().filter(|(_, e)| e.info.debug_view).map(|(i, e)| (i, e.info.name))
+}
 
 named!(
     /// `--timing`: how GPU pass times are measured.
@@ -118,27 +124,24 @@ pub enum Gamma {
 /// The accepted `--gamma` numbers.
 pub const GAMMA_RANGE: std::ops::RangeInclusive<f32> = 1.0..=3.0;
 
-/// One entry of `--effects`: a feature of the demo's renderer, or a post-chain stage (any entry
-/// of `glfx_effects::post::STAGES`, by its registered name: the list is the chain's).
+/// One entry of `--effects`: the lit pass's normal maps, a scene feature (any entry of
+/// `glfx_effects::features::SCENE_FEATURES`) or a post-chain stage (any entry of
+/// `glfx_effects::post::STAGES`), by its registered name: the lists are the registries'.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Effect {
     /// Normal maps in the lit pass.
     NormalMaps,
-    /// Sun shadows.
-    Shadows,
-    /// Ambient occlusion (GTAO from a depth prepass) on the ambient term.
-    Ao,
-    /// Image-based lighting from `--environment` (off: the scene's constant ambient).
-    Ibl,
+    /// The scene feature of this index in `SCENE_FEATURES`.
+    Feature(usize),
     /// The post-chain stage of this index in `STAGES`.
     Stage(usize),
 }
 
 impl Effect {
-    /// Every effect, in `--help` order: the renderer's, then the chain's stages.
+    /// Every effect, in `--help` order: normal maps, the scene features, the chain's stages.
     pub fn every() -> impl Iterator<Item = Effect> {
-        [Effect::NormalMaps, Effect::Shadows, Effect::Ao, Effect::Ibl]
-            .into_iter()
+        std::iter::once(Effect::NormalMaps)
+            .chain((0..SCENE_FEATURES.len()).map(Effect::Feature))
             .chain((0..STAGES.len()).map(Effect::Stage))
     }
 
@@ -146,9 +149,7 @@ impl Effect {
     pub fn name(self) -> &'static str {
         match self {
             Effect::NormalMaps => "normal-maps",
-            Effect::Shadows => "shadows",
-            Effect::Ao => "ao",
-            Effect::Ibl => "ibl",
+            Effect::Feature(i) => SCENE_FEATURES[i].info.name,
             Effect::Stage(i) => STAGES[i].info.name,
         }
     }
@@ -158,8 +159,41 @@ impl Effect {
         Effect::every().find(|e| e.name().eq_ignore_ascii_case(s.trim()))
     }
 
-    /// The chain stage's group (`"aa"`): its alternatives are chosen with `--aa`.
-    pub fn group(self) -> Option<&'static str> {
+    /// The effect toggled by key `k` (lowercase letter): normal maps on N, else the key a
+    /// feature or stage declares.
+    pub fn of_key(k: char) -> Option<Effect> {
+        Effect::every().find(|e| e.key() == Some(k))
+    }
+
+    /// Its toggle key, if it has one.
+    pub fn key(self) -> Option<char> {
+        match self {
+            Effect::NormalMaps => Some('n'),
+            Effect::Feature(i) => SCENE_FEATURES[i].info.key,
+            Effect::Stage(i) => STAGES[i].info.key,
+        }
+    }
+
+    /// Its name in key help.
+    pub fn label(self) -> &'static str {
+        match self {
+            Effect::NormalMaps => "normal maps",
+            Effect::Feature(i) => SCENE_FEATURES[i].info.label,
+            Effect::Stage(i) => STAGES[i].info.label,
+        }
+    }
+
+    /// On in the default `--effects` list.
+    pub fn on_by_default(self) -> bool {
+        match self {
+            Effect::NormalMaps => true,
+            Effect::Feature(i) => SCENE_FEATURES[i].info.on_by_default,
+            Effect::Stage(i) => STAGES[i].info.on_by_default,
+        }
+    }
+
+    /// The chain stage's group: the anti-aliasing methods are chosen with `--aa`.
+    pub fn group(self) -> Option<Group> {
         match self {
             Effect::Stage(i) => STAGES[i].info.group,
             _ => None,
@@ -178,18 +212,13 @@ pub fn all_effects() -> Vec<Effect> {
     Effect::every().filter(|e| e.group().is_none()).collect()
 }
 
-/// The default of `--effects`: the renderer's effects but AO, and the stages that are on by
-/// default. AO is off: on llvmpipe it costs about as much as the lit pass (docs/effects/ao.md).
+/// The default of `--effects`: each effect that declares itself on by default, but a group's
+/// alternatives (the preset picks the anti-aliasing method).
 pub fn default_effects() -> Vec<Effect> {
-    let on = |e: &Effect| match *e {
-        Effect::Stage(i) => STAGES[i].info.on_by_default && STAGES[i].info.group.is_none(),
-        Effect::Ao => false,
-        _ => true,
-    };
-    Effect::every().filter(on).collect()
+    Effect::every().filter(|e| e.on_by_default() && e.group().is_none()).collect()
 }
 
-/// `--aa`: `none`, one of the chain's anti-aliasing stages (its `"aa"` group) by name, or
+/// `--aa`: `none`, one of the chain's anti-aliasing stages (`Group::AntiAliasing`) by name, or
 /// `msaa2`, `msaa4`, `msaa8` (a multisampled lit pass, a target option rather than a stage).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Aa {
@@ -207,7 +236,7 @@ impl Aa {
 
     /// Every method: `none`, each of the chain's, then MSAA 2×, 4×, 8×.
     pub fn every() -> impl Iterator<Item = Aa> {
-        let stages = (0..STAGES.len()).filter(|&i| STAGES[i].info.group == Some("aa"));
+        let stages = (0..STAGES.len()).filter(|&i| STAGES[i].info.group == Some(Group::AntiAliasing));
         std::iter::once(Aa::NONE)
             .chain(stages.map(|i| Aa { stage: Some(i), msaa: 1 }))
             .chain(Aa::MSAA.into_iter().map(|msaa| Aa { stage: None, msaa }))

@@ -15,7 +15,7 @@ fn defaults_and_flags() {
     assert_eq!((a.width, a.height, a.tick_rate), (1280, 720, 60.0));
     let a = args("-w 640 -h 360 --tick-rate 120 --effects shadows,bloom --headless --frames 3").unwrap();
     assert_eq!((a.width, a.height, a.tick_rate, a.frames), (640, 360, 120.0, Some(3)));
-    assert_eq!(a.effects, [Effect::Shadows, Effect::from_name("bloom").unwrap()]);
+    assert_eq!(a.effects, [Effect::from_name("shadows").unwrap(), Effect::from_name("bloom").unwrap()]);
     assert_eq!(args("--aa fxaa").unwrap().aa, Aa::from_name("fxaa"));
     assert_eq!(args("--aa none").unwrap().aa, Some(Aa::NONE));
     assert_eq!(args("bench --scene spheres --json x.json").unwrap().mode, Mode::Bench);
@@ -70,6 +70,21 @@ fn every_name_round_trips_and_is_in_help() {
     }
     check::<DebugView>(&h);
     check::<Timing>(&h);
+}
+
+#[test]
+fn every_feature_view_is_a_debug_name_and_needs_its_feature() {
+    let views: Vec<(usize, &str)> = feature_views().collect();
+    assert!(!views.is_empty(), "no scene feature declares a debug view");
+    let debug_line = help().lines().find(|l| l.contains("--debug <LIST>")).unwrap().to_owned();
+    for (i, name) in views {
+        assert!(debug_line.contains(name), "--help's --debug does not list '{name}': {debug_line}");
+        let a = args(&format!("--effects {name} --debug hud,{name}")).unwrap();
+        assert_eq!((a.debug, a.debug_feature), (vec![DebugView::Hud], Some(i)));
+        let e = err(&format!("--effects none --debug {name}"));
+        assert!(e.contains(name) && e.contains("--effects"), "{e}");
+    }
+    assert!(err("--debug nosuchview").contains("nosuchview"));
 }
 
 #[test]

@@ -22,6 +22,7 @@
 //! distance falloff); F. Filip, XeGTAO (Intel, 2021: the depth MIP chain and its sampling
 //! offset); M. McGuire et al., "Scalable Ambient Obscurance" (HPG 2012: normals from depth).
 
+mod feature;
 pub mod math;
 mod settings;
 

@@ -1,25 +1,18 @@
 //! Bloom as a post-chain stage: a layer, mixed or added by [`Bloom::blend`].
 
-use std::any::Any;
 
-use glfx_gl::Context;
 
 use super::{Bloom, BloomSettings};
 use crate::debug::OverlayMode;
-use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
+use crate::post::stage::{DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
 use crate::post::{PostStage, Slot, Stage};
 use crate::tonemap::Layer;
 use crate::Result;
 
 crate::stage_settings!(BloomSettings);
+crate::one_shape!(Bloom, BloomSettings);
 
 impl Stage for Bloom {
-    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        Bloom::resize(self, size)
-    }
-    fn update(&mut self, settings: &dyn Any) -> Result<()> {
-        self.set_settings(settings_of(Self::INFO.name, settings)?)
-    }
     fn layer(&mut self, frame: &StageFrame, timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
         let op = self.blend();
         Ok(timer.time("bloom", || self.render(frame.color)).map(|texture| Layer { texture, op }))
@@ -33,7 +26,6 @@ impl Stage for Bloom {
 }
 
 impl PostStage for Bloom {
-    type Settings = BloomSettings;
     const INFO: StageInfo = StageInfo {
         name: "bloom",
         about: "bloom (bright pass or mip chain, folded into tone mapping)",
@@ -45,7 +37,4 @@ impl PostStage for Bloom {
         label: "bloom",
         on_by_default: true,
     };
-    fn create(ctx: &Context, size: (u32, u32), settings: BloomSettings) -> Result<Self> {
-        Bloom::new(ctx, size, settings)
-    }
 }

@@ -13,7 +13,7 @@ use glfx_gl::{gl, Context, Sampler, Shader, Texture2D};
 pub use text::TextOverlay;
 
 use crate::common::FullscreenTriangle;
-use crate::pbr::GpuScene;
+use crate::scene::GpuScene;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.

@@ -1,25 +1,18 @@
 //! The lens flare as a post-chain stage: an occlusion query against the scene depth, then the
 //! sprites as a layer added texel for texel ([`Flare::LAYER`]).
 
-use std::any::Any;
 
-use glfx_gl::Context;
 
 use super::{Flare, FlareSettings};
-use crate::post::stage::{settings_of, Needs, StageFrame, StageInfo, StageTimer};
+use crate::post::stage::{Needs, StageFrame, StageInfo, StageTimer};
 use crate::post::{PostStage, Slot, Stage};
 use crate::tonemap::Layer;
 use crate::Result;
 
 crate::stage_settings!(FlareSettings);
+crate::one_shape!(Flare, FlareSettings);
 
 impl Stage for Flare {
-    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        Flare::resize(self, size)
-    }
-    fn update(&mut self, settings: &dyn Any) -> Result<()> {
-        self.set_settings(settings_of(Self::INFO.name, settings)?)
-    }
     fn layer(&mut self, frame: &StageFrame, timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
         let (Some(depth), Some(target)) = (frame.depth, frame.depth_target) else { return Ok(None) };
         self.set_depth_convention(depth.convention);
@@ -33,7 +26,6 @@ impl Stage for Flare {
 }
 
 impl PostStage for Flare {
-    type Settings = FlareSettings;
     const INFO: StageInfo = StageInfo {
         name: "flare",
         about: "lens flare faded by an occlusion query (needs depth)",
@@ -45,7 +37,4 @@ impl PostStage for Flare {
         label: "lens flare",
         on_by_default: true,
     };
-    fn create(ctx: &Context, size: (u32, u32), settings: FlareSettings) -> Result<Self> {
-        Flare::new(ctx, size, settings)
-    }
 }

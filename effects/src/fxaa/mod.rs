@@ -8,7 +8,7 @@
 //! pass, 9 to 33 bilinear fetches a pixel; no depth, no history.
 //!
 //! The error against 4×4 supersampling and the cost, per preset, are in `docs/effects/aa.md`
-//! and asserted by `tests/tests/aa.rs`.
+//! and asserted by `demo/tests/aa.rs`.
 //!
 //! References: T. Lottes, "FXAA" (NVIDIA white paper, 2009) and FXAA 3.11 (2011), the
 //! quality variant's algorithm, presets and tunables.

@@ -97,8 +97,9 @@ pub fn specular_occlusion(n_dot_v: f32, ao: f32, perceptual_roughness: f32) -> f
 /// The source mip for one of `samples` directions drawn with density `pdf` (per steradian)
 /// from a cube map whose level 0 has `size`² texels per face: the level whose texel covers the
 /// sample's share of the sphere, `½ log2(Ω_s / Ω_p) + LOD_BIAS` with `Ω_s = 1 / (samples · pdf)`
-/// and `Ω_p = 4π / (6 size²)`. Colbert and Křivánek bias by +1 toward the smoother level; the
-/// measured error against Monte Carlo truth is lowest near −0.5 (`sampling.glsl`).
+/// and `Ω_p = 4π / (6 size²)`. Colbert and Křivánek bias by +1 toward the smoother level; this
+/// crate's [`LOD_BIAS`] is −0.5, chosen by the error against Monte Carlo truth
+/// (docs/effects/ibl.md; `sampling.glsl`).
 pub fn source_lod(pdf: f32, samples: u32, size: u32) -> f32 {
     let omega_s = 1.0 / (samples.max(1) as f32 * pdf.max(1e-8));
     let omega_p = 4.0 * PI / (6.0 * (size * size) as f32);

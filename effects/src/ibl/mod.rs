@@ -23,6 +23,7 @@
 //! reflection vector is not bent toward the normal for rough surfaces.
 
 pub mod environment;
+mod feature;
 pub mod math;
 pub mod settings;
 pub mod sh;
@@ -32,6 +33,7 @@ use glfx_gl::{Context, Framebuffer, Program, Shader, Texture2D, TextureCube, Tex
 
 use crate::common::FullscreenTriangle;
 use crate::Result;
+pub use feature::{ImageLighting, IMAGE_CUBE_SIZE};
 pub use settings::{Dfg, Diffuse, IblSettings};
 
 /// GLSL files of this module, by logical name.

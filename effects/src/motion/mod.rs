@@ -14,7 +14,7 @@
 use glam::Mat4;
 use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat};
 
-use crate::pbr::GpuScene;
+use crate::scene::GpuScene;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.

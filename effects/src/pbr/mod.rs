@@ -24,15 +24,9 @@
 //! the fp16 maximum 65,504 so no Inf reaches an RGBA16F target); `n·v ≥ 1e-4`; every `pow` base
 //! is saturated; zero normals and tangents fall back to finite unit vectors.
 //!
-//! Batching: see [`gpu_scene`]. Program variants come from `#define`s: a material without a
+//! Batching: see [`crate::scene`]. Program variants come from `#define`s: a material without a
 //! normal map runs no TBN code, a scene without point lights has no light loop.
 
-mod culling;
-mod depth_stream;
-pub mod gpu_scene;
-mod lod;
-pub mod material;
-mod receiver_planes;
 pub mod settings;
 
 use std::collections::HashMap;
@@ -40,22 +34,14 @@ use std::collections::HashMap;
 use glfx_core::{Camera, Scene};
 use glfx_gl::{gl, Context, Framebuffer, Program, Shader};
 
-pub use gpu_scene::{DrawGroup, GpuScene};
-pub use material::{MaterialFeatures, TextureUsage};
 pub use settings::PbrSettings;
 
+use crate::scene::{DrawGroup, GpuScene, MaterialFeatures};
+use crate::ao::Ao;
+use crate::features::FeatureSet;
+use crate::ibl::ImageLighting;
+use crate::shadow::{ShadowMap, ShadowSource};
 use crate::Result;
-
-/// What the lit pass needs of a shadow map. Implemented by [`crate::shadow::ShadowMap`]; another
-/// app can plug its own.
-pub trait ShadowSource {
-    /// False when no shadow pass ran (sun below the horizon): the variant then has no shadows.
-    fn is_active(&self) -> bool;
-    /// The `#define`s the sampling code (`shadow/shadow_sample.glsl`) needs.
-    fn defines(&self) -> Vec<(&'static str, String)>;
-    /// Binds the map to `unit` and sets the `u_shadow_*` uniforms on the bound program.
-    fn bind_uniforms(&self, program: &Program, unit: u32);
-}
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] =
@@ -104,6 +90,22 @@ impl<'a> Frame<'a> {
     /// A frame with no ambient occlusion and no depth prepass.
     pub fn new(scene: &'a Scene, camera: &'a Camera, shadow: Option<&'a dyn ShadowSource>) -> Frame<'a> {
         Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None }
+    }
+
+    /// `self` with what the scene features that ran this frame made for the lit pass: the
+    /// sun's shadow map, the AO and the environment's maps (each left as it was when its
+    /// feature did not run).
+    pub fn with_features(mut self, features: &'a FeatureSet) -> Frame<'a> {
+        if let Some(s) = features.get::<ShadowMap>() {
+            self.shadow = Some(s);
+        }
+        if let Some(ao) = features.get::<Ao>().and_then(Ao::texture) {
+            self.ao = Some(ao);
+        }
+        if let Some(ibl) = features.get::<ImageLighting>().and_then(ImageLighting::ibl) {
+            self.ibl = Some(ibl);
+        }
+        self
     }
 }
 
@@ -181,11 +183,6 @@ impl Pbr {
         settings.validate()?;
         self.settings = settings;
         Ok(())
-    }
-
-    /// Number of programs built so far.
-    pub fn program_count(&self) -> usize {
-        self.programs.values().map(HashMap::len).sum()
     }
 
     /// The variant parts decided by the frame (lights, shadows), computed once per render.

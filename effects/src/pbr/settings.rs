@@ -14,7 +14,7 @@ pub struct PbrSettings {
     /// Sample the shadow map when one is given. Default true.
     pub shadows: bool,
     /// Skip the objects whose world bounds lie wholly outside the camera's view frustum
-    /// (`pbr/culling.rs`): the image is the same. Per material group the kept objects are
+    /// (`scene/culling.rs`): the image is the same. Per material group the kept objects are
     /// drawn as at most 8 runs of the stored commands (more gaps: the group is drawn whole), so
     /// the GL calls stay bounded and nothing is uploaded. Default true.
     pub cull_objects: bool,

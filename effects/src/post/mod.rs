@@ -31,7 +31,7 @@ pub mod stage;
 pub use crate::common::DepthConvention;
 pub use registry::STAGES;
 pub use settings::{PostFeatures, PostSettings, StageSettingsSet};
-pub use stage::{PostStage, Quality, Slot, Stage, StageInfo, StageSettings};
+pub use stage::{Group, PostStage, Quality, Slot, Stage, StageInfo, StageSettings};
 
 use glfx_core::Sun;
 use glfx_gl::{Context, Framebuffer, PassTimer, Texture2D, TextureFormat};

@@ -29,6 +29,13 @@ pub enum Slot {
     Display,
 }
 
+/// A set of stages that are alternatives: enabling one disables the others.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Group {
+    /// The anti-aliasing methods (a showcase's `--aa`).
+    AntiAliasing,
+}
+
 /// What a stage reads besides the HDR colour. A stage whose needs the frame cannot meet is
 /// skipped for that frame (no pass).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -110,8 +117,8 @@ pub struct StageInfo {
     pub needs: Needs,
     /// The names its passes are timed under (the first is its bench row's).
     pub passes: &'static [&'static str],
-    /// Stages sharing a group are alternatives: enabling one disables the others (`"aa"`).
-    pub group: Option<&'static str>,
+    /// Stages sharing a group are alternatives: enabling one disables the others.
+    pub group: Option<Group>,
     /// On in [`super::PostFeatures::default`].
     pub on_by_default: bool,
     /// A showcase's toggle key for it (lowercase letter), if it has one.
@@ -147,7 +154,12 @@ pub struct StageFrame<'a> {
 /// Times a stage's passes under their names when the chain runs timed.
 pub struct StageTimer<'a>(pub(super) Option<&'a mut PassTimer>);
 
-impl StageTimer<'_> {
+impl<'a> StageTimer<'a> {
+    /// Times under `timer` when given; otherwise runs untimed.
+    pub fn new(timer: Option<&'a mut PassTimer>) -> StageTimer<'a> {
+        StageTimer(timer)
+    }
+
     /// Runs `f`, timed under `name` when the chain is timed.
     pub fn time<R>(&mut self, name: &str, f: impl FnOnce() -> R) -> R {
         match &mut self.0 {
@@ -179,12 +191,64 @@ impl<T: Any> AsAny for T {
     }
 }
 
-/// What a live stage does each frame. Each method runs under the chain's state guard.
-pub trait Stage: AsAny + 'static {
-    /// Follows the chain's size.
+/// The one shape as a trait, for the registries: an effect made from a context, a size and its
+/// settings, resized, and given new settings. [`crate::one_shape!`] implements it from the
+/// effect's inherent `new`, `resize` and `set_settings`, so a stage or scene feature forwards
+/// none of them by hand.
+pub trait OneShape: Sized + 'static {
+    /// Its settings (a preset per [`Quality`]).
+    type Settings: StageSettings + PartialEq;
+    /// `new(ctx, size, settings)`.
+    fn create(ctx: &Context, size: (u32, u32), settings: Self::Settings) -> Result<Self>;
+    /// `resize(size)`.
+    fn resize_to(&mut self, size: (u32, u32)) -> Result<()>;
+    /// `set_settings(settings)`.
+    fn reconfigure(&mut self, settings: Self::Settings) -> Result<()>;
+}
+
+/// The object-safe half of [`OneShape`], through which a live stage or feature is resized and
+/// reconfigured; every [`OneShape`] has it.
+pub trait Reshape {
+    /// Follows the frame's size.
     fn resize(&mut self, size: (u32, u32)) -> Result<()>;
-    /// Takes new settings, of the stage's [`PostStage::Settings`] type (validated already).
+    /// Takes new settings, of the effect's [`OneShape::Settings`] type (validated already).
     fn update(&mut self, settings: &dyn Any) -> Result<()>;
+}
+
+impl<T: OneShape> Reshape for T {
+    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.resize_to(size)
+    }
+    fn update(&mut self, settings: &dyn Any) -> Result<()> {
+        let name = std::any::type_name::<T>().rsplit("::").next().unwrap_or("effect");
+        self.reconfigure(settings_of(name, settings)?)
+    }
+}
+
+/// Implements [`OneShape`] for `Type` with settings `Settings` from its inherent
+/// `new(ctx, size, settings)`, `resize(size)` and `set_settings(settings)`.
+#[macro_export]
+#[doc(hidden)]
+macro_rules! one_shape {
+    ($t:ty, $s:ty) => {
+        impl $crate::post::stage::OneShape for $t {
+            type Settings = $s;
+            fn create(ctx: &glfx_gl::Context, size: (u32, u32), settings: $s) -> $crate::Result<Self> {
+                <$t>::new(ctx, size, settings)
+            }
+            fn resize_to(&mut self, size: (u32, u32)) -> $crate::Result<()> {
+                <$t>::resize(self, size)
+            }
+            fn reconfigure(&mut self, settings: $s) -> $crate::Result<()> {
+                <$t>::set_settings(self, settings)
+            }
+        }
+    };
+}
+
+/// What a live stage does each frame. Each method runs under the chain's state guard; it is
+/// resized and reconfigured through [`Reshape`].
+pub trait Stage: AsAny + Reshape + 'static {
     /// ([`Slot::Layer`]) Renders this frame's layer; `None` when there is nothing to add (then
     /// no pass ran).
     fn layer(&mut self, _frame: &StageFrame, _timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
@@ -203,14 +267,10 @@ pub trait Stage: AsAny + 'static {
     }
 }
 
-/// The static half of a stage: what it is and how it is made.
-pub trait PostStage: Stage + Sized {
-    /// Its settings.
-    type Settings: StageSettings;
+/// The static half of a stage: what it is ([`StageInfo`]); how it is made is its [`OneShape`].
+pub trait PostStage: Stage + OneShape {
     /// Its name, slot and needs.
     const INFO: StageInfo;
-    /// Builds it (the one shape: `new(ctx, size, settings)`).
-    fn create(ctx: &Context, size: (u32, u32), settings: Self::Settings) -> Result<Self>;
 }
 
 /// A type-erased stage constructor.

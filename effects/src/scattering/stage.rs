@@ -1,25 +1,18 @@
 //! Light scattering as a post-chain stage: a layer of rays, added ([`Scattering::LAYER`]).
 
-use std::any::Any;
 
-use glfx_gl::Context;
 
 use super::{Scattering, ScatteringSettings};
 use crate::debug::OverlayMode;
-use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
+use crate::post::stage::{DebugTexture, Needs, StageFrame, StageInfo, StageTimer};
 use crate::post::{PostStage, Slot, Stage};
 use crate::tonemap::Layer;
 use crate::Result;
 
 crate::stage_settings!(ScatteringSettings);
+crate::one_shape!(Scattering, ScatteringSettings);
 
 impl Stage for Scattering {
-    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        Scattering::resize(self, size)
-    }
-    fn update(&mut self, settings: &dyn Any) -> Result<()> {
-        self.set_settings(settings_of(Self::INFO.name, settings)?)
-    }
     fn layer(&mut self, frame: &StageFrame, timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
         let Some(depth) = frame.depth.filter(|_| self.is_visible(&frame.sun)) else { return Ok(None) };
         self.set_depth_convention(depth.convention)?;
@@ -37,7 +30,6 @@ impl Stage for Scattering {
 }
 
 impl PostStage for Scattering {
-    type Settings = ScatteringSettings;
     const INFO: StageInfo = StageInfo {
         name: "scattering",
         about: "volumetric light scattering from the sun (needs depth)",
@@ -49,7 +41,4 @@ impl PostStage for Scattering {
         label: "light scattering",
         on_by_default: true,
     };
-    fn create(ctx: &Context, size: (u32, u32), settings: ScatteringSettings) -> Result<Self> {
-        Scattering::new(ctx, size, settings)
-    }
 }

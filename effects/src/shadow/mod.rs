@@ -42,6 +42,8 @@
 //! The pass leaves the default framebuffer bound; bind your target afterwards.
 
 pub mod atlas;
+mod caster;
+mod feature;
 pub mod fit;
 pub mod pcf;
 pub mod poisson;
@@ -54,9 +56,11 @@ use glfx_gl::{
 };
 
 pub use atlas::{atlas_matrix, AtlasLayout};
+pub use caster::ShadowCaster;
 pub use fit::{fit_cascades, normal_offset_world, Cascade};
 pub use settings::{PcfKernel, ShadowSettings, POISSON_RADIUS_TEXELS};
 
+use crate::scene::DepthCulling;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.
@@ -65,53 +69,15 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("shadow/shadow_sample.glsl", include_str!("shadow_sample.glsl")),
 ];
 
-/// What a depth pass may leave out: work that changes no shadow ([`ShadowSettings`]'s `cull_*`
-/// fields decide).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct DepthCulling {
-    /// Cull the back faces of closed meshes: seen from the light, a closed mesh's nearest
-    /// surface faces it, so the depth is the same.
-    pub closed_back_faces: bool,
-    /// Skip objects wholly outside the light box's sides or beyond its far plane; those in
-    /// front of its near plane must still be drawn (the pass clamps their depth).
-    pub outside_box: bool,
-    /// Skip flat casters that every other caster lies in front of, as the light sees them:
-    /// they can shadow nothing, and their own surface faces the light, so it compares lit
-    /// against the cleared far depth as it did against its own.
-    pub receiver_planes: bool,
-}
-
-impl DepthCulling {
-    /// The culling `settings` allow.
-    pub fn of(settings: &ShadowSettings) -> DepthCulling {
-        DepthCulling {
-            closed_back_faces: settings.cull_closed_back_faces && !settings.cull_front_faces,
-            outside_box: settings.cull_casters,
-            receiver_planes: settings.cull_receiver_planes,
-        }
-    }
-}
-
-/// Something that can draw shadow-casting geometry with the currently bound program (it binds
-/// its own VAO with the object attributes, `common::bind_object_attributes`, and issues the draws).
-pub trait ShadowCaster {
-    /// Draws every caster with the bound program (`common/object.glsl` inputs).
-    fn draw_geometry(&self);
-    /// Draws the casters for the depth pass of one cascade whose light box is the clip volume
-    /// of `clip_from_world`; the program reads only `a_position` and the object index. `cull`
-    /// says what the caster may leave out (each leaves the shadows as they were); it must leave
-    /// face culling disabled. The default draws [`draw_geometry`](Self::draw_geometry) whole.
-    fn draw_depth(&self, cull: DepthCulling, clip_from_world: &Mat4) {
-        let _ = (cull, clip_from_world);
-        self.draw_geometry();
-    }
-    /// World bounds of every caster.
-    fn bounds(&self) -> glfx_core::Aabb;
-    /// A value that changes whenever the casters' geometry or transforms change, unique across
-    /// casters; `None` (the default) means unknown, and the map is redrawn every frame.
-    fn revision(&self) -> Option<u64> {
-        None
-    }
+/// What the lit pass needs of a shadow map. Implemented by [`ShadowMap`]; another app can plug
+/// its own.
+pub trait ShadowSource {
+    /// False when no shadow pass ran (sun below the horizon): the variant then has no shadows.
+    fn is_active(&self) -> bool;
+    /// The `#define`s the sampling code (`shadow/shadow_sample.glsl`) needs.
+    fn defines(&self) -> Vec<(&'static str, String)>;
+    /// Binds the map to `unit` and sets the `u_shadow_*` uniforms on the bound program.
+    fn bind_uniforms(&self, program: &Program, unit: u32);
 }
 
 /// What a cached map was drawn for: the casters' revision, the sun and every cascade's fit.
@@ -333,7 +299,7 @@ impl ShadowMap {
     }
 }
 
-impl crate::pbr::ShadowSource for ShadowMap {
+impl ShadowSource for ShadowMap {
     fn is_active(&self) -> bool {
         ShadowMap::is_active(self)
     }

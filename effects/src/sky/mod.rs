@@ -5,8 +5,9 @@
 //! [`Sky::bake`] renders the same sky into a cube map for image-based lighting
 //! ([`crate::ibl`]), so that the sky one sees is the light the scene gets. The bake leaves the
 //! disc out: the sun's light reaches the scene as the lit pass's directional light (shadowed),
-//! and the disc in the environment would add it a second time, unshadowed (about 2.4% of the
-//! sun's irradiance). [`radiance`] is the same function on the CPU, for references.
+//! and the disc in the environment would add part of it a second time, unshadowed
+//! (docs/effects/ibl.md gives how much). [`radiance`] is the same function on the CPU, for
+//! references.
 
 use std::cell::RefCell;
 use std::collections::HashMap;

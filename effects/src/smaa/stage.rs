@@ -1,24 +1,18 @@
-//! SMAA as a post-chain stage: a display pass of the "aa" group over the tone-mapped image.
+//! SMAA as a post-chain stage: a display pass of the anti-aliasing group over the tone-mapped image.
 
-use std::any::Any;
 
-use glfx_gl::{Context, Framebuffer, Texture2D};
+use glfx_gl::{Framebuffer, Texture2D};
 
 use super::{Smaa, SmaaSettings};
 use crate::debug::OverlayMode;
-use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo};
-use crate::post::{PostStage, Slot, Stage};
+use crate::post::stage::{DebugTexture, Needs, StageFrame, StageInfo};
+use crate::post::{Group, PostStage, Slot, Stage};
 use crate::Result;
 
 crate::stage_settings!(SmaaSettings);
+crate::one_shape!(Smaa, SmaaSettings);
 
 impl Stage for Smaa {
-    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        Smaa::resize(self, size)
-    }
-    fn update(&mut self, settings: &dyn Any) -> Result<()> {
-        self.set_settings(settings_of(Self::INFO.name, settings)?)
-    }
     fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let gamma = frame.encode.gamma();
         self.apply(input, gamma, output)
@@ -34,19 +28,15 @@ impl Stage for Smaa {
 }
 
 impl PostStage for Smaa {
-    type Settings = SmaaSettings;
     const INFO: StageInfo = StageInfo {
         name: "smaa",
         about: "SMAA 1x anti-aliasing (edges, pattern weights, blending) over the tone-mapped image",
         slot: Slot::Display,
         needs: Needs { depth: false, depth_target: false, history: false },
         passes: &["smaa"],
-        group: Some("aa"),
+        group: Some(Group::AntiAliasing),
         key: None,
         label: "SMAA",
         on_by_default: false,
     };
-    fn create(ctx: &Context, size: (u32, u32), settings: SmaaSettings) -> Result<Self> {
-        Smaa::new(ctx, size, settings)
-    }
 }

@@ -1,15 +1,14 @@
-//! TAA as a post-chain stage: a display pass of the "aa" group that needs the depth and the
+//! TAA as a post-chain stage: a display pass of the anti-aliasing group that needs the depth and the
 //! previous frame.
 
-use std::any::Any;
 
 use glam::Vec2;
-use glfx_gl::{Context, Framebuffer, Texture2D};
+use glfx_gl::{Framebuffer, Texture2D};
 
 use super::{Taa, TaaFrame, TaaSettings};
 use crate::debug::OverlayMode;
-use crate::post::stage::{settings_of, DebugTexture, Needs, StageFrame, StageInfo};
-use crate::post::{PostStage, Slot, Stage};
+use crate::post::stage::{DebugTexture, Needs, StageFrame, StageInfo};
+use crate::post::{Group, PostStage, Slot, Stage};
 use crate::Result;
 
 crate::stage_settings!(
@@ -18,14 +17,9 @@ crate::stage_settings!(
         Some(TaaSettings::jitter(self, frame))
     }
 );
+crate::one_shape!(Taa, TaaSettings);
 
 impl Stage for Taa {
-    fn resize(&mut self, size: (u32, u32)) -> Result<()> {
-        Taa::resize(self, size)
-    }
-    fn update(&mut self, settings: &dyn Any) -> Result<()> {
-        self.set_settings(settings_of(Self::INFO.name, settings)?)
-    }
     fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let Some(depth) = frame.depth else { return Ok(()) };
         let gamma = frame.encode.gamma();
@@ -43,19 +37,15 @@ impl Stage for Taa {
 }
 
 impl PostStage for Taa {
-    type Settings = TaaSettings;
     const INFO: StageInfo = StageInfo {
         name: "taa",
         about: "temporal anti-aliasing: jittered frames reprojected and accumulated (needs depth)",
         slot: Slot::Display,
         needs: Needs { depth: true, depth_target: false, history: true },
         passes: &["taa"],
-        group: Some("aa"),
+        group: Some(Group::AntiAliasing),
         on_by_default: false,
         key: None,
         label: "TAA",
     };
-    fn create(ctx: &Context, size: (u32, u32), settings: TaaSettings) -> Result<Self> {
-        Taa::new(ctx, size, settings)
-    }
 }

@@ -11,8 +11,9 @@ use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
 use glfx_effects::bloom::{Bloom, BloomSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
 use glfx_effects::post::{PostChain, PostFeatures, PostInput, PostSettings, SceneDepth};
+use glfx_effects::scene::GpuScene;
 use glfx_gl::{Context, Framebuffer};
 
 /// glfx's objects, on the paint thread only.

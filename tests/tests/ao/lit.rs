@@ -4,7 +4,8 @@
 
 use glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, PointLight, Scene, Sun};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::scene::GpuScene;
 use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
 use glfx_tests::with_gl;
 

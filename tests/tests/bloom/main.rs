@@ -17,7 +17,7 @@ use glfx_gl::TextureFormat;
 use glfx_tests::quad::target;
 use glfx_tests::{assert_close, with_gl, Tolerance};
 use reference::{direct_gaussian, expected_composite, prefilter_texel, read_rgb, reference_chain, rgb_at, to_rgba};
-use support::{median_ms, peak, psf_sigma, scene, spread_stats, upload};
+use support::{peak, psf_sigma, scene, spread_stats, upload};
 
 // ---------------------------------------------------------------------------------------------
 // Gaussian mode
@@ -391,7 +391,8 @@ fn cost_at_1280x720() {
             ("ULTRA", BloomSettings::ULTRA),
         ] {
             let mut bloom = Bloom::new(ctx, (w, h), s).unwrap();
-            let (med, min) = median_ms(ctx, &mut bloom, &input, &out);
+            // 2 warm-up applies, then 10 timed ones.
+            let (med, min) = glfx_tests::time_ms_warm(2, 10, || bloom.apply(&input, &out).unwrap());
             eprintln!("{name}: median {med:.2} ms, min {min:.2} ms (10 runs)");
         }
     });

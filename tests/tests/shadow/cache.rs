@@ -4,7 +4,7 @@
 
 use glfx_core::glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
-use glfx_effects::pbr::GpuScene;
+use glfx_effects::scene::GpuScene;
 use glfx_effects::shadow::{ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 

@@ -7,8 +7,8 @@
 
 use glfx_core::glam::{Mat4, Vec3};
 use glfx_core::{primitives, Camera, Material, Scene, Sun};
-use glfx_effects::pbr::GpuScene;
-use glfx_effects::shadow::{DepthCulling, ShadowMap, ShadowSettings};
+use glfx_effects::scene::{DepthCulling, GpuScene};
+use glfx_effects::shadow::{ShadowMap, ShadowSettings};
 use glfx_tests::with_gl;
 
 use crate::gpu::{camera_target, render_visibility};

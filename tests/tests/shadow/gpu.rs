@@ -4,7 +4,8 @@
 use glfx_core::glam::Vec3;
 use glfx_core::primitives::{cube, plane, uv_sphere};
 use glfx_core::{Aabb, Camera, MeshData, Sun};
-use glfx_effects::shadow::{DepthCulling, ShadowCaster, ShadowMap, ShadowSettings};
+use glfx_effects::scene::DepthCulling;
+use glfx_effects::shadow::{ShadowCaster, ShadowMap, ShadowSettings};
 use glfx_gl::{
     Buffer, BufferTarget, BufferUsage, Context, Framebuffer, GpuMesh, Shader, Texture2D, TextureDesc, TextureFormat,
 };

@@ -19,10 +19,11 @@ use glfx_effects::debug::{BufferOverlay, OverlayMode, TextOverlay};
 use glfx_effects::flare::{Flare, FlareSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::ibl::{environment, Ibl, IblSettings};
-use glfx_effects::pbr::{Frame, GpuScene, Pbr, PbrSettings, ShadowSource};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
 use glfx_effects::post::{PostChain, PostInput, PostSettings, SceneDepth};
 use glfx_effects::scattering::{Scattering, ScatteringSettings};
-use glfx_effects::shadow::{ShadowMap, ShadowSettings};
+use glfx_effects::scene::GpuScene;
+use glfx_effects::shadow::{ShadowMap, ShadowSettings, ShadowSource};
 use glfx_effects::sky::{Sky, SkySource};
 use glfx_effects::tonemap::{Blit, Tonemap, TonemapSettings};
 use glfx_gl::{Context, Framebuffer, Texture2D, TextureDesc, TextureFormat};
@@ -409,5 +410,54 @@ fn guard_cost() {
         unsafe { glfx_gl::gl::Finish() };
         let per = t.elapsed().as_secs_f64() / n as f64;
         println!("one outermost StateGuard (record, baseline, restore): {:.2} us", per * 1e6);
+    });
+}
+
+/// Every declared scene feature, alone before the lit pass (a new feature is covered by
+/// declaring it): it is made from its preset, runs its passes for a lit view, hands the lit
+/// pass what it made, and leaves the host's state as found.
+#[test]
+fn every_declared_feature() {
+    use glfx_effects::features::{Environment, FeatureSet, SceneFeatures, SceneFrame, SceneSettings, SCENE_FEATURES};
+    use glfx_effects::post::Quality;
+    with_gl(|ctx| {
+        let scene = lit_scene();
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+        let sky = Sky::new(ctx).unwrap();
+        let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+        let settings = SceneSettings::preset(Quality::Low);
+        assert!(!SCENE_FEATURES.is_empty());
+        for e in SCENE_FEATURES {
+            let on = SceneFeatures::NONE.set(e.info.name, true).unwrap();
+            let mut set = FeatureSet::new(ctx, (W, H));
+            let name = format!("scene feature {}", e.info.name);
+            check(&name, hdr.framebuffer(), || {
+                set.begin(on, &settings).unwrap();
+                hdr.clear();
+                let needs = FeatureSet::needs(on);
+                let camera = &scene.camera;
+                if needs.depth_prepass {
+                    pbr.render_depth(&gpu, &Frame::new(&scene, camera, None), hdr.framebuffer()).unwrap();
+                }
+                let depth = needs.depth_prepass.then(|| SceneDepth::standard(hdr.depth()));
+                let frame = SceneFrame {
+                    gpu: &gpu,
+                    scene: &scene,
+                    camera,
+                    jittered: camera,
+                    sun: scene.sun,
+                    depth,
+                    sky: &sky,
+                    environment: &Environment::Sky,
+                };
+                set.prepare(&frame, None).unwrap();
+                assert!(set.ready(e.info.name), "{name}: ran for a lit view with the sun up");
+                let mut lit = Frame::new(&scene, camera, None).with_features(&set);
+                lit.depth_prepass = needs.depth_prepass;
+                pbr.render(&gpu, &lit, hdr.framebuffer()).unwrap();
+                hdr.framebuffer().read_rgba_f32(0)
+            });
+        }
     });
 }

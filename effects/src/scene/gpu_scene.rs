@@ -1,60 +1,18 @@
-//! A [`Scene`] uploaded for batched drawing.
-//!
-//! All meshes share one vertex and one index buffer. Items are sorted by material features and
-//! material, their matrices live in one object buffer, and each (features, material) group is
-//! drawn with a single `glMultiDrawElementsIndirect`: per object there is no uniform upload and
-//! no state change. The object's index and matrices reach the shader as per-instance attributes
-//! read at the command's `baseInstance` (see `common/object.glsl`): no vertex shader reads a
-//! buffer at a per-vertex index.
+//! [`GpuScene`]: a [`Scene`] uploaded for batched drawing, and the draws every pass issues from
+//! it (see the module docs of [`crate::scene`]).
 
 use glam::Mat4;
-use glfx_core::{Aabb, MaterialId, Scene, TextureId, TextureSource, Vertex};
-use glfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Pod, Texture2D, VertexArray};
+use glfx_core::{Aabb, Scene, TextureId};
+use glfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, Texture2D, VertexArray};
 
-use super::depth_stream::{depth_order, multi_draw, DepthStream};
+use super::culling::draw_group_in;
+use super::depth_stream::{depth_order, DepthCulling, DepthStream};
+use super::draw::{multi_draw, DrawCommand, DrawGroup};
+use super::groups::{front_to_back, group_bounds, group_commands, object_bounds, sorted_items, union};
 use super::lod::{pool_meshes, LodTable};
-use super::material::{MaterialFeatures, TextureUsage};
 use super::receiver_planes::{mesh_planes, receiver_planes, skippable, to_light, MeshPlane};
-use crate::shadow::DepthCulling;
+use super::upload::{object_data, set_layout, upload_textures};
 use crate::Result;
-
-/// `DrawElementsIndirectCommand` of GL 4.3.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DrawCommand {
-    /// Index count.
-    pub count: u32,
-    /// Instance count (1).
-    pub instance_count: u32,
-    /// First index in the shared index buffer.
-    pub first_index: u32,
-    /// Added to each index.
-    pub base_vertex: i32,
-    /// The object index (read through the instanced `a_object` attribute).
-    pub base_instance: u32,
-}
-unsafe impl Pod for DrawCommand {}
-
-#[repr(C)]
-#[derive(Clone, Copy)]
-struct ObjectData {
-    model: Mat4,
-    normal_matrix: Mat4,
-}
-unsafe impl Pod for ObjectData {}
-
-/// Consecutive commands sharing one material (and so one program variant).
-#[derive(Clone, Debug, PartialEq)]
-pub struct DrawGroup {
-    /// The material.
-    pub material: MaterialId,
-    /// Which maps it samples.
-    pub features: MaterialFeatures,
-    /// First command of the group.
-    pub first: usize,
-    /// Number of commands.
-    pub count: usize,
-}
 
 /// The scene's geometry, textures and per-object data on the GPU.
 pub struct GpuScene {
@@ -202,11 +160,6 @@ impl GpuScene {
         true
     }
 
-    /// Each object's current level of detail, in draw order (0 = full detail).
-    pub fn levels(&self) -> &[u8] {
-        &self.levels
-    }
-
     /// Objects whose back faces a depth pass may cull: closed meshes with unmirrored transforms.
     pub fn closed_object_count(&self) -> usize {
         self.depth.closed_count()
@@ -217,7 +170,7 @@ impl GpuScene {
     /// position-only stream (the program may read only `a_position` and the object attributes).
     /// `cull` may leave out back faces of closed objects, objects wholly to one side of the
     /// box or beyond its far plane (those in front of its near plane are kept: the pass clamps
-    /// their depth) and receiver planes (`pbr/receiver_planes.rs`). One multi-draw per run of
+    /// their depth) and receiver planes (`scene/receiver_planes.rs`). One multi-draw per run of
     /// kept commands; nothing is uploaded. Leaves face culling disabled.
     pub fn draw_depth(&self, cull: DepthCulling, clip_from_world: &glam::Mat4) {
         let (bounds, planes) = (&self.object_bounds, &self.receiver_planes);
@@ -257,6 +210,12 @@ impl GpuScene {
         self.bounds
     }
 
+    /// A value that changes on every transform update and level change, unique across scenes:
+    /// what a cached shadow map was drawn for.
+    pub fn revision(&self) -> u64 {
+        self.revision
+    }
+
     /// Triangles drawn per frame.
     pub fn triangle_count(&self) -> usize {
         self.triangles
@@ -284,10 +243,10 @@ impl GpuScene {
     }
 
     /// [`GpuScene::draw_group`] of the group's objects whose bounds reach the clip volume of
-    /// `clip_from_world` (the camera's view-projection; `pbr/culling.rs`). Returns how many
+    /// `clip_from_world` (the camera's view-projection; `scene/culling.rs`). Returns how many
     /// objects it drew.
     pub fn draw_group_in(&self, group: &DrawGroup, clip_from_world: &Mat4) -> usize {
-        super::culling::draw_group_in(group, &self.object_bounds, clip_from_world)
+        draw_group_in(group, &self.object_bounds, clip_from_world)
     }
 
     /// Draws every object with the bound program in one call (depth and debug passes).
@@ -300,19 +259,10 @@ impl GpuScene {
         multi_draw(first, count);
     }
 
-    /// The naive reference loop for the benchmark: `per_object(item)` (which sets that item's
-    /// uniforms), one `glUniform` of the object index and one draw call per object. The program
-    /// must be built with `NAIVE_DRAW` (it declares `uniform uint u_object` and reads the object buffer
-    /// as the SSBO at binding 0).
-    pub fn draw_naive(&self, program: &glfx_gl::Program, mut per_object: impl FnMut(usize)) {
-        self.draw_items(program, |item| {
-            per_object(item);
-            true
-        });
-    }
-
-    /// [`GpuScene::draw_naive`] of the items for which `per_item(item)` (which sets that item's
-    /// uniforms) returns true; the others are skipped.
+    /// Draws the items for which `per_item(item)` (which sets that item's uniforms) returns
+    /// true, one `glUniform` of the object index and one draw call per item; the others are
+    /// skipped. The program must be built with `NAIVE_DRAW` (it declares `uniform uint u_object`
+    /// and reads the object buffer as the SSBO at binding 0).
     pub fn draw_items(&self, program: &glfx_gl::Program, mut per_item: impl FnMut(usize) -> bool) {
         self.bind();
         self.objects.bind_base(0);
@@ -335,164 +285,9 @@ impl GpuScene {
     }
 }
 
-fn set_layout(vao: &VertexArray, vb: &Buffer, ib: &Buffer, ids: &Buffer, objects: &Buffer) {
-    let stride = std::mem::size_of::<Vertex>();
-    vao.attrib_f32(vb, 0, 3, stride, Vertex::OFFSET_POSITION);
-    vao.attrib_f32(vb, 1, 3, stride, Vertex::OFFSET_NORMAL);
-    vao.attrib_f32(vb, 2, 2, stride, Vertex::OFFSET_UV);
-    vao.attrib_f32(vb, 3, 4, stride, Vertex::OFFSET_TANGENT);
-    crate::common::bind_object_attributes(ids, objects);
-    vao.set_index_buffer(ib);
-}
-
-/// Items by features, material and mesh (one program and one multi-draw per run), and within
-/// those in Morton order of their centres, so the objects a view keeps lie in few runs of
-/// consecutive commands (`pbr/culling.rs`).
-/// `item_bounds` are the items' world bounds, by item index.
-fn sorted_items(scene: &Scene, item_bounds: &[Aabb]) -> Vec<usize> {
-    let bounds = union(item_bounds);
-    let mut order: Vec<usize> = (0..scene.items.len()).collect();
-    order.sort_by_cached_key(|&i| {
-        let it = &scene.items[i];
-        let f = MaterialFeatures::of(&scene.materials[it.material.0 as usize]);
-        (f.bits(), it.material, it.mesh, glfx_core::aabb::morton_code(&bounds, item_bounds[i].center()))
-    });
-    order
-}
-
-fn group_commands(scene: &Scene, order: &[usize]) -> Vec<DrawGroup> {
-    let mut groups: Vec<DrawGroup> = Vec::new();
-    for (i, &item) in order.iter().enumerate() {
-        let material = scene.items[item].material;
-        match groups.last_mut() {
-            Some(g) if g.material == material => g.count += 1,
-            _ => groups.push(DrawGroup {
-                material,
-                features: MaterialFeatures::of(&scene.materials[material.0 as usize]),
-                first: i,
-                count: 1,
-            }),
-        }
-    }
-    groups
-}
-
-fn object_bounds(scene: &Scene, order: &[usize], meshes: &[Aabb]) -> Vec<Aabb> {
-    order
-        .iter()
-        .map(|&i| {
-            let it = &scene.items[i];
-            meshes[it.mesh.0 as usize].transformed(&it.transform)
-        })
-        .collect()
-}
-
-/// The box holding every box of `bounds` (empty for none).
-fn union(bounds: &[Aabb]) -> Aabb {
-    bounds.iter().fold(Aabb::empty(), |acc, b| acc.union(b))
-}
-
-/// Each group's bounds: the union of its objects'.
-fn group_bounds(groups: &[DrawGroup], objects: &[Aabb]) -> Vec<Aabb> {
-    groups.iter().map(|g| union(&objects[g.first..g.first + g.count])).collect()
-}
-
-/// Group indices sorted by features, then by the distance from `eye` to the far side of each
-/// group's bounding sphere (centre distance + radius): small near objects first, and a large
-/// ground, whose nearest point is close but which most objects cover, after them.
-pub fn front_to_back(groups: &[DrawGroup], bounds: &[Aabb], eye: glam::Vec3) -> Vec<usize> {
-    let key = |i: usize| {
-        let b = &bounds[i];
-        let far = if b.is_empty() { f32::MAX } else { b.center().distance(eye) + b.half_extent().length() };
-        (groups[i].features.bits(), if far.is_finite() { far } else { f32::MAX })
-    };
-    let mut order: Vec<usize> = (0..groups.len()).collect();
-    order.sort_by(|&a, &b| {
-        let (ka, kb) = (key(a), key(b));
-        ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
-    });
-    order
-}
-
-fn object_data(scene: &Scene, order: &[usize]) -> Vec<ObjectData> {
-    let mut v: Vec<ObjectData> = order
-        .iter()
-        .map(|&i| {
-            let m = scene.items[i].transform;
-            let n = Mat4::from_mat3(glam::Mat3::from_mat4(m).inverse().transpose());
-            let n = if n.is_finite() { n } else { Mat4::IDENTITY };
-            ObjectData { model: m, normal_matrix: n }
-        })
-        .collect();
-    if v.is_empty() {
-        v.push(ObjectData { model: Mat4::IDENTITY, normal_matrix: Mat4::IDENTITY });
-    }
-    v
-}
-
-fn upload_textures(ctx: &Context, scene: &Scene) -> Result<Vec<Texture2D>> {
-    let mut out = Vec::with_capacity(scene.textures.len());
-    for (i, t) in scene.textures.iter().enumerate() {
-        let usage = TextureUsage::of(scene, TextureId(i as u32));
-        let tex = match &t.source {
-            TextureSource::File(path) => Texture2D::load_or_default(ctx, path, t.srgb, usage.fallback())?,
-            TextureSource::Rgba8 { width, height, pixels } => {
-                Texture2D::from_rgba8(ctx, *width, *height, pixels, t.srgb, &t.label)?
-            }
-        };
-        out.push(tex);
-    }
-    Ok(out)
-}
-
-impl crate::shadow::ShadowCaster for GpuScene {
-    fn draw_geometry(&self) {
-        self.draw_all();
-    }
-
-    fn draw_depth(&self, cull: DepthCulling, clip_from_world: &glam::Mat4) {
-        GpuScene::draw_depth(self, cull, clip_from_world);
-    }
-
-    fn bounds(&self) -> Aabb {
-        self.bounds
-    }
-
-    fn revision(&self) -> Option<u64> {
-        Some(self.revision)
-    }
-}
-
 /// Source of [`GpuScene`] revisions: unique across scenes, new on every transform update.
 static REVISIONS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
 
 fn next_revision() -> u64 {
     REVISIONS.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use glam::Vec3;
-
-    fn group(features: MaterialFeatures) -> DrawGroup {
-        DrawGroup { material: MaterialId(0), features, first: 0, count: 1 }
-    }
-
-    #[test]
-    fn groups_go_by_features_then_front_to_back_with_the_ground_last() {
-        let plain = MaterialFeatures::default();
-        let textured = MaterialFeatures::of(&glfx_core::Material {
-            albedo_map: Some(TextureId(0)),
-            ..glfx_core::Material::default()
-        });
-        let ball = |z: f32| Aabb::new(Vec3::new(-0.4, 0.0, z - 0.4), Vec3::new(0.4, 0.8, z + 0.4));
-        let ground = Aabb::new(Vec3::new(-10.0, 0.0, -10.0), Vec3::new(10.0, 0.0, 10.0));
-        let groups = [group(plain), group(plain), group(plain), group(textured), group(plain)];
-        let bounds = [ground, ball(-3.0), ball(3.0), ball(4.0), Aabb::empty()];
-        let order = front_to_back(&groups, &bounds, Vec3::new(0.0, 4.0, 9.0));
-        let plain_first = plain.bits() < textured.bits();
-        let expected = if plain_first { vec![2, 1, 0, 4, 3] } else { vec![3, 2, 1, 0, 4] };
-        assert_eq!(order, expected, "near ball, far ball, ground, then empty; one run per feature set");
-    }
 }

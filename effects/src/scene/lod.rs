@@ -7,7 +7,7 @@ use glam::Mat3;
 use glfx_core::lod::choose_level;
 use glfx_core::{Aabb, Camera, Scene, Vertex};
 
-use super::gpu_scene::DrawCommand;
+use super::draw::DrawCommand;
 
 /// Where one level of a mesh lies in the shared buffers.
 #[derive(Clone, Copy, Debug, PartialEq)]

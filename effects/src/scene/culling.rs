@@ -8,8 +8,7 @@
 use glam::Mat4;
 use glfx_core::Aabb;
 
-use super::depth_stream::multi_draw;
-use super::gpu_scene::DrawGroup;
+use super::draw::{multi_draw, DrawGroup};
 
 /// The most multi-draws one group's kept objects are split into.
 pub(crate) const MAX_RUNS: usize = 32;

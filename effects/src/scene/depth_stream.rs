@@ -8,7 +8,24 @@ use glam::Mat3;
 use glfx_core::{Scene, Vertex};
 use glfx_gl::{gl, Buffer, BufferTarget, BufferUsage, Context, VertexArray};
 
-use super::gpu_scene::DrawCommand;
+use super::culling::runs;
+use super::draw::{multi_draw, DrawCommand};
+
+/// What a depth pass may leave out: work that changes no shadow (the shadow settings' `cull_*`
+/// fields decide, [`DepthCulling::of`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct DepthCulling {
+    /// Cull the back faces of closed meshes: seen from the light, a closed mesh's nearest
+    /// surface faces it, so the depth is the same.
+    pub closed_back_faces: bool,
+    /// Skip objects wholly outside the light box's sides or beyond its far plane; those in
+    /// front of its near plane must still be drawn (the pass clamps their depth).
+    pub outside_box: bool,
+    /// Skip flat casters that every other caster lies in front of, as the light sees them:
+    /// they can shadow nothing, and their own surface faces the light, so it compares lit
+    /// against the cleared far depth as it did against its own.
+    pub receiver_planes: bool,
+}
 
 /// Positions, the shared indices and object ids, and the depth pass's command order.
 pub(crate) struct DepthStream {
@@ -116,7 +133,7 @@ impl DepthStream {
 
 /// One multi-draw per run of `true` in `kept`, whose first entry is command `first`.
 fn draw_runs(kept: &[bool], first: usize) {
-    for (start, count) in super::culling::runs(kept) {
+    for (start, count) in runs(kept) {
         multi_draw(first + start, count);
     }
 }
@@ -133,12 +150,4 @@ fn split_draw(split: usize, count: usize) {
         unsafe { gl::Disable(gl::CULL_FACE) };
     }
     multi_draw(split, count - split);
-}
-
-pub(crate) fn multi_draw(first: usize, count: usize) {
-    if count == 0 {
-        return;
-    }
-    let offset = first * std::mem::size_of::<DrawCommand>();
-    unsafe { gl::MultiDrawElementsIndirect(gl::TRIANGLES, gl::UNSIGNED_INT, offset as *const _, count as i32, 0) };
 }
