@@ -111,7 +111,7 @@
 //! Every public pass and constructor (`new`, `resize`, `set_settings`, `apply`, `render`,
 //! `query_visibility`, the chain's `apply`) leaves the GL state exactly as it found it: bindings
 //! (framebuffers, program, VAO, buffers including indexed uniform/storage bindings 0-1, the 2-D
-//! texture and sampler of units 0-7, unit 0's multisample texture, the active unit), enables (scissor, stencil, blend, depth,
+//! texture and sampler of units 0-11, unit 0's multisample texture, the active unit), enables (scissor, stencil, blend, depth,
 //! cull, depth clamp, polygon offset, logic op, rasterizer discard, primitive restart, alpha to
 //! coverage, sample mask, clip distances, `GL_FRAMEBUFFER_SRGB`), funcs and modes (depth, blend,
 //! cull, front face, polygon mode and offset), masks, clear values, viewport, scissor box,

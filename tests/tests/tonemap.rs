@@ -400,3 +400,48 @@ fn an_srgb_target_encodes_like_the_shader_within_one_code() {
         assert_eq!(tm.compiled_variants(), 2, "the sRGB-target variant is built on first use");
     });
 }
+
+/// The fold takes as many layers as it has texture units for, each with its op, in order: 14
+/// constant layers cycling through Add, Mix and AddTexels onto a constant input match the CPU
+/// fold of the same values; one more layer is an error naming the count.
+#[test]
+fn the_fold_composites_every_layer_up_to_the_unit_budget_in_order() {
+    use glfx_effects::tonemap::{Layer, LayerFold, LayerOp, Layers, MAX_LAYERS};
+    with_gl(|ctx| {
+        let (w, h) = (4, 4);
+        let input = float_texture(ctx, w, h, TextureFormat::Rgba32f, &vec![[0.5, 0.25, 2.0]; (w * h) as usize]);
+        let values: Vec<[f32; 3]> =
+            (0..MAX_LAYERS).map(|i| [0.1 * (i + 1) as f32, 1.0 / (i + 1) as f32, 0.05 * i as f32]).collect();
+        let textures: Vec<Texture2D> = values
+            .iter()
+            .map(|v| float_texture(ctx, w, h, TextureFormat::Rgba32f, &vec![*v; (w * h) as usize]))
+            .collect();
+        let ops: Vec<LayerOp> = (0..MAX_LAYERS)
+            .map(|i| match i % 3 {
+                0 => LayerOp::Add(0.5 + 0.1 * i as f32),
+                1 => LayerOp::Mix(0.3),
+                _ => LayerOp::AddTexels,
+            })
+            .collect();
+        let layers: Vec<Layer> = textures.iter().zip(&ops).map(|(texture, &op)| Layer { texture, op }).collect();
+        let mut c = [0.5f32, 0.25, 2.0];
+        for (v, op) in values.iter().zip(&ops) {
+            c = std::array::from_fn(|k| match *op {
+                LayerOp::Add(s) => c[k] + s * v[k],
+                LayerOp::Mix(s) => c[k] + (v[k] - c[k]) * s,
+                LayerOp::AddTexels => c[k] + v[k],
+            });
+        }
+        let out = target(ctx, w, h, TextureFormat::Rgba32f);
+        LayerFold::new(ctx).unwrap().apply(&input, &Layers::new(layers.iter().copied()).unwrap(), &out).unwrap();
+        let px = out.read_rgba_f32(0);
+        for p in px.chunks(4) {
+            for k in 0..3 {
+                assert!((p[k] - c[k]).abs() <= 1e-5 * c[k].abs().max(1.0), "channel {k}: {} against {}", p[k], c[k]);
+            }
+        }
+        let one_more = layers.iter().copied().chain(std::iter::once(layers[0]));
+        let e = Layers::new(one_more).err().expect("too many layers").to_string();
+        assert!(e.contains("layers") && e.contains(&(MAX_LAYERS + 1).to_string()), "{e}");
+    });
+}

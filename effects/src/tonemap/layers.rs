@@ -4,23 +4,20 @@
 //! stores no intermediate HDR image, so nothing is rounded to fp16 in between).
 //!
 //! Tone mapping knows layers, not effects: a layer is a texture and a [`LayerOp`], applied in
-//! order to the sanitised input. Each slot is a `#define` (`LAYER0` .. `LAYER3`, valued by the
-//! op), so a frame without layers runs the plain program and a layer costs its own fetch only.
+//! order to the sanitised input. The count and the ops are `#define`s (`LAYER_COUNT`, and
+//! `LAYER_OPS` the list of op codes), so a frame without layers runs the plain program, each
+//! layer compiles to its one op and costs its own fetch only, and any number of layers up to
+//! [`MAX_LAYERS`] folds into the one pass.
 //! Which effect renders which layer, and with which op, is each effect's own declaration.
 
 use glfx_gl::{Program, Texture2D};
 
 use crate::error::{check_setting, Result};
 
-/// Slots of one tone-mapping pass.
-pub const MAX_LAYERS: usize = 4;
-/// Each slot's `#define`, sampler and strength uniform.
-const SLOTS: [(&str, &str, &str); MAX_LAYERS] = [
-    ("LAYER0", "u_layer0", "u_layer0_strength"),
-    ("LAYER1", "u_layer1", "u_layer1_strength"),
-    ("LAYER2", "u_layer2", "u_layer2_strength"),
-    ("LAYER3", "u_layer3", "u_layer3_strength"),
-];
+/// Layers of one tone-mapping pass: one texture unit each, after the input's and the adapted
+/// luminance's, among the units the state guard restores ([`glfx_gl::state::SAVED_UNITS`],
+/// within the 16 that GL 4.3 guarantees a fragment shader).
+pub const MAX_LAYERS: usize = (glfx_gl::state::SAVED_UNITS - FIRST_UNIT) as usize;
 
 /// How a layer's texture combines with the running colour `c`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -82,12 +79,13 @@ impl<'a> Layers<'a> {
             }
             n += 1;
         }
-        check_setting("tonemap", "layers", n, n <= MAX_LAYERS, "0..=4 layers")?;
+        check_setting("tonemap", "layers", n, n <= MAX_LAYERS, "0..=10 layers (one texture unit each)")?;
         Ok(Layers { slots })
     }
 }
 
-/// The `#define`-selected part of a program variant: each slot's op code (0: empty).
+/// The `#define`-selected part of a program variant: each layer's op code, in order (0: no
+/// layer; the layers fill the first slots).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub(super) struct LayerKey([u8; MAX_LAYERS]);
 
@@ -97,23 +95,36 @@ impl LayerKey {
     }
 
     pub(super) fn defines(self) -> Vec<(&'static str, String)> {
-        (self.0.iter().zip(SLOTS))
-            .filter(|(&code, _)| code != 0)
-            .map(|(code, (define, ..))| (define, code.to_string()))
-            .collect()
+        let ops: Vec<String> = self.0.iter().take_while(|&&code| code != 0).map(u8::to_string).collect();
+        if ops.is_empty() {
+            return Vec::new();
+        }
+        vec![("LAYER_COUNT", ops.len().to_string()), ("LAYER_OPS", ops.join(", "))]
     }
 }
 
-/// Texture units: 0 input, 1 adapted luminance, then one per slot.
+/// Texture units: 0 input, 1 adapted luminance, then one per layer.
 const FIRST_UNIT: u32 = 2;
 
-/// Binds the layers' textures and sets their uniforms on the bound program `p`.
+/// Binds the layers' textures and sets their uniforms (`u_layers[i]`, `u_layer_strength[i]`)
+/// on the bound program `p`.
 pub(super) fn bind(p: &Program, l: &Layers) {
-    for (unit, (layer, (_, sampler, strength))) in (FIRST_UNIT..).zip(l.slots.iter().zip(SLOTS)) {
-        if let Some(layer) = layer {
-            layer.texture.bind(unit);
-            p.set_i32(sampler, unit as i32);
-            p.set_f32(strength, layer.op.strength());
-        }
+    for (i, layer) in l.slots.iter().map_while(|s| s.as_ref()).enumerate() {
+        let unit = FIRST_UNIT + i as u32;
+        layer.texture.bind(unit);
+        p.set_i32(&format!("u_layers[{i}]"), unit as i32);
+        p.set_f32(&format!("u_layer_strength[{i}]"), layer.op.strength());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MAX_LAYERS;
+
+    #[test]
+    fn the_error_message_states_the_budget() {
+        // The range text of `Layers::new`'s error is a literal: it must say MAX_LAYERS.
+        let src = include_str!("layers.rs");
+        assert!(src.contains(&format!("\"0..={MAX_LAYERS} layers")), "MAX_LAYERS is {MAX_LAYERS}");
     }
 }

@@ -3,10 +3,10 @@
 // ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance);
 // VIEW_NAN_INF (debug view); HDR_OUT (no tone mapping: the layers onto the input, written as
 // sanitised linear HDR with the input's alpha; tonemap/fold.rs, a layer effect's own apply).
-// Folded layers (tonemap/layers.rs; each absent slot costs nothing): LAYER0 .. LAYER3, each
-// valued by its op: LAYER_ADD (c + s * t, bilinear), LAYER_MIX (mix(c, t, s), bilinear) or
-// LAYER_ADD_TEXELS (c + t, texel for texel), applied in slot order. Any layer first sanitises
-// the input, as the first composite of an unfolded chain would.
+// Folded layers (tonemap/layers.rs; none: no code): LAYER_COUNT of them, LAYER_OPS their ops in
+// order: LAYER_ADD (c + s * t, bilinear), LAYER_MIX (mix(c, t, s), bilinear) or
+// LAYER_ADD_TEXELS (c + t, texel for texel). Any layer first sanitises the input, as the first
+// composite of an unfolded chain would.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -21,24 +21,11 @@ uniform float u_key;
 #define LAYER_ADD 1
 #define LAYER_MIX 2
 #define LAYER_ADD_TEXELS 3
-#ifdef LAYER0
-uniform sampler2D u_layer0;
-uniform float u_layer0_strength;
-#endif
-#ifdef LAYER1
-uniform sampler2D u_layer1;
-uniform float u_layer1_strength;
-#endif
-#ifdef LAYER2
-uniform sampler2D u_layer2;
-uniform float u_layer2_strength;
-#endif
-#ifdef LAYER3
-uniform sampler2D u_layer3;
-uniform float u_layer3_strength;
-#endif
-#if defined(LAYER0) || defined(LAYER1) || defined(LAYER2) || defined(LAYER3)
+#ifdef LAYER_COUNT
 #define LAYERS 1
+uniform sampler2D u_layers[LAYER_COUNT];
+uniform float u_layer_strength[LAYER_COUNT];
+const int LAYER_OP[LAYER_COUNT] = int[](LAYER_OPS);
 #endif
 
 // Nearest texel (exact at equal sizes; no filtering that could spread a NaN to neighbours).
@@ -73,7 +60,8 @@ vec3 nan_inf_view(vec3 hdr, float e) {
 #endif
 
 #ifdef LAYERS
-// One layer; `op` is a literal from the slot's define, so each call compiles to its one case.
+// One layer; `op` is a constant from LAYER_OPS and the loop below has a constant count, so each
+// unrolled call compiles to its one case.
 vec3 layer(vec3 c, sampler2D t, float s, int op) {
     if (op == LAYER_ADD) {
         return c + s * texture(t, v_uv).rgb;
@@ -88,18 +76,9 @@ vec3 layer(vec3 c, sampler2D t, float s, int op) {
 // The layers on top of the (sanitised) input, in fp32 with no intermediate target.
 vec3 composite(vec3 c) {
     c = sanitize_hdr(c);
-#ifdef LAYER0
-    c = layer(c, u_layer0, u_layer0_strength, LAYER0);
-#endif
-#ifdef LAYER1
-    c = layer(c, u_layer1, u_layer1_strength, LAYER1);
-#endif
-#ifdef LAYER2
-    c = layer(c, u_layer2, u_layer2_strength, LAYER2);
-#endif
-#ifdef LAYER3
-    c = layer(c, u_layer3, u_layer3_strength, LAYER3);
-#endif
+    for (int i = 0; i < LAYER_COUNT; ++i) {
+        c = layer(c, u_layers[i], u_layer_strength[i], LAYER_OP[i]);
+    }
     // Clamp finite values to the fp16 maximum as each unfolded composite did; a NaN or Inf that a
     // layer produced stays, for VIEW_NAN_INF to show (tone mapping sanitises it anyway).
     vec3 m = min(c, vec3(FP16_MAX));
