@@ -343,7 +343,7 @@ impl Clone for Box<dyn AnySettings> {
     }
 }
 
-/// Downcasts `settings` to `T` for [`Stage::update`]; a wrong type is an error naming the stage.
+/// Downcasts `settings` to `T` for [`Reshape::update`]; a wrong type is an error naming the stage.
 pub fn settings_of<T: StageSettings>(stage: &'static str, settings: &dyn Any) -> Result<T> {
     settings.downcast_ref::<T>().cloned().ok_or_else(|| {
         glfx_gl::GlError::Invalid {
