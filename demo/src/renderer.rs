@@ -239,8 +239,9 @@ impl Renderer {
         if !self.features.lighting {
             return PbrSettings::UNLIT;
         }
-        let shadows = self.features.scene.has_name("shadows");
-        PbrSettings { normal_maps: self.features.normal_maps, shadows, ..PbrSettings::HIGH }
+        // Shadows need no flag: the lit pass gets the shadow map only when the shadow
+        // feature ran this frame (`Frame::with_features`).
+        PbrSettings { normal_maps: self.features.normal_maps, ..PbrSettings::HIGH }
     }
 
     /// The tone mapping for the lit and sky shaders when nothing runs between them and the

@@ -122,12 +122,6 @@ impl FeatureSet {
         super::index_of(name).is_some_and(|i| self.slots[i].ready)
     }
 
-    /// The feature named `name` if it was ever made, whether or not it runs this frame.
-    pub fn made(&self, name: &str) -> Option<&dyn SceneFeature> {
-        let i = super::index_of(name)?;
-        self.slots[i].feature.as_deref()
-    }
-
     /// What the sky pass draws: the first made feature's environment, else the sky of `sun`.
     pub fn sky_source(&self, sun: Option<Sun>) -> SkySource<'_> {
         let made = self.slots.iter().filter_map(|s| s.feature.as_deref());
