@@ -45,6 +45,7 @@ pub mod mikktspace;
 pub mod obj;
 mod obj_scan;
 pub mod primitives;
+pub mod punctual;
 pub mod scene;
 mod scene_ops;
 pub mod tangents;
