@@ -125,6 +125,7 @@ pub fn cube(aspect: f32) -> Scene {
         color: Vec3::new(0.3, 0.5, 1.0),
         intensity: 4.0,
         range: 6.0,
+        falloff: glfx_core::Falloff::Smooth,
     });
     s.ambient = Vec3::splat(0.08);
     s
@@ -162,7 +163,13 @@ pub fn showcase(aspect: f32) -> Scene {
         (Vec3::new(-5.5, 1.2, 0.5), Vec3::new(0.3, 0.6, 1.0)),
         (Vec3::new(4.0, 1.0, 1.5), Vec3::new(0.4, 1.0, 0.5)),
     ] {
-        s.point_lights.push(PointLight { position: p, color: c, intensity: 6.0, range: 8.0 });
+        s.point_lights.push(PointLight {
+            position: p,
+            color: c,
+            intensity: 6.0,
+            range: 8.0,
+            falloff: glfx_core::Falloff::Smooth,
+        });
     }
     s.sun = Some(Sun::from_angles(16f32.to_radians(), 215f32.to_radians(), Vec3::new(1.0, 0.92, 0.8), 4.0));
     s.ambient = Vec3::new(0.06, 0.07, 0.09);

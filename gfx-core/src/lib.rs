@@ -64,6 +64,6 @@ pub use light::LightMatrices;
 pub use mesh::{MeshData, Vertex};
 pub use obj::{load_obj, parse_obj, ObjMesh, ObjModel};
 pub use scene::{
-    AlphaMode, DrawItem, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats, Sun, TextureDesc,
-    TextureId, TextureSource,
+    AlphaMode, DrawItem, Falloff, Material, MaterialId, MaterialPaths, MeshId, PointLight, Scene, SceneStats,
+    SpotLight, Sun, TextureDesc, TextureId, TextureSource,
 };

@@ -61,6 +61,173 @@ pub fn cone_attenuation(cos_angle: f32, inner: f32, outer: f32) -> f32 {
     }
 }
 
+/// How a point light's irradiance falls with distance `d` (both are windowed to 0 at `range`
+/// by `saturate(1 - (d/r)⁴)²`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Falloff {
+    /// Karis' `window² / (d² + 1)` ([`crate::brdf::point_light_falloff`]): finite at the
+    /// light, needs a finite range. glfx's own point lights use it.
+    #[default]
+    Smooth,
+    /// `KHR_lights_punctual`'s inverse square, `window² / max(d, MIN_DISTANCE)²`, intensity in
+    /// candela; the range may be infinite. glTF's point lights and every spot light use it.
+    InverseSquare,
+}
+
+impl Falloff {
+    /// The falloff at `distance` for a light of `range`.
+    pub fn at(self, distance: f32, range: f32) -> f32 {
+        match self {
+            Falloff::Smooth => crate::brdf::point_light_falloff(distance, range),
+            Falloff::InverseSquare => punctual_falloff(distance, range),
+        }
+    }
+
+    /// The `c` of the shaders' one form `window² / max(d² + c, MIN_DISTANCE²)`.
+    pub fn distance_offset(self) -> f32 {
+        match self {
+            Falloff::Smooth => 1.0,
+            Falloff::InverseSquare => 0.0,
+        }
+    }
+}
+
+/// A point light.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    /// World position.
+    pub position: Vec3,
+    /// Linear colour.
+    pub color: Vec3,
+    /// Intensity scale ([`Falloff::InverseSquare`]: candela).
+    pub intensity: f32,
+    /// Distance at which the light reaches zero; `f32::INFINITY` (unbounded) only with
+    /// [`Falloff::InverseSquare`].
+    pub range: f32,
+    /// How it falls with distance.
+    pub falloff: Falloff,
+}
+
+impl PointLight {
+    /// A light with glfx's [`Falloff::Smooth`].
+    pub fn smooth(position: Vec3, color: Vec3, intensity: f32, range: f32) -> PointLight {
+        PointLight { position, color, intensity, range, falloff: Falloff::Smooth }
+    }
+
+    /// The light as the shaders can evaluate it, with a warning per value changed; `Err` with
+    /// the reason when it cannot light anything (skip it). `name` names it in the messages.
+    pub fn checked(&self, name: &str) -> Result<(PointLight, Vec<String>), String> {
+        let mut l = *self;
+        let mut warnings = Vec::new();
+        check_common(name, l.position, l.intensity, l.range, &mut l.color, &mut warnings)?;
+        if l.falloff == Falloff::Smooth && l.range.is_infinite() {
+            return Err(format!("light '{name}': the smooth falloff needs a finite range, not {}", l.range));
+        }
+        Ok((l, warnings))
+    }
+
+    /// The light in the one form every light takes in the shaders.
+    pub fn punctual(&self) -> Punctual {
+        Punctual {
+            position: self.position,
+            radiance: self.color * self.intensity,
+            range: self.range,
+            falloff: self.falloff,
+            cone: None,
+        }
+    }
+}
+
+/// The checks a point and a spot light share: `Err` to skip the light, colour clamped.
+fn check_common(
+    name: &str,
+    position: Vec3,
+    intensity: f32,
+    range: f32,
+    color: &mut Vec3,
+    warnings: &mut Vec<String>,
+) -> Result<(), String> {
+    if !position.is_finite() {
+        return Err(format!("light '{name}': position {position} is not finite"));
+    }
+    if range.is_nan() || range <= 0.0 {
+        return Err(format!("light '{name}': range {range} lights nothing (a range must be > 0)"));
+    }
+    if !(intensity.is_finite() && intensity >= 0.0) {
+        return Err(format!("light '{name}': intensity {intensity} is not a finite value ≥ 0"));
+    }
+    if !(color.is_finite() && color.min_element() >= 0.0) {
+        let c = Vec3::from_array(color.to_array().map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }));
+        warnings.push(format!("light '{name}': colour {color} clamped to {c}"));
+        *color = c;
+    }
+    Ok(())
+}
+
+/// A spot's cone as the shaders evaluate it: `saturate(dot(-l, axis) · scale + offset)²`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cone {
+    /// The direction the light shines, unit length.
+    pub axis: Vec3,
+    /// [`cone_scale_offset`]'s scale.
+    pub scale: f32,
+    /// [`cone_scale_offset`]'s offset.
+    pub offset: f32,
+    /// The outer angle (radians), for bounds.
+    pub outer: f32,
+}
+
+/// Any point or spot light, in the form the shaders, the light culling and the references
+/// share.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Punctual {
+    /// World position.
+    pub position: Vec3,
+    /// Colour × intensity.
+    pub radiance: Vec3,
+    /// Where the window reaches 0 (may be infinite).
+    pub range: f32,
+    /// How it falls with distance.
+    pub falloff: Falloff,
+    /// The spot's cone; `None` for a point light.
+    pub cone: Option<Cone>,
+}
+
+impl Punctual {
+    /// The falloff × cone at `point`, without the colour: what multiplies the BRDF and n·l.
+    pub fn attenuation(&self, point: Vec3) -> f32 {
+        let d = self.position - point;
+        let dist = d.length();
+        let cone = match self.cone {
+            None => 1.0,
+            Some(c) => {
+                let to_point = if dist > 0.0 { -d / dist } else { c.axis };
+                let t = (to_point.dot(c.axis) * c.scale + c.offset).clamp(0.0, 1.0);
+                t * t
+            }
+        };
+        self.falloff.at(dist, self.range) * cone
+    }
+
+    /// The unit vector from `point` toward the light (`fallback` at the light itself).
+    pub fn to_light(&self, point: Vec3, fallback: Vec3) -> Vec3 {
+        (self.position - point).try_normalize().unwrap_or(fallback)
+    }
+
+    /// A sphere holding every point the light reaches (centre, radius; the radius is infinite
+    /// for an unbounded light). A spot narrower than 60° gets the sphere through its apex and
+    /// its cap's rim, `r / (2 cos θ)` along the axis, which holds the whole cone of range `r`.
+    pub fn bounding_sphere(&self) -> (Vec3, f32) {
+        match self.cone {
+            Some(c) if c.outer.cos() > 0.5 && self.range.is_finite() => {
+                let half = self.range / (2.0 * c.outer.cos());
+                (self.position + c.axis * half, half)
+            }
+            _ => (self.position, self.range),
+        }
+    }
+}
+
 /// A spot light as glTF authors it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpotLight {
@@ -83,11 +250,20 @@ pub struct SpotLight {
 impl SpotLight {
     /// Radiance-scale of this light at `point`: colour × intensity × falloff × cone.
     pub fn irradiance_scale(&self, point: Vec3) -> Vec3 {
-        let d = self.position - point;
-        let dist = d.length();
-        let to_point = if dist > 0.0 { -d / dist } else { self.direction };
-        let cone = cone_attenuation(to_point.dot(self.direction), self.inner_cone, self.outer_cone);
-        self.color * self.intensity * punctual_falloff(dist, self.range) * cone
+        self.punctual().radiance * self.punctual().attenuation(point)
+    }
+
+    /// The light in the one form every light takes in the shaders (angles as given: call
+    /// [`SpotLight::checked`] first).
+    pub fn punctual(&self) -> Punctual {
+        let (scale, offset) = cone_scale_offset(self.inner_cone, self.outer_cone);
+        Punctual {
+            position: self.position,
+            radiance: self.color * self.intensity,
+            range: self.range,
+            falloff: Falloff::InverseSquare,
+            cone: Some(Cone { axis: self.direction, scale, offset, outer: self.outer_cone }),
+        }
     }
 
     /// The light as the shaders can evaluate it, with a warning per value changed; `Err` with
@@ -95,20 +271,7 @@ impl SpotLight {
     pub fn checked(&self, name: &str) -> Result<(SpotLight, Vec<String>), String> {
         let mut l = *self;
         let mut warnings = Vec::new();
-        if !l.position.is_finite() {
-            return Err(format!("light '{name}': position {} is not finite", l.position));
-        }
-        if !(l.range > 0.0) {
-            return Err(format!("light '{name}': range {} lights nothing (a range must be > 0)", l.range));
-        }
-        if !(l.intensity.is_finite() && l.intensity >= 0.0) {
-            return Err(format!("light '{name}': intensity {} is not a finite value ≥ 0", l.intensity));
-        }
-        if !(l.color.is_finite() && l.color.min_element() >= 0.0) {
-            let c = Vec3::from_array(l.color.to_array().map(|x| if x.is_finite() { x.max(0.0) } else { 0.0 }));
-            warnings.push(format!("light '{name}': colour {} clamped to {c}", l.color));
-            l.color = c;
-        }
+        check_common(name, l.position, l.intensity, l.range, &mut l.color, &mut warnings)?;
         let dir = l.direction.try_normalize();
         l.direction = dir.unwrap_or(Vec3::NEG_Z);
         if dir.is_none() {
@@ -132,6 +295,45 @@ impl SpotLight {
         l.outer_cone = outer.clamp(MIN_CONE, half_pi);
         l.inner_cone = inner.clamp(0.0, l.outer_cone);
         Ok((l, warnings))
+    }
+}
+
+impl crate::scene::Scene {
+    /// Every point and spot light in the shaders' form, points first, then spots; a light
+    /// [`PointLight::checked`] or [`SpotLight::checked`] would skip is left out, and the
+    /// clamped values are used ([`crate::Scene::check_lights`] reports them).
+    pub fn punctual_lights(&self) -> impl Iterator<Item = Punctual> + '_ {
+        let points = self.point_lights.iter().filter_map(|l| l.checked("").ok()).map(|(l, _)| l.punctual());
+        let spots = self.spot_lights.iter().filter_map(|l| l.checked("").ok()).map(|(l, _)| l.punctual());
+        points.chain(spots)
+    }
+
+    /// Checks every point and spot light: clamps what can be clamped, removes a light that
+    /// lights nothing, and returns one message per change or removal, naming the light
+    /// (`point light 3`, `spot light 0`).
+    pub fn check_lights(&mut self) -> Vec<String> {
+        fn keep<L>(r: Result<(L, Vec<String>), String>, messages: &mut Vec<String>) -> Option<L> {
+            match r {
+                Ok((l, w)) => {
+                    messages.extend(w);
+                    Some(l)
+                }
+                Err(e) => {
+                    messages.push(format!("{e}; skipped"));
+                    None
+                }
+            }
+        }
+        let mut messages = Vec::new();
+        let points: Vec<PointLight> = (self.point_lights.iter().enumerate())
+            .filter_map(|(i, l)| keep(l.checked(&format!("point light {i}")), &mut messages))
+            .collect();
+        let spots: Vec<SpotLight> = (self.spot_lights.iter().enumerate())
+            .filter_map(|(i, l)| keep(l.checked(&format!("spot light {i}")), &mut messages))
+            .collect();
+        self.point_lights = points;
+        self.spot_lights = spots;
+        messages
     }
 }
 
@@ -238,5 +440,69 @@ mod tests {
         // 45° off the axis is outside the 0.6 rad cone.
         assert_eq!(l.irradiance_scale(Vec3::new(3.0, 0.0, 0.0)), Vec3::ZERO);
         assert!(l.irradiance_scale(l.position).is_finite());
+    }
+
+    #[test]
+    fn bad_point_lights_are_skipped_or_clamped_with_their_names() {
+        let good = PointLight::smooth(Vec3::Y, Vec3::ONE, 2.0, 5.0);
+        let mut scene = crate::Scene::default();
+        scene.point_lights = vec![
+            good,
+            PointLight { range: 0.0, ..good },
+            PointLight { intensity: f32::NAN, ..good },
+            PointLight { intensity: -3.0, ..good },
+            PointLight { position: Vec3::splat(f32::INFINITY), ..good },
+            PointLight { range: f32::INFINITY, ..good },
+            PointLight { color: Vec3::new(-1.0, f32::INFINITY, 1.0), ..good },
+            PointLight { range: f32::INFINITY, falloff: Falloff::InverseSquare, ..good },
+        ];
+        scene.spot_lights = vec![SpotLight { inner_cone: 0.0, outer_cone: 0.0, ..spot() }];
+        let m = scene.check_lights();
+        assert_eq!(scene.point_lights.len(), 3, "{m:?}");
+        assert_eq!(scene.point_lights[1].color, Vec3::new(0.0, 0.0, 1.0));
+        for (i, why) in
+            [(1, "range 0"), (2, "intensity NaN"), (3, "intensity -3"), (4, "position"), (5, "finite range")]
+        {
+            assert!(m.iter().any(|s| s.contains(&format!("point light {i}'")) && s.contains(why)), "{i}: {m:?}");
+        }
+        assert!(m.iter().any(|s| s.contains("point light 6") && s.contains("clamped")), "{m:?}");
+        assert!(m.iter().any(|s| s.contains("spot light 0") && s.contains("widened")), "{m:?}");
+        assert_eq!(scene.punctual_lights().count(), 4);
+        for l in scene.punctual_lights() {
+            for p in [Vec3::ZERO, l.position, Vec3::new(0.0, 1e30, 0.0)] {
+                assert!(l.attenuation(p).is_finite(), "{l:?} at {p}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_bounding_sphere_holds_every_lit_point() {
+        // bevy#24721: a spot's cone bound that dropped lit points. Every point the light reaches
+        // (attenuation > 0) must lie inside the bound the culling uses.
+        let mut seed = 7u32;
+        let mut rnd = || {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1u32 << 24) as f32
+        };
+        for outer in [0.01f32, 0.3, 0.9, 1.04, 1.1, 1.5707] {
+            let l = SpotLight {
+                outer_cone: outer,
+                inner_cone: outer * 0.5,
+                direction: Vec3::new(0.3, -1.0, 0.2).normalize(),
+                ..spot()
+            };
+            let p = l.punctual();
+            let (c, r) = p.bounding_sphere();
+            assert!(r <= l.range + 1e-4);
+            let mut lit = 0;
+            for _ in 0..20_000 {
+                let q = l.position + (Vec3::new(rnd(), rnd(), rnd()) * 2.0 - 1.0) * l.range;
+                if p.attenuation(q) > 0.0 {
+                    lit += 1;
+                    assert!(q.distance(c) <= r * (1.0 + 1e-5), "outer {outer}: {q} outside ({c}, {r})");
+                }
+            }
+            assert!(lit > 0 || outer < 0.05, "outer {outer}: no lit sample");
+        }
     }
 }

@@ -187,18 +187,7 @@ impl Sun {
     }
 }
 
-/// A point light with a finite range.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PointLight {
-    /// World position.
-    pub position: Vec3,
-    /// Linear colour.
-    pub color: Vec3,
-    /// Intensity scale.
-    pub intensity: f32,
-    /// Distance at which the light reaches zero (see [`crate::brdf::point_light_falloff`]).
-    pub range: f32,
-}
+pub use crate::punctual::{Falloff, PointLight, SpotLight};
 
 /// Counts for a debug overlay.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -215,6 +204,8 @@ pub struct SceneStats {
     pub textures: usize,
     /// Number of point lights.
     pub point_lights: usize,
+    /// Number of spot lights.
+    pub spot_lights: usize,
 }
 
 /// The levels of detail of one mesh besides its full-detail level.
@@ -245,6 +236,8 @@ pub struct Scene {
     pub sun: Option<Sun>,
     /// Point lights.
     pub point_lights: Vec<PointLight>,
+    /// Spot lights.
+    pub spot_lights: Vec<SpotLight>,
     /// Constant ambient radiance, linear RGB.
     pub ambient: Vec3,
     /// The viewer.

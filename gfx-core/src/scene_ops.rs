@@ -169,6 +169,7 @@ impl Scene {
             materials: self.materials.len(),
             textures: self.textures.len(),
             point_lights: self.point_lights.len(),
+            spot_lights: self.spot_lights.len(),
         }
     }
 

@@ -58,7 +58,13 @@ fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> Co
     });
     s.add_draw(ground, gm, Mat4::from_translation(Vec3::new(b.center().x, b.min.y, b.center().z)));
     s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
-    s.point_lights.push(PointLight { position: eye, color: Vec3::ONE, intensity: 2.0, range: radius * 10.0 });
+    s.point_lights.push(PointLight {
+        position: eye,
+        color: Vec3::ONE,
+        intensity: 2.0,
+        range: radius * 10.0,
+        falloff: crate::punctual::Falloff::Smooth,
+    });
     s.ambient = Vec3::splat(0.1);
     if !s.camera.view_projection().is_finite() {
         return Err(fail(format!("cannot frame the model: the camera for radius {radius:e} is not finite")));

@@ -40,6 +40,7 @@ fn scene() -> Scene {
         color: Vec3::new(0.3, 0.5, 1.0),
         intensity: 3.0,
         range: 5.0,
+        falloff: glfx_core::Falloff::Smooth,
     });
     s.ambient = Vec3::splat(0.08);
     s

@@ -138,6 +138,7 @@ fn extreme_scene() -> Scene {
         color: Vec3::ONE,
         intensity: 1e5,
         range: 3.0,
+        falloff: glfx_core::Falloff::Smooth,
     });
     s.ambient = Vec3::splat(1e5);
     s

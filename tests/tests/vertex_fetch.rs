@@ -43,6 +43,7 @@ fn scene() -> Scene {
         color: Vec3::ONE,
         intensity: 3.0,
         range: 5.0,
+        falloff: glfx_core::Falloff::Smooth,
     });
     s
 }

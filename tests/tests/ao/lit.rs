@@ -35,6 +35,7 @@ fn scene(ambient: f32) -> Scene {
         color: Vec3::ONE,
         intensity: 8.0,
         range: 4.0,
+        falloff: glfx_core::Falloff::Smooth,
     });
     s.ambient = Vec3::splat(ambient);
     s
