@@ -100,11 +100,14 @@
 //!   settings and no targets.
 //! - [`scene::GpuScene`] is `new(ctx, scene)`: the scene's upload, which the passes draw from,
 //!   not a pass.
+//! - [`lights::SceneLights`] is `new(ctx, size, settings)` and, as a scene feature, `prepare`:
+//!   it packs and culls the scene's lights on the CPU for the lit pass and filters no image.
 //! - [`features::FeatureSet`] is `new(ctx, size)`, then `begin(on, settings)` and
 //!   `prepare(frame)` each frame: it holds the scene features, each made with its own settings
 //!   on first use, and cannot fail until one is made.
 //! - Helpers that cannot fail ([`common::FullscreenTriangle`],
-//!   [`flare::visibility::VisibilityRing`]) are `new(ctx)` and return their value directly.
+//!   [`flare::visibility::VisibilityRing`], [`lights::LightBuffer`]) are `new(ctx)` and return
+//!   their value directly.
 //!
 //! ## The GL state contract
 //!
@@ -163,7 +166,7 @@ macro_rules! effects {
 
 effects! {
     modules: [common, scene, features, pbr, hdr, tonemap, debug, motion, sky],
-    features: [shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
+    features: [lights::SceneLights, shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
     stages: [
         bloom::Bloom,
         scattering::Scattering,

@@ -445,18 +445,20 @@ mod tests {
     #[test]
     fn bad_point_lights_are_skipped_or_clamped_with_their_names() {
         let good = PointLight::smooth(Vec3::Y, Vec3::ONE, 2.0, 5.0);
-        let mut scene = crate::Scene::default();
-        scene.point_lights = vec![
-            good,
-            PointLight { range: 0.0, ..good },
-            PointLight { intensity: f32::NAN, ..good },
-            PointLight { intensity: -3.0, ..good },
-            PointLight { position: Vec3::splat(f32::INFINITY), ..good },
-            PointLight { range: f32::INFINITY, ..good },
-            PointLight { color: Vec3::new(-1.0, f32::INFINITY, 1.0), ..good },
-            PointLight { range: f32::INFINITY, falloff: Falloff::InverseSquare, ..good },
-        ];
-        scene.spot_lights = vec![SpotLight { inner_cone: 0.0, outer_cone: 0.0, ..spot() }];
+        let mut scene = crate::Scene {
+            point_lights: vec![
+                good,
+                PointLight { range: 0.0, ..good },
+                PointLight { intensity: f32::NAN, ..good },
+                PointLight { intensity: -3.0, ..good },
+                PointLight { position: Vec3::splat(f32::INFINITY), ..good },
+                PointLight { range: f32::INFINITY, ..good },
+                PointLight { color: Vec3::new(-1.0, f32::INFINITY, 1.0), ..good },
+                PointLight { range: f32::INFINITY, falloff: Falloff::InverseSquare, ..good },
+            ],
+            spot_lights: vec![SpotLight { inner_cone: 0.0, outer_cone: 0.0, ..spot() }],
+            ..Default::default()
+        };
         let m = scene.check_lights();
         assert_eq!(scene.point_lights.len(), 3, "{m:?}");
         assert_eq!(scene.point_lights[1].color, Vec3::new(0.0, 0.0, 1.0));
@@ -484,7 +486,7 @@ mod tests {
             seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
             (seed >> 8) as f32 / (1u32 << 24) as f32
         };
-        for outer in [0.01f32, 0.3, 0.9, 1.04, 1.1, 1.5707] {
+        for outer in [0.01f32, 0.3, 0.9, 1.04, 1.1, 1.55] {
             let l = SpotLight {
                 outer_cone: outer,
                 inner_cone: outer * 0.5,

@@ -102,6 +102,16 @@ impl Program {
         unsafe { gl::Uniform1fv(self.location(name), v.len() as i32, v.as_ptr()) };
     }
 
+    /// Sets a `vec4[]` uniform in one call.
+    pub fn set_vec4_array(&self, name: &str, v: &[glam::Vec4]) {
+        unsafe { gl::Uniform4fv(self.location(name), v.len() as i32, v.as_ptr() as *const f32) };
+    }
+
+    /// Sets an `ivec3` uniform.
+    pub fn set_ivec3(&self, name: &str, v: [i32; 3]) {
+        unsafe { gl::Uniform3i(self.location(name), v[0], v[1], v[2]) };
+    }
+
     /// Dispatches a compute program (binds it first).
     pub fn dispatch(&self, x: u32, y: u32, z: u32) {
         self.bind();

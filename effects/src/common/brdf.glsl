@@ -28,13 +28,6 @@ vec3 f_schlick(vec3 f0, float v_dot_h) {
     return f0 + (1.0 - f0) * (x2 * x2 * x);
 }
 
-// Karis' inverse-square falloff with a smooth window reaching 0 at `range`.
-float point_falloff(float dist, float range) {
-    float r = dist / max(range, 1e-4);
-    float w = clamp(1.0 - r * r * r * r, 0.0, 1.0);
-    return (w * w) / (dist * dist + 1.0);
-}
-
 // Outgoing radiance factor for a unit light: (diffuse + specular) * NdotL.
 vec3 brdf_eval(float n_dot_v, float n_dot_l, float n_dot_h, float v_dot_h,
                float perceptual_roughness, float metallic, vec3 albedo) {

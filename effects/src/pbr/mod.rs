@@ -3,7 +3,7 @@
 //! Cook-Torrance microfacet specular with the GGX distribution, height-correlated Smith
 //! visibility (in the `V` form, so no `1/(4·n·v·n·l)` division) and Schlick Fresnel with
 //! `F0 = mix(0.04, albedo, metallic)`, plus Lambert diffuse scaled by `(1-F)(1-metallic)`.
-//! Point lights use Karis' inverse-square falloff with a smooth range window; ambient is a
+//! Point and spot lights come from [`crate::lights`] (which says which falloff each uses); ambient is a
 //! constant environment, `ambient · mix(albedo, F0, metallic)`, or with [`Frame::ibl`] the
 //! environment's image-based lighting ([`crate::ibl`]).
 //!
@@ -25,7 +25,7 @@
 //! is saturated; zero normals and tangents fall back to finite unit vectors.
 //!
 //! Batching: see [`crate::scene`]. Program variants come from `#define`s: a material without a
-//! normal map runs no TBN code, a scene without point lights has no light loop.
+//! normal map runs no TBN code, a scene without point or spot lights has no light loop.
 
 pub mod settings;
 
@@ -40,6 +40,7 @@ use crate::scene::{DrawGroup, GpuScene, MaterialFeatures};
 use crate::ao::Ao;
 use crate::features::FeatureSet;
 use crate::ibl::ImageLighting;
+use crate::lights::{FrameLights, SceneLights};
 use crate::shadow::{ShadowMap, ShadowSource};
 use crate::Result;
 
@@ -84,18 +85,22 @@ pub struct Frame<'a> {
     /// Image-based lighting ([`crate::ibl::Ibl`], baked): the environment then replaces the
     /// scene's constant ambient, and AO multiplies its diffuse and specular terms.
     pub ibl: Option<&'a crate::ibl::Ibl>,
+    /// How the scene's point and spot lights are shaded ([`FrameLights::Direct`] by default).
+    pub lights: FrameLights<'a>,
 }
 
 impl<'a> Frame<'a> {
     /// A frame with no ambient occlusion and no depth prepass.
     pub fn new(scene: &'a Scene, camera: &'a Camera, shadow: Option<&'a dyn ShadowSource>) -> Frame<'a> {
-        Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None }
+        Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None, lights: FrameLights::Direct }
     }
 
     /// `self` with what the scene features that ran this frame made for the lit pass: the
     /// sun's shadow map, the AO and the environment's maps (each left as it was when its
-    /// feature did not run).
+    /// feature did not run), and the point and spot lights ([`FrameLights::None`] when the
+    /// lights feature did not run).
     pub fn with_features(mut self, features: &'a FeatureSet) -> Frame<'a> {
+        self.lights = features.get::<SceneLights>().map_or(FrameLights::None, SceneLights::frame_lights);
         if let Some(s) = features.get::<ShadowMap>() {
             self.shadow = Some(s);
         }
@@ -114,7 +119,7 @@ impl<'a> Frame<'a> {
 struct SceneVariant {
     lit: bool,
     sun: bool,
-    points: usize,
+    lights: LightVariant,
     shadow: Vec<(&'static str, String)>,
     /// The ambient term reads the AO texture.
     ao: bool,
@@ -122,6 +127,15 @@ struct SceneVariant {
     ibl: Vec<(&'static str, String)>,
     /// The tone mapper's defines when the pass writes display colour.
     display: Vec<(&'static str, String)>,
+}
+
+/// How a variant shades point and spot lights.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+enum LightVariant {
+    /// `count` lights from uniforms (0: no loop).
+    Direct { count: usize, spots: bool },
+    /// From the light buffer, culled or not.
+    Buffer { spots: bool, clustered: bool },
 }
 
 /// The forward lit pass. Builds one program per variant actually used, on first use.
@@ -189,10 +203,14 @@ impl Pbr {
     fn scene_variant(&self, frame: &Frame) -> SceneVariant {
         let lit = self.settings.lighting;
         let sun = lit && frame.scene.sun.is_some_and(|s| s.is_above_horizon());
-        let points = if lit && self.settings.point_lights {
-            frame.scene.point_lights.len().min(self.settings.max_point_lights)
-        } else {
-            0
+        let lights = match frame.lights {
+            _ if !(lit && self.settings.point_lights) => LightVariant::Direct { count: 0, spots: false },
+            FrameLights::None => LightVariant::Direct { count: 0, spots: false },
+            FrameLights::Direct => {
+                let lights = self.direct_lights(frame.scene);
+                LightVariant::Direct { count: lights.len(), spots: crate::lights::any_spot(&lights) }
+            }
+            FrameLights::Buffer(b) => LightVariant::Buffer { spots: b.has_spots(), clustered: b.grid().is_some() },
         };
         let shadow = match frame.shadow {
             Some(s) if sun && self.settings.shadows && s.is_active() => s.defines(),
@@ -203,7 +221,12 @@ impl Pbr {
             Some(i) if lit => i.defines(),
             _ => Vec::new(),
         };
-        SceneVariant { lit, sun, points, shadow, ao: lit && frame.ao.is_some(), ibl, display }
+        SceneVariant { lit, sun, lights, shadow, ao: lit && frame.ao.is_some(), ibl, display }
+    }
+
+    /// The lights [`FrameLights::Direct`] shades: the scene's first `max_point_lights`.
+    fn direct_lights(&self, scene: &Scene) -> Vec<glfx_core::punctual::Punctual> {
+        scene.punctual_lights().take(self.settings.max_point_lights).collect()
     }
 
     /// The maps a group samples under the current settings.
@@ -228,7 +251,7 @@ impl Pbr {
         if scene.sun {
             defines.push(("HAS_SUN", String::new()));
         }
-        defines.push(("NUM_POINT_LIGHTS", scene.points.to_string()));
+        defines.extend(light_defines(scene.lights));
         if scene.ao {
             defines.push(("HAS_AO", String::new()));
         }
@@ -262,6 +285,13 @@ impl Pbr {
         }
         gpu.bind();
         let mut scene = self.scene_variant(frame);
+        let direct = match scene.lights {
+            LightVariant::Direct { count, .. } if count > 0 => crate::lights::pack(&self.direct_lights(frame.scene)),
+            _ => Vec::new(),
+        };
+        if let (LightVariant::Buffer { .. }, FrameLights::Buffer(b)) = (scene.lights, frame.lights) {
+            b.bind();
+        }
         if self.display.as_ref().is_some_and(|(t, _)| crate::tonemap::encodes_in_target(t, target)) {
             scene.display.push(("ENCODE_BY_TARGET", String::new()));
             unsafe { gl::Enable(gl::FRAMEBUFFER_SRGB) };
@@ -285,7 +315,7 @@ impl Pbr {
             let shader = self.program(&scene, features)?;
             let program = shader.bind();
             if current != Some(features) {
-                set_frame_uniforms(&program, frame, &scene);
+                set_frame_uniforms(&program, frame, &scene, &direct);
                 if let Some((t, _)) = &self.display {
                     crate::tonemap::set_display_uniforms(&program, t);
                 }
@@ -350,7 +380,7 @@ impl Pbr {
     }
 }
 
-fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
+fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant, direct: &[glam::Vec4]) {
     let cam = frame.camera;
     p.set_mat4("u_view_proj", &cam.view_projection());
     p.set_mat4("u_view", &cam.view());
@@ -360,9 +390,11 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
         p.set_vec3("u_sun_to_light", (-sun.direction).normalize_or(glam::Vec3::Y));
         p.set_vec3("u_sun_radiance", sun.color * sun.intensity);
     }
-    for (i, l) in frame.scene.point_lights.iter().take(key.points).enumerate() {
-        p.set_vec4(&format!("u_point_pos_range[{i}]"), l.position.extend(l.range));
-        p.set_vec4(&format!("u_point_radiance[{i}]"), (l.color * l.intensity).extend(0.0));
+    if !direct.is_empty() {
+        p.set_vec4_array("u_lights", direct);
+    }
+    if let (LightVariant::Buffer { .. }, FrameLights::Buffer(b)) = (key.lights, frame.lights) {
+        b.set_uniforms(p);
     }
     if !key.shadow.is_empty() {
         if let Some(s) = frame.shadow {
@@ -376,6 +408,29 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant) {
     if let (false, Some(ibl)) = (key.ibl.is_empty(), frame.ibl) {
         ibl.bind_uniforms(p);
     }
+}
+
+/// `lights/lights.glsl`'s defines for a variant (`NUM_LIGHTS` is always set).
+fn light_defines(v: LightVariant) -> Vec<(&'static str, String)> {
+    let mut d = Vec::new();
+    let spots = match v {
+        LightVariant::Direct { count, spots } => {
+            d.push(("NUM_LIGHTS", count.to_string()));
+            spots
+        }
+        LightVariant::Buffer { spots, clustered } => {
+            d.push(("NUM_LIGHTS", "0".to_string()));
+            d.push(("LIGHT_BUFFER", String::new()));
+            if clustered {
+                d.push(("LIGHT_CLUSTERS", String::new()));
+            }
+            spots
+        }
+    };
+    if spots {
+        d.push(("SPOT_LIGHTS", String::new()));
+    }
+    d
 }
 
 /// Blending and depth writes for a group: a blended one blends over what is behind without

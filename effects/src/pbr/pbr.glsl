@@ -6,7 +6,8 @@
 //   ALPHA_MASK, ALPHA_BLEND                                              - opacity: discard below the
 //                                         cutoff, or blend (the pass draws those groups last)
 //   HAS_SUN                                                              - a sun above the horizon
-//   NUM_POINT_LIGHTS n                                                   - point lights (0: no loop)
+//   NUM_LIGHTS n, LIGHT_BUFFER, LIGHT_CLUSTERS, SPOT_LIGHTS              - point and spot lights
+//                                         (lights/lights.glsl; no light: no loop)
 //   HAS_SHADOWS (+ the shadow module's defines)                          - sun shadow map
 //   UNLIT                                                                - albedo only (no lighting)
 //   HAS_AO                                                               - u_ao darkens the ambient term
@@ -15,10 +16,6 @@
 //   DISPLAY_OUTPUT (+ the tone mapper's defines)                         - write display-encoded
 //                                         colour (tonemap/display.glsl) instead of linear HDR
 #include "../common/object.glsl"
-
-#ifndef NUM_POINT_LIGHTS
-#define NUM_POINT_LIGHTS 0
-#endif
 
 uniform mat4 u_view_proj;
 uniform mat4 u_view;
@@ -98,10 +95,6 @@ uniform mat3 u_uv_transform;
 uniform vec3 u_sun_to_light;  // unit vector toward the sun
 uniform vec3 u_sun_radiance;  // colour * intensity
 #endif
-#if NUM_POINT_LIGHTS > 0
-uniform vec4 u_point_pos_range[NUM_POINT_LIGHTS];
-uniform vec4 u_point_radiance[NUM_POINT_LIGHTS];
-#endif
 
 // Zero-length vectors (degenerate normals or tangents) fall back instead of giving NaN.
 vec3 safe_normalize(vec3 v, vec3 fallback) {
@@ -135,6 +128,11 @@ vec3 light_contribution(vec3 n, vec3 v, vec3 l, vec3 albedo, float rough, float 
     vec3 h = safe_normalize(v + l, n);
     return brdf_eval(dot(n, v), dot(n, l), dot(n, h), clamp(dot(v, h), 0.0, 1.0), rough, metal, albedo);
 }
+
+#if defined(LIGHT_BUFFER) || NUM_LIGHTS > 0
+#define HAS_LIGHTS
+#include "../lights/lights.glsl"
+#endif
 
 void main() {
 #ifdef HAS_UV_TRANSFORM
@@ -194,22 +192,20 @@ void main() {
     vec3 ambient = u_ambient * mix(albedo, mix(vec3(0.04), albedo, metal), metal) * ao;
 #endif
     vec3 color = ambient + emissive;
+#if defined(HAS_SHADOWS) || defined(LIGHT_CLUSTERS)
+    float view_depth = -(u_view * vec4(v_world, 1.0)).z;
+#else
+    float view_depth = 0.0;
+#endif
 #ifdef HAS_SUN
     float vis = 1.0;
 #ifdef HAS_SHADOWS
-    float view_depth = -(u_view * vec4(v_world, 1.0)).z;
     vis = shadow_visibility(v_world, safe_normalize(v_normal, n), view_depth);
 #endif
     color += vis * u_sun_radiance * light_contribution(n, v, u_sun_to_light, albedo, rough, metal);
 #endif
-#if NUM_POINT_LIGHTS > 0
-    for (int i = 0; i < NUM_POINT_LIGHTS; ++i) {
-        vec3 d = u_point_pos_range[i].xyz - v_world;
-        float dist = length(d);
-        vec3 l = safe_normalize(d, n);
-        float falloff = point_falloff(dist, u_point_pos_range[i].w);
-        color += falloff * u_point_radiance[i].rgb * light_contribution(n, v, l, albedo, rough, metal);
-    }
+#ifdef HAS_LIGHTS
+    color += punctual_lighting(v_world, n, v, albedo, rough, metal, view_depth);
 #endif
     o_color = vec4(output_color(color), out_alpha);
 }

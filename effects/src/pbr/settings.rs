@@ -7,9 +7,11 @@ pub struct PbrSettings {
     pub lighting: bool,
     /// Sample materials' normal maps. Default true. Off: the TBN code is compiled out.
     pub normal_maps: bool,
-    /// Shade with the scene's point lights. Default true.
+    /// Shade with the scene's point and spot lights. Default true.
     pub point_lights: bool,
-    /// Most point lights shaded (the rest are ignored with a warning). Default 16, range 0..=64.
+    /// Most point and spot lights shaded from uniforms ([`crate::lights::FrameLights::Direct`];
+    /// the rest are ignored). Default 16, range 0..=64. Above it, hand the lit pass a
+    /// [`crate::lights::LightBuffer`] (the lights feature does).
     pub max_point_lights: usize,
     /// Sample the shadow map when one is given. Default true.
     pub shadows: bool,
@@ -50,7 +52,7 @@ impl PbrSettings {
 }
 
 /// The most point lights a program variant can shade.
-pub const MAX_POINT_LIGHTS: usize = 64;
+pub const MAX_POINT_LIGHTS: usize = crate::lights::MAX_DIRECT_LIGHTS;
 
 impl Default for PbrSettings {
     fn default() -> Self {

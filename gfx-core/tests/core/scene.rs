@@ -28,7 +28,10 @@ fn handles_bounds_and_stats() {
     assert_eq!(b.min, Vec3::new(-5.0, 0.0, -5.0));
     assert_eq!(b.max, Vec3::new(5.0, 2.0, 5.0));
     let st = s.stats();
-    assert_eq!(st, SceneStats { items: 2, triangles: 14, meshes: 2, materials: 1, textures: 1, point_lights: 0 });
+    assert_eq!(
+        st,
+        SceneStats { items: 2, triangles: 14, meshes: 2, materials: 1, textures: 1, point_lights: 0, spot_lights: 0 }
+    );
     s.validate().unwrap();
     assert!(Scene::default().bounds().is_empty());
 }

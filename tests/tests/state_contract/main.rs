@@ -240,6 +240,21 @@ fn lit_scene() -> Scene {
     s.add_draw(cube, m, Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)));
     s.add_draw(plane, m, Mat4::IDENTITY);
     s.sun = Some(Sun::new(Vec3::new(0.4, -1.0, 0.3), Vec3::ONE, 3.0));
+    // More lights than the lit pass shades from uniforms: the lights feature culls them into
+    // its storage buffers, whose bindings the pass must restore.
+    for i in 0..20 {
+        let p = Vec3::new(i as f32 % 5.0 - 2.0, 0.3, (i / 5) as f32 - 1.5);
+        s.point_lights.push(glfx_core::PointLight::smooth(p, Vec3::new(1.0, 0.5, 0.2), 0.5, 1.5));
+    }
+    s.spot_lights.push(glfx_core::SpotLight {
+        position: Vec3::new(0.0, 2.5, 0.0),
+        direction: Vec3::NEG_Y,
+        color: Vec3::ONE,
+        intensity: 5.0,
+        range: 6.0,
+        inner_cone: 0.3,
+        outer_cone: 0.5,
+    });
     s
 }
 

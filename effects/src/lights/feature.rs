@@ -1,0 +1,99 @@
+//! The scene's point and spot lights as a scene feature: off, the lit pass shades none; on, it
+//! shades every one, directly or from the culled buffer.
+
+use glfx_gl::Context;
+
+use super::{FrameLights, LightBuffer, LightSettings};
+use crate::features::{BenchRow, DeclaredFeature, FeatureInfo, FrameNeeds, SceneFeature, SceneFrame};
+use crate::post::stage::{OneShape, StageTimer};
+use crate::Result;
+
+crate::stage_settings!(LightSettings);
+
+/// What the last [`SceneFeature::prepare`] decided.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Path {
+    None,
+    Direct,
+    Buffer,
+}
+
+/// The point and spot lights of the frame's scene, made ready for the lit pass.
+pub struct SceneLights {
+    ctx: Context,
+    settings: LightSettings,
+    size: (u32, u32),
+    buffer: Option<LightBuffer>,
+    path: Path,
+}
+
+impl SceneLights {
+    /// Validates `settings`; the buffer is made when a scene first has more than
+    /// [`LightSettings::direct_up_to`] lights.
+    pub fn new(ctx: &Context, size: (u32, u32), settings: LightSettings) -> Result<SceneLights> {
+        settings.validate()?;
+        Ok(SceneLights { ctx: ctx.clone(), settings, size, buffer: None, path: Path::None })
+    }
+
+    /// How the lit pass gets the lights this frame.
+    pub fn frame_lights(&self) -> FrameLights<'_> {
+        match (self.path, &self.buffer) {
+            (Path::Direct, _) => FrameLights::Direct,
+            (Path::Buffer, Some(b)) => FrameLights::Buffer(b),
+            _ => FrameLights::None,
+        }
+    }
+
+    /// The buffer, once a scene needed one.
+    pub fn buffer(&self) -> Option<&LightBuffer> {
+        self.buffer.as_ref()
+    }
+}
+
+impl OneShape for SceneLights {
+    type Settings = LightSettings;
+    fn create(ctx: &Context, size: (u32, u32), settings: LightSettings) -> Result<Self> {
+        SceneLights::new(ctx, size, settings)
+    }
+    fn resize_to(&mut self, size: (u32, u32)) -> Result<()> {
+        self.size = size;
+        Ok(())
+    }
+    fn reconfigure(&mut self, settings: LightSettings) -> Result<()> {
+        settings.validate()?;
+        self.settings = settings;
+        Ok(())
+    }
+}
+
+impl SceneFeature for SceneLights {
+    fn prepare(&mut self, frame: &SceneFrame, timer: &mut StageTimer) -> Result<bool> {
+        let n = frame.scene.punctual_lights().count();
+        self.path = match n {
+            0 => Path::None,
+            n if n <= self.settings.direct_up_to => Path::Direct,
+            _ => Path::Buffer,
+        };
+        if self.path == Path::Buffer {
+            let (ctx, settings, size) = (&self.ctx, &self.settings, self.size);
+            let buffer = self.buffer.get_or_insert_with(|| LightBuffer::new(ctx));
+            timer.time("light-culling", || buffer.update(frame.scene, frame.camera, size, settings, settings.culling));
+        }
+        Ok(self.path != Path::None)
+    }
+}
+
+impl DeclaredFeature for SceneLights {
+    const INFO: FeatureInfo = FeatureInfo {
+        name: "lights",
+        about: "the scene's point and spot lights, culled per cluster above a few (off: sun and ambient only)",
+        key: Some('l'),
+        label: "point and spot lights",
+        on_by_default: true,
+        needs: FrameNeeds { depth_prepass: false, sun: false },
+        passes: &["light-culling"],
+        bench: BenchRow::Step("+lights"),
+        debug_view: false,
+        pareto: None,
+    };
+}
