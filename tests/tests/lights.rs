@@ -237,10 +237,8 @@ fn bad_lights_draw_no_garbage() {
             s.point_lights.push(PointLight::smooth(Vec3::ZERO, Vec3::ONE, 4.0, 0.0));
             s.point_lights.push(PointLight::smooth(Vec3::ZERO, Vec3::splat(f32::INFINITY), 4.0, 2.0));
         });
-        for lights in [FrameLights::Direct] {
-            let frame = render(ctx, &scene, PbrSettings::HIGH, lights);
-            assert!(frame.iter().all(|v| v.is_finite()), "a NaN or Inf reached the frame");
-        }
+        let frame = render(ctx, &scene, PbrSettings::HIGH, FrameLights::Direct);
+        assert!(frame.iter().all(|v| v.is_finite()), "a NaN or Inf reached the frame");
         let mut buffer = LightBuffer::new(ctx);
         buffer.update(&scene, &scene.camera, (N, N), &LightSettings::HIGH, true);
         let frame = render(ctx, &scene, PbrSettings::HIGH, FrameLights::Buffer(&buffer));
