@@ -17,6 +17,7 @@ fn baked_sky_matches_the_cpu_sky() {
             Some(Sun::from_angles(16f32.to_radians(), 215f32.to_radians(), Vec3::new(1.0, 0.92, 0.8), 4.0)),
             Some(Sun::new(Vec3::new(0.0, -1.0, 0.0), Vec3::ONE, 3.0)), // at the zenith
             Some(Sun::from_angles(-10f32.to_radians(), 0.0, Vec3::ONE, 3.0)), // below the horizon
+            Some(Sun::from_angles(3f32.to_radians(), 250f32.to_radians(), Vec3::new(1.0, 0.55, 0.3), 1.2)), // dusk
             None,
         ] {
             sky.bake(&cube, sun).unwrap();

@@ -60,6 +60,9 @@ named!(
         /// The white furnace: rows of albedo-1 spheres, metallic 0 and 1, roughness 0 to 1,
         /// lit by the environment alone.
         Furnace = "furnace",
+        /// The house at dusk: a street lamp (spot), a lantern inside (point) and a field of
+        /// 256 small point lights, under a low sun.
+        Lights = "lights",
     }
 );
 

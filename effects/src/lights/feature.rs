@@ -67,18 +67,22 @@ impl OneShape for SceneLights {
 }
 
 impl SceneFeature for SceneLights {
+    /// Times one CPU step, `light-list`: the scene's lights checked and counted and, above
+    /// [`LightSettings::direct_up_to`], packed, culled and uploaded.
     fn prepare(&mut self, frame: &SceneFrame, timer: &mut StageTimer) -> Result<bool> {
-        let n = frame.scene.punctual_lights().count();
-        self.path = match n {
-            0 => Path::None,
-            n if n <= self.settings.direct_up_to => Path::Direct,
-            _ => Path::Buffer,
-        };
-        if self.path == Path::Buffer {
-            let (ctx, settings, size) = (&self.ctx, &self.settings, self.size);
-            let buffer = self.buffer.get_or_insert_with(|| LightBuffer::new(ctx));
-            timer.time("light-culling", || buffer.update(frame.scene, frame.camera, size, settings, settings.culling));
-        }
+        let (ctx, settings, size) = (&self.ctx, &self.settings, self.size);
+        let (buffer, path) = (&mut self.buffer, &mut self.path);
+        timer.time("light-list", || {
+            *path = match frame.scene.punctual_lights().count() {
+                0 => Path::None,
+                n if n <= settings.direct_up_to => Path::Direct,
+                _ => Path::Buffer,
+            };
+            if *path == Path::Buffer {
+                let buffer = buffer.get_or_insert_with(|| LightBuffer::new(ctx));
+                buffer.update(frame.scene, frame.camera, size, settings, settings.culling);
+            }
+        });
         Ok(self.path != Path::None)
     }
 }
@@ -91,7 +95,7 @@ impl DeclaredFeature for SceneLights {
         label: "point and spot lights",
         on_by_default: true,
         needs: FrameNeeds { depth_prepass: false, sun: false },
-        passes: &["light-culling"],
+        passes: &["light-list"],
         bench: BenchRow::Step("+lights"),
         debug_view: false,
         pareto: None,

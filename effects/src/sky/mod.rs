@@ -50,6 +50,7 @@ pub fn radiance(dir: Vec3, sun: Option<Sun>, disc: bool) -> Vec3 {
     if dir.y < 0.0 {
         sky = horizon.lerp(Vec3::new(0.2, 0.2, 0.22), (-dir.y * 4.0).clamp(0.0, 1.0));
     }
+    sky *= twilight(sun);
     let (to_sun, sun_radiance) = sun_uniforms(sun);
     let c = dir.dot(to_sun);
     let c64 = c.clamp(0.0, 1.0).powi(64);
@@ -59,6 +60,15 @@ pub fn radiance(dir: Vec3, sun: Option<Sun>, disc: bool) -> Vec3 {
         color += sun_radiance * 40.0;
     }
     color
+}
+
+/// The sky gradient's scale at dusk: 1 with the sun 10° or more above the horizon (and with no
+/// sun), falling as `t³` with `t = (elevation + 6°) / 16°` to 2% at civil twilight's end (6°
+/// below), where it stays.
+pub fn twilight(sun: Option<Sun>) -> f32 {
+    let Some(sun) = sun else { return 1.0 };
+    let t = ((sun.elevation().to_degrees() + 6.0) / 16.0).clamp(0.0, 1.0);
+    (t * t * t).max(0.02)
 }
 
 fn sun_uniforms(sun: Option<Sun>) -> (Vec3, Vec3) {
@@ -186,6 +196,7 @@ impl Sky {
         let (to_sun, radiance) = sun_uniforms(sun);
         p.set_vec3("u_to_sun", to_sun);
         p.set_vec3("u_sun_radiance", radiance);
+        p.set_f32("u_twilight", twilight(sun));
         p.set_f32("u_sun_cos", SUN_RADIUS_DEG.to_radians().cos());
         self.vao.bind();
         unsafe { gl::DrawArrays(gl::TRIANGLES, 0, 3) };
@@ -213,6 +224,19 @@ impl Sky {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sky_darkens_at_dusk_only() {
+        let at = |deg: f32| twilight(Some(Sun::from_angles(deg.to_radians(), 0.0, Vec3::ONE, 1.0)));
+        assert_eq!((at(90.0), at(16.0), at(10.0), twilight(None)), (1.0, 1.0, 1.0, 1.0));
+        assert!((at(2.0) - 0.125).abs() < 1e-4, "{}", at(2.0));
+        assert_eq!((at(-6.0), at(-30.0)), (0.02, 0.02));
+        let mut last = 0.0;
+        for d in -10..=20 {
+            assert!(at(d as f32) >= last);
+            last = at(d as f32);
+        }
+    }
 
     #[test]
     fn face_matrices_cast_each_texel_along_its_cube_direction() {

@@ -25,6 +25,7 @@ in vec3 v_ray;
 out vec4 o_color;
 uniform vec3 u_to_sun;        // unit vector toward the sun
 uniform vec3 u_sun_radiance;  // colour * intensity
+uniform float u_twilight;     // the gradient's scale at dusk (glfx_effects::sky::twilight)
 uniform float u_sun_cos;      // cos of the disc's angular radius
 
 #ifdef ENVIRONMENT_MAP
@@ -40,6 +41,7 @@ vec3 sky_radiance(vec3 dir) {
     if (dir.y < 0.0) {
         sky = mix(horizon, vec3(0.2, 0.2, 0.22), clamp(-dir.y * 4.0, 0.0, 1.0));
     }
+    sky *= u_twilight;
     float c = dot(dir, u_to_sun);
     // c^64 and c^1024 by squaring (no pow: two log2/exp2 pairs per pixel on a CPU rasteriser).
     float c64 = clamp(c, 0.0, 1.0);

@@ -14,6 +14,9 @@ use glfx_core::{
 /// Texture size of the procedural PBR sets.
 const TEXTURE_SIZE: u32 = 512;
 
+mod lights;
+pub use lights::lights;
+
 /// Where [`assets_dir`] found the assets.
 #[derive(Clone, Debug)]
 pub struct Assets {
@@ -266,7 +269,11 @@ pub fn build(args: &Args) -> Result<Scene> {
         (None, SceneName::Cube) => cube(aspect),
         (None, SceneName::Default) => showcase(aspect),
         (None, SceneName::Furnace) => furnace(aspect),
+        (None, SceneName::Lights) => lights(aspect),
     };
+    for w in scene.check_lights() {
+        eprintln!("warning: {w}");
+    }
     if let Some([x, y, z, yaw, pitch]) = args.camera {
         let c = &mut scene.camera;
         c.position = Vec3::new(x, y, z);
