@@ -29,6 +29,9 @@ use crate::texture_file::decode_image;
 
 mod checks;
 mod document;
+mod lights;
+#[cfg(test)]
+mod lights_tests;
 #[cfg(test)]
 mod tests;
 
@@ -43,6 +46,13 @@ pub struct GltfModel {
     pub material_textures: Vec<GltfMaps>,
     /// Decoded textures (RGBA8).
     pub textures: Vec<TextureDesc>,
+    /// `KHR_lights_punctual`'s point lights (candela, inverse square), in world space.
+    pub point_lights: Vec<crate::PointLight>,
+    /// Its spot lights.
+    pub spot_lights: Vec<crate::SpotLight>,
+    /// Its directional lights (lux), the first of which is the scene's sun
+    /// ([`crate::Scene::add_gltf`]).
+    pub suns: Vec<crate::Sun>,
     /// What was ignored, one line each.
     pub warnings: Vec<String>,
 }
@@ -65,7 +75,7 @@ pub struct GltfMaps {
 }
 
 /// Extensions whose data glfx reads.
-const SUPPORTED: [&str; 2] = ["KHR_materials_emissive_strength", "KHR_texture_transform"];
+const SUPPORTED: [&str; 3] = ["KHR_lights_punctual", "KHR_materials_emissive_strength", "KHR_texture_transform"];
 
 /// Loads a `.gltf` or `.glb` file (at most 1 GiB).
 pub fn load_gltf(path: &Path) -> Result<GltfModel, CoreError> {
@@ -109,6 +119,12 @@ pub fn parse_gltf(bytes: &[u8], path: &Path) -> Result<GltfModel, CoreError> {
     }
     if model.meshes.is_empty() {
         return Err(fail("no triangles to draw".into()));
+    }
+    if model.suns.len() > 1 {
+        let n = model.suns.len() - 1;
+        model
+            .warnings
+            .push(format!("{}: glfx lights a scene with one sun; {n} more directional lights ignored", path.display()));
     }
     Ok(model)
 }
@@ -313,6 +329,9 @@ fn visit(
             let name = mesh.name().map_or_else(|| format!("mesh {}", mesh.index()), str::to_string);
             model.meshes.push(ObjMesh { name, data, material: p.material().index() });
         }
+    }
+    if let Some(light) = node.light() {
+        lights::add(model, &light, &world, path);
     }
     for child in node.children() {
         visit(model, &child, world, buffers, path, seen)?;

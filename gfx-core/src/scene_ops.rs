@@ -132,8 +132,10 @@ impl Scene {
     }
 
     /// Adds a glTF model: its decoded textures, its materials with their maps, its (world-space)
-    /// meshes, one draw item each at the identity. Meshes without a material get one shared
-    /// [`Material::default`]. Returns the indices of the new items in [`Scene::items`].
+    /// meshes, one draw item each at the identity, and its `KHR_lights_punctual` lights (point
+    /// and spot lights added, the first directional light the sun). Meshes without a material
+    /// get one shared [`Material::default`]. Returns the indices of the new items in
+    /// [`Scene::items`].
     pub fn add_gltf(&mut self, model: crate::GltfModel) -> Vec<usize> {
         let textures: Vec<TextureId> = model.textures.into_iter().map(|t| self.add_texture(t)).collect();
         let id = |i: Option<usize>| i.and_then(|i| textures.get(i).copied());
@@ -147,6 +149,11 @@ impl Scene {
             material.emissive_map = id(maps.emissive);
             material.occlusion_map = id(maps.occlusion);
             material_ids.push(self.add_material(material));
+        }
+        self.point_lights.extend(model.point_lights);
+        self.spot_lights.extend(model.spot_lights);
+        if let Some(&sun) = model.suns.first() {
+            self.sun = Some(sun);
         }
         self.add_meshes(model.meshes, &material_ids, Mat4::IDENTITY)
     }

@@ -26,7 +26,8 @@ pub fn gltf_scene(model: crate::GltfModel, source: &Path, aspect: f32) -> Result
     framed(|s| drop(s.add_gltf(model)), aspect, &fail)
 }
 
-/// A scene `add` fills, framed by the camera, on a ground plane, lit by the default lights.
+/// A scene `add` fills, framed by the camera, on a ground plane, lit by the default lights
+/// unless `add` brought lights.
 fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> CoreError) -> Result<Scene, CoreError> {
     if !(aspect.is_finite() && aspect > 0.0) {
         return Err(fail(format!("aspect ratio {aspect} is not a positive number")));
@@ -57,14 +58,17 @@ fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> Co
         ..Material::default()
     });
     s.add_draw(ground, gm, Mat4::from_translation(Vec3::new(b.center().x, b.min.y, b.center().z)));
-    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
-    s.point_lights.push(PointLight {
-        position: eye,
-        color: Vec3::ONE,
-        intensity: 2.0,
-        range: radius * 10.0,
-        falloff: crate::punctual::Falloff::Smooth,
-    });
+    // A model that brings its own lights (glTF's KHR_lights_punctual) is lit by them alone.
+    if s.sun.is_none() && s.point_lights.is_empty() && s.spot_lights.is_empty() {
+        s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
+        s.point_lights.push(PointLight {
+            position: eye,
+            color: Vec3::ONE,
+            intensity: 2.0,
+            range: radius * 10.0,
+            falloff: crate::punctual::Falloff::Smooth,
+        });
+    }
     s.ambient = Vec3::splat(0.1);
     if !s.camera.view_projection().is_finite() {
         return Err(fail(format!("cannot frame the model: the camera for radius {radius:e} is not finite")));

@@ -70,10 +70,22 @@ pub(super) fn check(root: &Root) -> Result<(), String> {
             }
         }
     }
+    let lights = root.extensions.as_ref().and_then(|e| e.khr_lights_punctual.as_ref()).map_or(&[][..], |k| &k.lights);
+    for (i, l) in lights.iter().enumerate() {
+        use gltf::json::extensions::scene::khr_lights_punctual::Type;
+        let whose = format!("KHR_lights_punctual light {i}");
+        valid(&l.type_, &whose, "type")?;
+        if matches!(l.type_, Checked::Valid(Type::Spot)) && l.spot.is_none() {
+            return Err(format!("{whose} is a spot without its \"spot\" cone"));
+        }
+    }
     for (i, node) in root.nodes.iter().enumerate() {
         let whose = format!("node {i}");
         if let Some(m) = node.mesh {
             within(m, root.meshes.len(), "mesh", &whose)?;
+        }
+        if let Some(l) = node.extensions.as_ref().and_then(|e| e.khr_lights_punctual.as_ref()) {
+            within(l.light, lights.len(), "KHR_lights_punctual light", &whose)?;
         }
         for &c in node.children.iter().flatten() {
             within(c, root.nodes.len(), "node", &whose)?;

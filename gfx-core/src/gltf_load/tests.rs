@@ -25,14 +25,17 @@ fn base64(bytes: &[u8]) -> String {
 
 /// A glTF document drawing `meshes` (each at its node matrix, with its material), every
 /// attribute in one buffer: positions, normals, UVs, u32 indices.
-struct Writer {
+pub(super) struct Writer {
     bin: Vec<u8>,
     views: Vec<String>,
     accessors: Vec<String>,
     meshes: Vec<String>,
     nodes: Vec<String>,
     materials: Vec<String>,
-    extra: String,
+    pub(super) extra: String,
+    /// The scene's root nodes (`None`: every node).
+    pub(super) roots: Option<Vec<usize>>,
+    pub(super) nodes_extra: Vec<String>,
 }
 
 impl Writer {
@@ -45,6 +48,8 @@ impl Writer {
             nodes: vec![],
             materials: vec![],
             extra: String::new(),
+            roots: None,
+            nodes_extra: vec![],
         }
     }
 
@@ -106,7 +111,9 @@ impl Writer {
 
     /// The JSON, with the buffer as a data URI (`uri`) or the GLB's BIN chunk (`None`).
     fn json(&self, uri: Option<&str>) -> String {
-        let nodes: Vec<String> = (0..self.nodes.len()).map(|i| i.to_string()).collect();
+        let all: Vec<String> = self.nodes.iter().chain(&self.nodes_extra).cloned().collect();
+        let roots = self.roots.clone().unwrap_or_else(|| (0..all.len()).collect());
+        let nodes: Vec<String> = roots.iter().map(|i| i.to_string()).collect();
         let buffer = match uri {
             Some(u) => format!(r#"{{"byteLength":{},"uri":"{u}"}}"#, self.bin.len()),
             None => format!(r#"{{"byteLength":{}}}"#, self.bin.len()),
@@ -114,7 +121,7 @@ impl Writer {
         format!(
             r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[{}]}}],"nodes":[{}],"meshes":[{}],"materials":[{}],"accessors":[{}],"bufferViews":[{}],"buffers":[{buffer}]{}}}"#,
             nodes.join(","),
-            self.nodes.join(","),
+            all.join(","),
             self.meshes.join(","),
             self.materials.join(","),
             self.accessors.join(","),
@@ -123,7 +130,7 @@ impl Writer {
         )
     }
 
-    fn gltf(&self) -> Vec<u8> {
+    pub(super) fn gltf(&self) -> Vec<u8> {
         self.json(Some(&format!("data:application/octet-stream;base64,{}", base64(&self.bin)))).into_bytes()
     }
 
@@ -155,11 +162,11 @@ fn path() -> PathBuf {
     PathBuf::from("test.gltf")
 }
 
-fn parse(bytes: &[u8]) -> GltfModel {
+pub(super) fn parse(bytes: &[u8]) -> GltfModel {
     parse_gltf(bytes, &path()).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn boxed() -> Writer {
+pub(super) fn boxed() -> Writer {
     let mut w = Writer::new();
     let m = w.material([0.8, 0.2, 0.1], 0.0, 0.7);
     w.mesh(&primitives::cube(1.0), Mat4::from_translation(Vec3::new(0.0, 0.5, 0.0)), m);
