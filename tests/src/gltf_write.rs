@@ -86,6 +86,7 @@ pub struct GltfWriter {
     materials: Vec<String>,
     textures: Vec<String>,
     transform_used: bool,
+    lights: Vec<String>,
 }
 
 /// Standard base64 with padding.
@@ -198,6 +199,19 @@ impl GltfWriter {
         self.nodes.push(format!("{{\"mesh\":{},\"translation\":[{}]}}", self.meshes.len() - 1, nums(&t)));
     }
 
+    /// Adds a `KHR_lights_punctual` light (its JSON object) on a node at `translation`, turned
+    /// by the quaternion `rotation` (x, y, z, w).
+    pub fn light(&mut self, light: &str, translation: Vec3, rotation: [f32; 4]) {
+        self.lights.push(light.to_string());
+        let (t, r) = (translation.to_array(), rotation);
+        let i = self.lights.len() - 1;
+        self.nodes.push(format!(
+            "{{\"translation\":[{}],\"rotation\":[{}],\"extensions\":{{\"KHR_lights_punctual\":{{\"light\":{i}}}}}}}",
+            nums(&t),
+            nums(&r)
+        ));
+    }
+
     /// A texture info object for `slot` (its image embedded), with `extra` fields.
     fn texture(&mut self, slot: &Slot, extra: &str) -> String {
         self.textures.push(format!("data:image/png;base64,{}", base64(&slot.png)));
@@ -256,7 +270,16 @@ impl GltfWriter {
         let list = |v: &[String]| v.join(",\n  ");
         let images: Vec<String> = self.textures.iter().map(|uri| format!("{{\"uri\":\"{uri}\"}}")).collect();
         let textures: Vec<String> = (0..self.textures.len()).map(|i| format!("{{\"source\":{i}}}")).collect();
-        let ext = if self.transform_used { "\"extensionsUsed\":[\"KHR_texture_transform\"],\n" } else { "" };
+        let used: Vec<&str> =
+            [(self.transform_used, "\"KHR_texture_transform\""), (!self.lights.is_empty(), "\"KHR_lights_punctual\"")]
+                .into_iter()
+                .filter_map(|(on, name)| on.then_some(name))
+                .collect();
+        let mut ext =
+            if used.is_empty() { String::new() } else { format!("\"extensionsUsed\":[{}],\n", used.join(",")) };
+        if !self.lights.is_empty() {
+            ext += &format!("\"extensions\":{{\"KHR_lights_punctual\":{{\"lights\":[{}]}}}},\n", self.lights.join(","));
+        }
         format!(
             "{{\n\"asset\":{{\"version\":\"2.0\",\"generator\":\"{generator}\"}},\n{ext}\"scene\":0,\n\"scenes\":[{{\"nodes\":[{}]}}],\n\"nodes\":[\n  {}\n],\n\"meshes\":[\n  {}\n],\n\"materials\":[\n  {}\n],\n\"textures\":[{}],\n\"images\":[\n  {}\n],\n\"accessors\":[\n  {}\n],\n\"bufferViews\":[\n  {}\n],\n\"buffers\":[{{\"byteLength\":{},\"uri\":\"data:application/octet-stream;base64,{}\"}}]\n}}\n",
             (0..self.nodes.len()).map(|i| i.to_string()).collect::<Vec<_>>().join(","),

@@ -307,3 +307,50 @@ fn the_packed_form_is_what_the_shader_reads() {
     let c = l.cone.unwrap();
     assert!((p[2].truncate() - Vec3::NEG_Y * c.scale).length() < 1e-6 && p[2].w == c.offset);
 }
+
+/// A glTF file's `KHR_lights_punctual` spot lights the model, alone: the viewer adds no
+/// default sun, and the pixels under the cone are the lit ones.
+#[test]
+fn a_gltf_files_lights_light_it() {
+    use glfx_tests::gltf_write::{GltfWriter, WMaterial};
+    let mut w = GltfWriter::default();
+    let m = w.material(&WMaterial {
+        name: "floor".into(),
+        base_color: [0.8, 0.8, 0.8, 1.0],
+        roughness: 0.8,
+        ..WMaterial::default()
+    });
+    let floor = primitives::plane(4.0, 4.0, 1, 1.0);
+    w.mesh(&floor.positions, &floor.normals, None, &floor.indices, m, Vec3::ZERO);
+    let spot = r#"{"type":"spot","name":"lamp","intensity":30.0,"range":10.0,"spot":{"innerConeAngle":0.2,"outerConeAngle":0.4}}"#;
+    w.light(
+        spot,
+        Vec3::new(1.0, 2.0, 0.0),
+        [-std::f32::consts::FRAC_1_SQRT_2, 0.0, 0.0, std::f32::consts::FRAC_1_SQRT_2],
+    );
+    let path = std::path::Path::new("lamp.gltf");
+    let model = glfx_core::gltf_load::parse_gltf(w.finish("glfx-tests").as_bytes(), path).unwrap();
+    assert!(model.warnings.is_empty(), "{:?}", model.warnings);
+    let mut scene = glfx_core::viewer::gltf_scene(model, path, 1.0).unwrap();
+    assert!(scene.sun.is_none() && scene.point_lights.is_empty(), "the viewer's default lights were added");
+    assert_eq!(scene.spot_lights.len(), 1);
+    let lamp = scene.spot_lights[0];
+    assert!(
+        (lamp.direction - Vec3::NEG_Y).length() < 1e-5 && (lamp.position - Vec3::new(1.0, 2.0, 0.0)).length() < 1e-5
+    );
+    scene.ambient = Vec3::ZERO;
+    with_gl(|ctx| {
+        let frame = render(ctx, &scene, PbrSettings::HIGH, FrameLights::Direct);
+        let (mut lit, mut on_axis) = (0, false);
+        let below = glfx_effects::lights::clusters::pixel_of(&scene.camera, (N, N), Vec3::new(1.0, 0.0, 0.0)).unwrap();
+        for (i, p) in frame.chunks(4).enumerate() {
+            if p[0] > 0.0 {
+                lit += 1;
+                let (x, y) = ((i as u32 % N) as f32 + 0.5, (i as u32 / N) as f32 + 0.5);
+                on_axis |= (x - below.0).abs() < 2.0 && (y - below.1).abs() < 2.0;
+            }
+        }
+        // The cone's 0.4 rad edge at 2 m is a disc of 0.85 m radius: a part of the 4 m floor.
+        assert!(lit > 50 && lit < (N * N / 3) as usize && on_axis, "{lit} lit pixels, the axis lit: {on_axis}");
+    });
+}
