@@ -26,6 +26,7 @@ use glfx_effects::post::{PostFeatures, Slot, STAGES};
 pub mod aa;
 mod aa_temporal;
 mod geometry;
+mod lights;
 mod lod;
 mod pareto;
 mod submit;
@@ -198,7 +199,10 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
-    let (mut geometry, mut lods) = (Vec::new(), Vec::new());
+    let (mut geometry, mut lods, mut lights) = (Vec::new(), Vec::new(), Vec::new());
+    if full && args.scene == glfx::cli::SceneName::Lights && args.model.is_none() {
+        lights = lights::sweep(&ctx, &args, &lit_step(), frames)?;
+    }
     if full {
         for n in [100, 1000, 10000] {
             submit.push(submit::submit_cost(&ctx, n)?);
@@ -229,6 +233,7 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         table.push_str(&submit::table(&submit));
         table.push_str(&geometry::table(&geometry));
         table.push_str(&lod::table(&lods));
+        table.push_str(&lights::table(&lights, copy_ms));
     }
     if args.all_presets {
         table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
@@ -296,7 +301,7 @@ fn markdown(header: &str, rows: &[Step]) -> String {
         "{header}\n\n| configuration | frame (median ms) | effect's cost (ms) | GL calls | bytes uploaded |\n|---|---|---|---|---|\n"
     );
     let ms = |name: &str| rows.iter().find(|r| r.name == name).map(|r| r.frame_ms);
-    let order = ["no effects", "+PBR", "+shadows", "+post"];
+    let order: Vec<&str> = steps().iter().map(|(n, _)| *n).collect();
     for r in rows {
         let cost = match order.iter().position(|n| *n == r.name) {
             Some(i) if i > 0 => ms(order[i - 1]).map(|p| format!("{:+.2}", r.frame_ms - p)),

@@ -19,21 +19,27 @@ const FIELD_SIDE: usize = 16;
 
 /// The scene.
 pub fn lights(aspect: f32) -> Scene {
+    lights_with(aspect, FIELD_SIDE * FIELD_SIDE + 2)
+}
+
+/// The scene with `n` lights in all: the street lamp, then the lantern, then a field of `n - 2`
+/// (spaced as the default's, so the field grows with `n`). For the benchmark's light sweep.
+pub fn lights_with(aspect: f32, n: usize) -> Scene {
     let mut s = Scene::new(camera(Vec3::new(4.0, 2.4, 6.5), Vec3::new(-1.5, 0.9, -1.2), aspect));
     let pave = textured_material(&mut s, TextureSet::Pavement, TEXTURE_SIZE);
     let ground = s.add_mesh(primitives::plane(40.0, 40.0, 1, 10.0));
     s.add_draw(ground, pave, Mat4::IDENTITY);
-    add_house(&mut s);
     add_street_lamp(&mut s, Vec3::new(0.6, 0.0, 1.4));
-    add_field(&mut s);
+    add_house(&mut s, n >= 2);
+    add_field(&mut s, n.saturating_sub(2));
     s.sun = Some(Sun::from_angles(3f32.to_radians(), 323f32.to_radians(), Vec3::new(1.0, 0.55, 0.3), 1.2));
     s.ambient = Vec3::new(0.02, 0.025, 0.045);
     s
 }
 
 /// Hollow brick walls with a door in the front (+Z) wall, the showcase's gabled roof, and a
-/// lantern inside.
-fn add_house(s: &mut Scene) {
+/// lantern inside (when `lantern`).
+fn add_house(s: &mut Scene, lantern: bool) {
     let bricks = textured_material(s, TextureSet::Bricks, TEXTURE_SIZE);
     let roof = textured_material(s, TextureSet::RoofTiles, TEXTURE_SIZE);
     let cube = s.add_mesh(primitives::cube(1.0));
@@ -58,6 +64,9 @@ fn add_house(s: &mut Scene) {
         let rot = Quat::from_rotation_x(side * 0.62);
         let centre = HOUSE + Vec3::new(0.0, h.y + 0.55, side * 0.8);
         s.add_draw(cube, roof, trs(centre, rot, Vec3::new(h.x + 0.4, 0.12, 2.1)));
+    }
+    if !lantern {
+        return;
     }
     let lantern = emissive(s, "lantern", Vec3::new(4.0, 2.6, 1.2));
     let glass = s.add_mesh(primitives::uv_sphere(0.08, 16, 8));
@@ -89,15 +98,17 @@ fn add_street_lamp(s: &mut Scene, foot: Vec3) {
     });
 }
 
-/// 256 small coloured lights a few centimetres above the ground, each with a glowing bead.
-fn add_field(s: &mut Scene) {
+/// `n` small coloured lights a few centimetres above the ground, each with a glowing bead, in
+/// a square (the default's 16 × 16 for 256).
+fn add_field(s: &mut Scene, n: usize) {
     let colours =
         [Vec3::new(1.0, 0.3, 0.2), Vec3::new(0.3, 1.0, 0.4), Vec3::new(0.3, 0.5, 1.0), Vec3::new(1.0, 0.8, 0.3)];
     let beads: Vec<MaterialId> =
         colours.iter().enumerate().map(|(i, &c)| emissive(s, &format!("field-{i}"), c * 3.0)).collect();
     let bead = s.add_mesh(primitives::uv_sphere(0.03, 8, 4));
-    for i in 0..FIELD_SIDE * FIELD_SIDE {
-        let (row, col) = (i / FIELD_SIDE, i % FIELD_SIDE);
+    let side = (n as f32).sqrt().ceil().max(1.0) as usize;
+    for i in 0..n {
+        let (row, col) = (i / side, i % side);
         let p = Vec3::new(1.6 + col as f32 * 0.38, 0.06, -5.6 + row as f32 * 0.38);
         let c = (row + col) % colours.len();
         s.add_draw(bead, beads[c], Mat4::from_translation(p));

@@ -15,7 +15,7 @@ use glfx_core::{
 const TEXTURE_SIZE: u32 = 512;
 
 mod lights;
-pub use lights::lights;
+pub use lights::{lights, lights_with};
 
 /// Where [`assets_dir`] found the assets.
 #[derive(Clone, Debug)]
