@@ -289,7 +289,8 @@ fn gl_calls_do_not_grow_with_the_lights() {
         };
         let (few, many) = (counts(17), counts(200));
         println!("lit pass + light upload per frame: 17 lights {few:?}, 200 lights {many:?}");
-        assert!(few.calls > 10);
+        // 620 measured on llvmpipe (the lit pass and its state guard): within 10×.
+        assert!((62..6200).contains(&few.calls), "{few:?}");
         assert_eq!(few.calls, many.calls, "calls grow with the lights");
         assert!(many.upload_bytes > few.upload_bytes, "the list grows, not the calls");
     });
