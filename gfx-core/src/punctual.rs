@@ -106,12 +106,14 @@ pub struct PointLight {
     pub range: f32,
     /// How it falls with distance.
     pub falloff: Falloff,
+    /// It casts shadows (six faces of a cube, when the light shadows feature gives it a slot).
+    pub shadows: bool,
 }
 
 impl PointLight {
-    /// A light with glfx's [`Falloff::Smooth`].
+    /// A light with glfx's [`Falloff::Smooth`], casting no shadow.
     pub fn smooth(position: Vec3, color: Vec3, intensity: f32, range: f32) -> PointLight {
-        PointLight { position, color, intensity, range, falloff: Falloff::Smooth }
+        PointLight { position, color, intensity, range, falloff: Falloff::Smooth, shadows: false }
     }
 
     /// The light as the shaders can evaluate it, with a warning per value changed; `Err` with
@@ -134,6 +136,7 @@ impl PointLight {
             range: self.range,
             falloff: self.falloff,
             cone: None,
+            shadows: self.shadows,
         }
     }
 }
@@ -191,6 +194,8 @@ pub struct Punctual {
     pub falloff: Falloff,
     /// The spot's cone; `None` for a point light.
     pub cone: Option<Cone>,
+    /// It casts shadows.
+    pub shadows: bool,
 }
 
 impl Punctual {
@@ -245,6 +250,8 @@ pub struct SpotLight {
     pub inner_cone: f32,
     /// Angle from the axis where the light ends (radians), `(0, π/2]`.
     pub outer_cone: f32,
+    /// It casts shadows (a perspective map, when the light shadows feature gives it a slot).
+    pub shadows: bool,
 }
 
 impl SpotLight {
@@ -263,6 +270,7 @@ impl SpotLight {
             range: self.range,
             falloff: Falloff::InverseSquare,
             cone: Some(Cone { axis: self.direction, scale, offset, outer: self.outer_cone }),
+            shadows: self.shadows,
         }
     }
 
@@ -400,6 +408,7 @@ mod tests {
             range: 20.0,
             inner_cone: 0.3,
             outer_cone: 0.6,
+            shadows: false,
         }
     }
 

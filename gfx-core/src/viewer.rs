@@ -67,6 +67,7 @@ fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> Co
             intensity: 2.0,
             range: radius * 10.0,
             falloff: crate::punctual::Falloff::Smooth,
+            shadows: false,
         });
     }
     s.ambient = Vec3::splat(0.1);

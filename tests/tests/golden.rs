@@ -41,6 +41,7 @@ fn scene() -> Scene {
         intensity: 3.0,
         range: 5.0,
         falloff: glfx_core::Falloff::Smooth,
+        shadows: false,
     });
     s.ambient = Vec3::splat(0.08);
     s

@@ -100,6 +100,7 @@ fn spot(position: Vec3, range: f32, inner: f32, outer: f32) -> SpotLight {
         range,
         inner_cone: inner,
         outer_cone: outer,
+        shadows: false,
     }
 }
 
@@ -174,6 +175,7 @@ fn field() -> Scene {
                 range,
                 inner_cone: 0.2,
                 outer_cone: 0.2 + rnd(),
+                shadows: false,
             });
         } else {
             let falloff = if i % 3 == 1 { Falloff::Smooth } else { Falloff::InverseSquare };

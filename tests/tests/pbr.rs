@@ -139,6 +139,7 @@ fn extreme_scene() -> Scene {
         intensity: 1e5,
         range: 3.0,
         falloff: glfx_core::Falloff::Smooth,
+        shadows: false,
     });
     s.ambient = Vec3::splat(1e5);
     s

@@ -74,6 +74,7 @@ fn add_house(s: &mut Scene, lantern: bool) {
     s.add_draw(glass, lantern, Mat4::from_translation(at));
     s.point_lights.push(PointLight {
         falloff: Falloff::InverseSquare,
+        shadows: true,
         ..PointLight::smooth(at, Vec3::new(1.0, 0.68, 0.35), 4.0, 8.0)
     });
 }
@@ -95,6 +96,7 @@ fn add_street_lamp(s: &mut Scene, foot: Vec3) {
         range: 10.0,
         inner_cone: 0.35,
         outer_cone: 0.7,
+        shadows: true,
     });
 }
 

@@ -129,6 +129,7 @@ pub fn cube(aspect: f32) -> Scene {
         intensity: 4.0,
         range: 6.0,
         falloff: glfx_core::Falloff::Smooth,
+        shadows: false,
     });
     s.ambient = Vec3::splat(0.08);
     s
@@ -172,6 +173,7 @@ pub fn showcase(aspect: f32) -> Scene {
             intensity: 6.0,
             range: 8.0,
             falloff: glfx_core::Falloff::Smooth,
+            shadows: false,
         });
     }
     s.sun = Some(Sun::from_angles(16f32.to_radians(), 215f32.to_radians(), Vec3::new(1.0, 0.92, 0.8), 4.0));

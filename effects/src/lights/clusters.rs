@@ -198,7 +198,7 @@ mod tests {
                 if i % 3 == 0 {
                     let outer = 0.05 + 1.5 * rng.f();
                     let direction = rng.v(Vec3::splat(-1.0), Vec3::splat(1.0)).normalize_or(Vec3::NEG_Y);
-                    let s = SpotLight { position, direction, color: Vec3::ONE, intensity: 1.0, range, inner_cone: outer * 0.3, outer_cone: outer };
+                    let s = SpotLight { position, direction, color: Vec3::ONE, intensity: 1.0, range, inner_cone: outer * 0.3, outer_cone: outer, shadows: false };
                     s.checked("t").unwrap().0.punctual()
                 } else {
                     PointLight { falloff: Falloff::InverseSquare, ..PointLight::smooth(position, Vec3::ONE, 1.0, range) }.punctual()

@@ -5,7 +5,8 @@
 //!
 //! Units as the spec gives them: point and spot intensity in candela with the inverse-square
 //! falloff ([`crate::Falloff::InverseSquare`]), a missing range unbounded; directional in lux,
-//! on the scale of [`crate::Sun::intensity`].
+//! on the scale of [`crate::Sun::intensity`]. The extension has no shadow flag: every point and
+//! spot light casts (the light shadows' budget bounds the cost).
 
 use std::path::Path;
 
@@ -41,7 +42,7 @@ pub(super) fn add(model: &mut GltfModel, light: &Light, world: &Mat4, path: &Pat
     };
     match light.kind() {
         Kind::Point => {
-            let l = PointLight { position, color, intensity, range, falloff: Falloff::InverseSquare };
+            let l = PointLight { position, color, intensity, range, falloff: Falloff::InverseSquare, shadows: true };
             if let Some(l) = keep(l.checked(&name).map(|(l, w)| (Light3::Point(l), w))) {
                 l.push(model);
             }
@@ -55,6 +56,7 @@ pub(super) fn add(model: &mut GltfModel, light: &Light, world: &Mat4, path: &Pat
                 range,
                 inner_cone: inner_cone_angle,
                 outer_cone: outer_cone_angle,
+                shadows: true,
             };
             if let Some(l) = keep(l.checked(&name).map(|(l, w)| (Light3::Spot(l), w))) {
                 l.push(model);

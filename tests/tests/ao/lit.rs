@@ -36,6 +36,7 @@ fn scene(ambient: f32) -> Scene {
         intensity: 8.0,
         range: 4.0,
         falloff: glfx_core::Falloff::Smooth,
+        shadows: false,
     });
     s.ambient = Vec3::splat(ambient);
     s
