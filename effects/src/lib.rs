@@ -100,6 +100,9 @@
 //!   settings and no targets.
 //! - [`scene::GpuScene`] is `new(ctx, scene)`: the scene's upload, which the passes draw from,
 //!   not a pass.
+//! - [`light_shadows::LightShadows`] is `new(ctx, settings)` and `render(gpu, scene, camera)`:
+//!   the maps' size is a setting, independent of the screen, and it renders the scene from the
+//!   lights rather than filtering an image.
 //! - [`lights::SceneLights`] is `new(ctx, size, settings)` and, as a scene feature, `prepare`:
 //!   it packs and culls the scene's lights on the CPU for the lit pass and filters no image.
 //! - [`features::FeatureSet`] is `new(ctx, size)`, then `begin(on, settings)` and
@@ -166,7 +169,7 @@ macro_rules! effects {
 
 effects! {
     modules: [common, scene, features, pbr, hdr, tonemap, debug, motion, sky],
-    features: [lights::SceneLights, shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
+    features: [lights::SceneLights, light_shadows::LightShadows, shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
     stages: [
         bloom::Bloom,
         scattering::Scattering,

@@ -9,6 +9,7 @@
 //   LIGHT_BUFFER     - u_light_count lights in a storage buffer (binding 1)
 //   LIGHT_CLUSTERS   - with LIGHT_BUFFER: a pixel loops over its cluster's list (binding 2)
 //   SPOT_LIGHTS      - the cone term (off when no light is a spot)
+//   LIGHT_SHADOWS    - spot and point shadows (light_shadows/light_shadows.glsl)
 // Needs light_contribution(n, v, l, albedo, rough, metal) defined before the include.
 
 #ifndef NUM_LIGHTS
@@ -24,6 +25,9 @@ layout(std430, binding = 1) readonly buffer LightList {
 };
 #elif NUM_LIGHTS > 0
 uniform vec4 u_lights[3 * NUM_LIGHTS];
+#endif
+#ifdef LIGHT_SHADOWS
+#include "../light_shadows/light_shadows.glsl"
 #endif
 #if defined(LIGHT_CLUSTERS)
 // Per cluster (offset, count) into the same array, then the lists (lights/clusters.rs).
@@ -49,6 +53,11 @@ vec3 punctual_light(int i, vec3 p, vec3 n, vec3 v, vec3 albedo, float rough, flo
     vec4 s = u_lights[3 * i + 2];
     float t = clamp(dot(-l, s.xyz) + s.w, 0.0, 1.0);
     att *= t * t;
+#endif
+#ifdef LIGHT_SHADOWS
+    if (att > 0.0) {
+        att *= light_shadow(i, a.xyz, p, n, l, sqrt(d2));
+    }
 #endif
     return att * b.rgb * light_contribution(n, v, l, albedo, rough, metal);
 }

@@ -40,6 +40,7 @@ use crate::scene::{DrawGroup, GpuScene, MaterialFeatures};
 use crate::ao::Ao;
 use crate::features::FeatureSet;
 use crate::ibl::ImageLighting;
+use crate::light_shadows::LightShadows;
 use crate::lights::{FrameLights, SceneLights};
 use crate::shadow::{ShadowMap, ShadowSource};
 use crate::Result;
@@ -66,6 +67,8 @@ pub mod units {
     pub const EMISSIVE: u32 = 9;
     /// Occlusion map.
     pub const OCCLUSION: u32 = 10;
+    /// Spot and point shadows' atlas.
+    pub const LIGHT_SHADOWS: u32 = 11;
 }
 
 /// What one lit frame needs besides the geometry.
@@ -87,12 +90,14 @@ pub struct Frame<'a> {
     pub ibl: Option<&'a crate::ibl::Ibl>,
     /// How the scene's point and spot lights are shaded ([`FrameLights::Direct`] by default).
     pub lights: FrameLights<'a>,
+    /// Spot and point shadows ([`LightShadows::render`] for this view), when some light casts.
+    pub light_shadows: Option<&'a LightShadows>,
 }
 
 impl<'a> Frame<'a> {
     /// A frame with no ambient occlusion and no depth prepass.
     pub fn new(scene: &'a Scene, camera: &'a Camera, shadow: Option<&'a dyn ShadowSource>) -> Frame<'a> {
-        Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None, lights: FrameLights::Direct }
+        Frame { scene, camera, shadow, ao: None, depth_prepass: false, ibl: None, lights: FrameLights::Direct, light_shadows: None }
     }
 
     /// `self` with what the scene features that ran this frame made for the lit pass: the
@@ -101,6 +106,9 @@ impl<'a> Frame<'a> {
     /// lights feature did not run).
     pub fn with_features(mut self, features: &'a FeatureSet) -> Frame<'a> {
         self.lights = features.get::<SceneLights>().map_or(FrameLights::None, SceneLights::frame_lights);
+        if let Some(s) = features.get::<LightShadows>() {
+            self.light_shadows = Some(s);
+        }
         if let Some(s) = features.get::<ShadowMap>() {
             self.shadow = Some(s);
         }
@@ -121,6 +129,8 @@ struct SceneVariant {
     sun: bool,
     lights: LightVariant,
     shadow: Vec<(&'static str, String)>,
+    /// The spot and point shadows' defines; empty without.
+    light_shadows: Vec<(&'static str, String)>,
     /// The ambient term reads the AO texture.
     ao: bool,
     /// The environment's defines ([`crate::ibl::Ibl::defines`]); empty without IBL.
@@ -221,7 +231,12 @@ impl Pbr {
             Some(i) if lit => i.defines(),
             _ => Vec::new(),
         };
-        SceneVariant { lit, sun, lights, shadow, ao: lit && frame.ao.is_some(), ibl, display }
+        let casting = !matches!(lights, LightVariant::Direct { count: 0, .. });
+        let light_shadows = match frame.light_shadows {
+            Some(s) if casting && self.settings.shadows => s.defines(),
+            _ => Vec::new(),
+        };
+        SceneVariant { lit, sun, lights, light_shadows, shadow, ao: lit && frame.ao.is_some(), ibl, display }
     }
 
     /// The lights [`FrameLights::Direct`] shades: the scene's first `max_point_lights`.
@@ -252,6 +267,7 @@ impl Pbr {
             defines.push(("HAS_SUN", String::new()));
         }
         defines.extend(light_defines(scene.lights));
+        defines.extend(scene.light_shadows.iter().cloned());
         if scene.ao {
             defines.push(("HAS_AO", String::new()));
         }
@@ -395,6 +411,9 @@ fn set_frame_uniforms(p: &Program, frame: &Frame, key: &SceneVariant, direct: &[
     }
     if let (LightVariant::Buffer { .. }, FrameLights::Buffer(b)) = (key.lights, frame.lights) {
         b.set_uniforms(p);
+    }
+    if let (false, Some(s)) = (key.light_shadows.is_empty(), frame.light_shadows) {
+        s.bind_uniforms(p, units::LIGHT_SHADOWS);
     }
     if !key.shadow.is_empty() {
         if let Some(s) = frame.shadow {

@@ -276,8 +276,9 @@ impl ShadowMap {
     /// must be bound. When the map is inactive the visibility is 0 (no sun light).
     pub fn bind_uniforms(&self, program: &Program, texture_unit: u32) {
         let tex = self.depth_texture();
-        tex.set_depth_compare(true);
+        // Bound first: set_depth_compare binds to the active unit, which is then this one.
         tex.bind(texture_unit);
+        tex.set_depth_compare(true);
         program.set_i32("u_shadow_map", texture_unit as i32);
         let (w, h) = self.layout.size();
         program.set_vec2("u_shadow_texel", glam::Vec2::new(1.0 / w as f32, 1.0 / h as f32));
@@ -311,7 +312,7 @@ impl ShadowSource for ShadowMap {
     }
 }
 
-fn create_atlas(ctx: &Context, layout: AtlasLayout) -> Result<Framebuffer> {
+pub(crate) fn create_atlas(ctx: &Context, layout: AtlasLayout) -> Result<Framebuffer> {
     let (w, h) = layout.size();
     let desc = TextureDesc {
         filter: Filter::Linear,

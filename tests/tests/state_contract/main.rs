@@ -254,7 +254,7 @@ fn lit_scene() -> Scene {
         range: 6.0,
         inner_cone: 0.3,
         outer_cone: 0.5,
-        shadows: false,
+        shadows: true,
     });
     s
 }
