@@ -92,7 +92,8 @@ impl Preset {
 }
 
 impl Preset {
-    /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`,
+    /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`
+    /// (the sun's and the lights' maps),
     /// `--ao-radius`, `--ao-falloff`, and the benchmark scene's shadow-map size.
     pub fn feature_options(&mut self, args: &Args) {
         if let Some(ibl) = self.scene.get_mut::<IblSettings>() {
@@ -104,6 +105,9 @@ impl Preset {
                 // The benchmark scene is specified with 2048² shadow maps (per cascade).
                 shadow.map_size = if shadow.cascades == 1 { 2048 } else { 4096 };
             }
+        }
+        if let Some(light) = self.scene.get_mut::<glfx_effects::light_shadows::LightShadowSettings>() {
+            light.cache = args.static_shadows;
         }
         if let Some(ao) = self.scene.get_mut::<AoSettings>() {
             ao.radius = args.ao_radius.unwrap_or(ao.radius);

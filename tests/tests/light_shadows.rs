@@ -54,17 +54,18 @@ fn scenes() -> Vec<(&'static str, Scene)> {
     box_on_plane.spot_lights.push(spot(Vec3::new(2.2, 3.5, 1.2), Vec3::new(-0.55, -1.0, -0.45), 0.75));
     let mut open_box = base(cam(Vec3::new(2.5, 4.5, 4.0), Vec3::new(0.0, 0.3, 0.0)));
     for (c, size) in [
-        (Vec3::new(0.0, 0.5, -1.0), Vec3::new(2.1, 1.0, 0.1)),
-        (Vec3::new(0.0, 0.5, 1.0), Vec3::new(2.1, 1.0, 0.1)),
-        (Vec3::new(-1.0, 0.5, 0.0), Vec3::new(0.1, 1.0, 2.1)),
-        (Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.1, 1.0, 2.1)),
+        (Vec3::new(0.0, 0.4, -1.0), Vec3::new(2.1, 0.8, 0.1)),
+        (Vec3::new(0.0, 0.4, 1.0), Vec3::new(2.1, 0.8, 0.1)),
+        (Vec3::new(-1.0, 0.4, 0.0), Vec3::new(0.1, 0.8, 2.1)),
+        (Vec3::new(1.0, 0.4, 0.0), Vec3::new(0.1, 0.8, 2.1)),
     ] {
         cube(&mut open_box, c, size);
     }
     open_box.point_lights.push(PointLight {
         falloff: Falloff::InverseSquare,
         shadows: true,
-        ..PointLight::smooth(Vec3::new(0.25, 0.6, 0.15), Vec3::ONE, 6.0, 15.0)
+        // Inside the walls, above their rim: the walls shadow a band of ground around them.
+        ..PointLight::smooth(Vec3::new(0.25, 1.5, 0.15), Vec3::ONE, 6.0, 15.0)
     });
     let mut pole = base(cam(Vec3::new(0.0, 4.0, 5.0), Vec3::new(0.0, 0.3, -0.5)));
     add(&mut pole, primitives::cylinder(0.03, 2.0, 12), Mat4::from_translation(Vec3::new(0.0, 1.0, 0.0)));
@@ -150,18 +151,32 @@ fn trace_of(scene: &Scene) -> TraceScene {
     TraceScene::new(&instances)
 }
 
-/// Misclassified fraction per scene (rows, as [`scenes`]) and preset (LOW, HIGH), measured on
-/// llvmpipe at 160²; asserted within 10× (a measured 0 as ≤ 0.1%).
-const MEASURED: [[f64; 2]; 4] = [[0.00111, 0.00060], [0.0, 0.0], [0.00158, 0.00068], [0.00101, 0.00108]];
+/// Misclassified fraction per scene (rows, as [`scenes`]) and preset (LOW to ULTRA), measured
+/// on llvmpipe at 160²; asserted within 10× (a measured 0 as ≤ 0.1%).
+const MEASURED: [[f64; 4]; 4] = [
+    [0.00111, 0.00060, 0.00060, 0.00034],
+    [0.0157, 0.0073, 0.0081, 0.0039],
+    [0.00158, 0.00090, 0.00068, 0.00030],
+    [0.00101, 0.00108, 0.00108, 0.00022],
+]; 4] = [
+    [0.00111, 0.001, 0.00060, 0.001],
+    [0.05, 0.05, 0.05, 0.05],
+    [0.00158, 0.001, 0.00068, 0.001],
+    [0.00101, 0.001, 0.00108, 0.001],
+];
 
 #[test]
 fn shadows_match_ray_cast_visibility() {
     with_gl(|ctx| {
         for (k, (name, scene)) in scenes().iter().enumerate() {
             let trace = trace_of(scene);
-            for (p, (preset, settings)) in
-                [("low", LightShadowSettings::LOW), ("high", LightShadowSettings::HIGH)].iter().enumerate()
-            {
+            let presets = [
+                ("low", LightShadowSettings::LOW),
+                ("medium", LightShadowSettings::MEDIUM),
+                ("high", LightShadowSettings::HIGH),
+                ("ultra", LightShadowSettings::ULTRA),
+            ];
+            for (p, (preset, settings)) in presets.iter().enumerate() {
                 let (with, without) = frames(ctx, scene, settings);
                 let (frac, lit, seam_frac, seams) = misclassified(scene, &trace, &with, &without);
                 println!(

@@ -307,6 +307,12 @@ fn the_packed_form_is_what_the_shader_reads() {
     assert_eq!(p[1].w, 0.0, "the inverse square has no +1");
     assert_eq!(p[4].w, 1.0, "the smooth falloff has its +1");
     assert_eq!(p[5], Vec4::W, "a point light's cone term is 1");
+    let casting = glfx_effects::lights::pack(&[PointLight {
+        shadows: true,
+        ..PointLight::smooth(Vec3::ONE, Vec3::ONE, 2.0, 5.0)
+    }
+    .punctual()]);
+    assert_eq!(casting[0].w, -0.2, "a caster's 1/range is negated");
     let c = l.cone.unwrap();
     assert!((p[2].truncate() - Vec3::NEG_Y * c.scale).length() < 1e-6 && p[2].w == c.offset);
 }

@@ -118,7 +118,7 @@ impl LightShadows {
                 faces_table.extend([m.x_axis, m.y_axis, m.z_axis, m.w_axis, layout.clamp_rect(slot)]);
             }
             let key = RowKey { light, packed: pack_key(&lights[light]), revision: gpu.revision() };
-            if self.rows[row].as_ref() != Some(&key) {
+            if !self.settings.cache || self.rows[row].as_ref() != Some(&key) {
                 self.draw_row(gpu, &faces, first, &layout);
                 self.rows[row] = Some(key);
             }

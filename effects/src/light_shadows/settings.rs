@@ -19,12 +19,15 @@ pub struct LightShadowSettings {
     pub normal_offset: f32,
     /// The lookup's offset toward the light, in texels, `[0, 8]`. Default 1.
     pub depth_offset: f32,
+    /// Keep a caster's faces while its light, its slot and the scene's geometry stay the same.
+    /// Default true; off, every face is redrawn every frame (a dynamic scene's cost).
+    pub cache: bool,
 }
 
 impl LightShadowSettings {
     /// 256² faces, 2 casters, one bilinear tap.
     pub const LOW: LightShadowSettings =
-        LightShadowSettings { tile: 256, budget: 2, pcf: 1, normal_offset: 1.5, depth_offset: 1.0 };
+        LightShadowSettings { tile: 256, budget: 2, pcf: 1, normal_offset: 1.5, depth_offset: 1.0, cache: true };
     /// 512² faces, 4 casters, 2×2 taps.
     pub const MEDIUM: LightShadowSettings = LightShadowSettings { tile: 512, budget: 4, pcf: 2, ..Self::LOW };
     /// 512² faces, 4 casters, 3×3 taps (the default).

@@ -1,5 +1,5 @@
 // Point and spot lights in one form (lights/mod.rs packs them), three vec4s per light:
-//   a = (position, 1 / range; 0 when unbounded)
+//   a = (position, 1 / range; 0 when unbounded; negated when the light casts shadows)
 //   b = (colour * intensity, c)           c = 1: Karis' smooth falloff, 0: KHR's inverse square
 //   s = (axis * cone scale, cone offset)  read only with SPOT_LIGHTS
 // attenuation = saturate(1 - (d / range)^4)^2 / max(d^2 + c, MIN_DISTANCE^2)
@@ -55,7 +55,7 @@ vec3 punctual_light(int i, vec3 p, vec3 n, vec3 v, vec3 albedo, float rough, flo
     att *= t * t;
 #endif
 #ifdef LIGHT_SHADOWS
-    if (att > 0.0) {
+    if (att > 0.0 && a.w < 0.0) {
         att *= light_shadow(i, a.xyz, p, n, l, sqrt(d2));
     }
 #endif

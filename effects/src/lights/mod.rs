@@ -56,12 +56,20 @@ pub enum FrameLights<'a> {
     Buffer(&'a LightBuffer),
 }
 
-/// Three `vec4`s per light, as `lights.glsl` reads them.
+/// Three `vec4`s per light, as `lights.glsl` reads them (a caster's `1/range` negated).
 pub fn pack(lights: &[Punctual]) -> Vec<Vec4> {
     let mut out = Vec::with_capacity(3 * lights.len());
     for l in lights {
         let inv_range = if l.range.is_finite() { 1.0 / l.range } else { 0.0 };
-        out.push(l.position.extend(inv_range));
+        // A light that casts has its 1/range negated (the falloff squares it): the lit pass then
+        // reads its shadow, and skips the lookup for every other light. An unbounded one gets a
+        // negative whose square is 0 in f32.
+        let w = match (l.shadows, inv_range > 0.0) {
+            (false, _) => inv_range,
+            (true, true) => -inv_range,
+            (true, false) => -1e-30,
+        };
+        out.push(l.position.extend(w));
         out.push(l.radiance.extend(l.falloff.distance_offset()));
         out.push(match l.cone {
             Some(c) => (c.axis * c.scale).extend(c.offset),
