@@ -152,18 +152,13 @@ fn trace_of(scene: &Scene) -> TraceScene {
 }
 
 /// Misclassified fraction per scene (rows, as [`scenes`]) and preset (LOW to ULTRA), measured
-/// on llvmpipe at 160²; asserted within 10× (a measured 0 as ≤ 0.1%).
+/// on llvmpipe at 160²; asserted within 10×.
 const MEASURED: [[f64; 4]; 4] = [
     [0.00111, 0.00060, 0.00060, 0.00034],
     [0.0157, 0.0073, 0.0081, 0.0039],
     [0.00158, 0.00090, 0.00068, 0.00030],
     [0.00101, 0.00108, 0.00108, 0.00022],
-]; 4] = [
-    [0.00111, 0.001, 0.00060, 0.001],
-    [0.05, 0.05, 0.05, 0.05],
-    [0.00158, 0.001, 0.00068, 0.001],
-    [0.00101, 0.001, 0.00108, 0.001],
-];
+]
 
 #[test]
 fn shadows_match_ray_cast_visibility() {
