@@ -86,10 +86,13 @@ fn add_street_lamp(s: &mut Scene, foot: Vec3) {
     s.add_draw(pole, steel, Mat4::from_translation(foot + Vec3::Y * 1.6));
     let head = s.add_mesh(primitives::cube(1.0));
     let bulb = emissive(s, "lamp-bulb", Vec3::new(6.0, 4.6, 3.0));
-    s.add_draw(head, steel, trs(foot + Vec3::Y * 3.25, Quat::IDENTITY, Vec3::new(0.35, 0.08, 0.35)));
-    s.add_draw(head, bulb, trs(foot + Vec3::Y * 3.19, Quat::IDENTITY, Vec3::new(0.22, 0.04, 0.22)));
+    // An arm carries the head clear of the pole, so the pole does not shadow its own lamp.
+    let arm = Vec3::new(0.5, 0.0, 0.0);
+    s.add_draw(head, steel, trs(foot + arm * 0.5 + Vec3::Y * 3.2, Quat::IDENTITY, Vec3::new(0.55, 0.05, 0.05)));
+    s.add_draw(head, steel, trs(foot + arm + Vec3::Y * 3.25, Quat::IDENTITY, Vec3::new(0.35, 0.08, 0.35)));
+    s.add_draw(head, bulb, trs(foot + arm + Vec3::Y * 3.19, Quat::IDENTITY, Vec3::new(0.22, 0.04, 0.22)));
     s.spot_lights.push(SpotLight {
-        position: foot + Vec3::Y * 3.15,
+        position: foot + Vec3::new(0.5, 3.14, 0.0),
         direction: Vec3::NEG_Y,
         color: Vec3::new(1.0, 0.8, 0.55),
         intensity: 25.0,
