@@ -92,7 +92,7 @@ fn add_street_lamp(s: &mut Scene, foot: Vec3) {
     s.add_draw(head, steel, trs(foot + arm + Vec3::Y * 3.25, Quat::IDENTITY, Vec3::new(0.35, 0.08, 0.35)));
     s.add_draw(head, bulb, trs(foot + arm + Vec3::Y * 3.19, Quat::IDENTITY, Vec3::new(0.22, 0.04, 0.22)));
     s.spot_lights.push(SpotLight {
-        position: foot + Vec3::new(0.5, 3.14, 0.0),
+        position: foot + Vec3::new(0.5, 3.13, 0.0),
         direction: Vec3::NEG_Y,
         color: Vec3::new(1.0, 0.8, 0.55),
         intensity: 25.0,
