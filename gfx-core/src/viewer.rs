@@ -77,3 +77,39 @@ fn framed(add: impl FnOnce(&mut Scene), aspect: f32, fail: &dyn Fn(String) -> Co
     s.validate().map_err(|e| fail(e.to_string()))?;
     Ok(s)
 }
+
+/// The benchmark scene, `glfx --scene spheres`: 7 × 7 spheres (roughness 0 to 1 left to right,
+/// metallic 0 to 1 front to back) on a grey ground under a high sun. Keep it exactly as
+/// specified: it is the standard for comparisons (the peer renders the same).
+pub fn spheres(aspect: f32) -> Scene {
+    let cam = Camera::looking_at(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, 60f32.to_radians(), aspect, 0.1, 100.0);
+    let mut s = Scene::new(cam);
+    // Full detail is the specified 64 x 32; the coarser levels are for the LOD presets.
+    let sphere = s.add_mesh_with_lods(crate::lod::uv_sphere_levels(0.4, 64, 32));
+    let material = |name: String, albedo: Vec3, roughness: f32, metallic: f32| Material {
+        name,
+        albedo,
+        roughness,
+        metallic,
+        ..Material::default()
+    };
+    for row in 0..7 {
+        for col in 0..7 {
+            let roughness = (col as f32 / 6.0).max(crate::brdf::MIN_PERCEPTUAL_ROUGHNESS);
+            let m = s.add_material(material(
+                format!("sphere-{row}-{col}"),
+                Vec3::new(0.8, 0.3, 0.2),
+                roughness,
+                row as f32 / 6.0,
+            ));
+            let pos = Vec3::new(col as f32 - 3.0, 0.4, row as f32 - 3.0);
+            s.add_draw(sphere, m, Mat4::from_translation(pos));
+        }
+    }
+    let ground = s.add_mesh(primitives::plane(20.0, 20.0, 1, 1.0));
+    let gm = s.add_material(material("ground".into(), Vec3::splat(0.5), 0.8, 0.0));
+    s.add_draw(ground, gm, Mat4::IDENTITY);
+    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
+    s.ambient = Vec3::splat(0.1);
+    s
+}

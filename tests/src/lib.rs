@@ -13,6 +13,7 @@ pub mod compare;
 pub mod gltf_write;
 pub mod half;
 pub mod ibl_reference;
+pub mod path_tracer;
 pub mod quad;
 pub mod raytrace;
 pub mod test_models;

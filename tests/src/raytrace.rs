@@ -14,6 +14,13 @@ pub struct Hit {
     pub position: Vec3,
     /// The triangle's geometric (face) normal, unit, turned to face the ray origin.
     pub normal: Vec3,
+    /// Which instance (index into [`TraceScene::new`]'s list) and which of its mesh's
+    /// triangles (index into `MeshData::triangles`).
+    pub instance: u32,
+    /// See [`Hit::instance`].
+    pub triangle: u32,
+    /// Barycentric weights of the triangle's second and third corners at the hit.
+    pub uv: glam::Vec2,
 }
 
 /// One triangle kept as a vertex and two edges, the form Möller–Trumbore wants.
@@ -25,10 +32,10 @@ struct Triangle {
 }
 
 impl Triangle {
-    /// Ray parameter of the hit with `t > 0`, or `None`. Edges and vertices count as inside,
-    /// so a ray through a shared edge of two triangles cannot slip between them.
+    /// Ray parameter and barycentrics of the hit with `t > 0`, or `None`. Edges and vertices
+    /// count as inside, so a ray through a shared edge of two triangles cannot slip between them.
     #[inline]
-    fn intersect(&self, origin: Vec3, dir: Vec3) -> Option<f32> {
+    fn intersect(&self, origin: Vec3, dir: Vec3) -> Option<(f32, f32, f32)> {
         let p = dir.cross(self.e2);
         let det = self.e1.dot(p);
         if det == 0.0 || !det.is_finite() {
@@ -46,7 +53,7 @@ impl Triangle {
             return None;
         }
         let t = self.e2.dot(q) * inv_det;
-        (t > 0.0).then_some(t)
+        (t > 0.0).then_some((t, u, v))
     }
 
     fn centroid(&self) -> Vec3 {
@@ -132,6 +139,8 @@ const MAX_LEAF: usize = 8;
 #[derive(Clone, Debug)]
 pub struct TraceScene {
     tris: Vec<Triangle>,
+    /// Each triangle's (instance, triangle), in the BVH's order.
+    ids: Vec<(u32, u32)>,
     nodes: Vec<Node>,
 }
 
@@ -139,17 +148,18 @@ impl TraceScene {
     /// Collects the triangles of every `(mesh, model matrix)` instance in world space and builds
     /// the BVH. Triangles with an out-of-range index or a non-finite corner are skipped.
     pub fn new(instances: &[(&MeshData, Mat4)]) -> TraceScene {
-        let mut tris = Vec::new();
-        for (mesh, model) in instances {
+        let (mut tris, mut ids) = (Vec::new(), Vec::new());
+        for (k, (mesh, model)) in instances.iter().enumerate() {
             let world: Vec<Vec3> = mesh.positions.iter().map(|p| model.transform_point3(*p)).collect();
-            for [a, b, c] in mesh.triangles() {
+            for (t, [a, b, c]) in mesh.triangles().enumerate() {
                 let (Some(&a), Some(&b), Some(&c)) = (world.get(a), world.get(b), world.get(c)) else { continue };
                 if a.is_finite() && b.is_finite() && c.is_finite() {
                     tris.push(Triangle { v0: a, e1: b - a, e2: c - a });
+                    ids.push((k as u32, t as u32));
                 }
             }
         }
-        let mut scene = TraceScene { tris, nodes: Vec::new() };
+        let mut scene = TraceScene { tris, ids, nodes: Vec::new() };
         scene.build();
         scene
     }
@@ -167,7 +177,7 @@ impl TraceScene {
             return None;
         }
         let inv_dir = safe_recip(dir);
-        let mut best = (t_max, usize::MAX);
+        let mut best = (t_max, usize::MAX, 0.0, 0.0);
         let mut stack = [0u32; MAX_DEPTH + 2];
         let mut top = 0;
         if self.nodes[0].entry(origin, inv_dir, t_max) < f32::INFINITY {
@@ -179,9 +189,9 @@ impl TraceScene {
             if node.count > 0 {
                 let range = node.first as usize..(node.first + node.count) as usize;
                 for i in range {
-                    if let Some(t) = self.tris[i].intersect(origin, dir) {
+                    if let Some((t, u, v)) = self.tris[i].intersect(origin, dir) {
                         if t < best.0 {
-                            best = (t, i);
+                            best = (t, i, u, v);
                         }
                     }
                 }
@@ -201,7 +211,7 @@ impl TraceScene {
                 top += 1;
             }
         }
-        (best.1 != usize::MAX).then(|| self.hit(best.1, best.0, origin, dir))
+        (best.1 != usize::MAX).then(|| self.hit(best, origin, dir))
     }
 
     /// [`intersect`](Self::intersect) by testing every triangle: slow, for checking the BVH.
@@ -209,21 +219,22 @@ impl TraceScene {
         if !origin.is_finite() || !dir.is_finite() || dir == Vec3::ZERO {
             return None;
         }
-        let mut best = (t_max, usize::MAX);
+        let mut best = (t_max, usize::MAX, 0.0, 0.0);
         for (i, tri) in self.tris.iter().enumerate() {
-            if let Some(t) = tri.intersect(origin, dir) {
+            if let Some((t, u, v)) = tri.intersect(origin, dir) {
                 if t < best.0 {
-                    best = (t, i);
+                    best = (t, i, u, v);
                 }
             }
         }
-        (best.1 != usize::MAX).then(|| self.hit(best.1, best.0, origin, dir))
+        (best.1 != usize::MAX).then(|| self.hit(best, origin, dir))
     }
 
-    fn hit(&self, tri: usize, t: f32, origin: Vec3, dir: Vec3) -> Hit {
+    fn hit(&self, (t, tri, u, v): (f32, usize, f32, f32), origin: Vec3, dir: Vec3) -> Hit {
         let n = self.tris[tri].e1.cross(self.tris[tri].e2).normalize_or_zero();
         let normal = if n.dot(dir) > 0.0 { -n } else { n };
-        Hit { t, position: origin + dir * t, normal }
+        let (instance, triangle) = self.ids[tri];
+        Hit { t, position: origin + dir * t, normal, instance, triangle, uv: glam::Vec2::new(u, v) }
     }
 
     /// Builds the BVH over `tris`, reordering them so every leaf's triangles are contiguous.
@@ -238,6 +249,7 @@ impl TraceScene {
         let input = BuildInput { centroids: &centroids, bounds: &bounds };
         input.build_node(&mut nodes, 0, &mut order, 0, 0);
         self.tris = order.iter().map(|&i| self.tris[i as usize]).collect();
+        self.ids = order.iter().map(|&i| self.ids[i as usize]).collect();
         self.nodes = nodes;
     }
 }

@@ -89,31 +89,9 @@ fn trs(t: Vec3, r: Quat, s: Vec3) -> Mat4 {
     Mat4::from_scale_rotation_translation(s, r, t)
 }
 
-/// The benchmark scene. Keep it exactly as specified: it is the standard for comparisons.
+/// The benchmark scene (`glfx_core::viewer::spheres`, where the tests build it too).
 pub fn spheres(aspect: f32) -> Scene {
-    let mut s = Scene::new(camera(Vec3::new(0.0, 4.0, 9.0), Vec3::ZERO, aspect));
-    // Full detail is the specified 64 x 32; the coarser levels are for the LOD presets.
-    let sphere = s.add_mesh_with_lods(glfx_core::lod::uv_sphere_levels(0.4, 64, 32));
-    for row in 0..7 {
-        for col in 0..7 {
-            let roughness = (col as f32 / 6.0).max(glfx_core::brdf::MIN_PERCEPTUAL_ROUGHNESS);
-            let m = scalar_material(
-                &mut s,
-                &format!("sphere-{row}-{col}"),
-                Vec3::new(0.8, 0.3, 0.2),
-                roughness,
-                row as f32 / 6.0,
-            );
-            let pos = Vec3::new(col as f32 - 3.0, 0.4, row as f32 - 3.0);
-            s.add_draw(sphere, m, Mat4::from_translation(pos));
-        }
-    }
-    let ground = s.add_mesh(primitives::plane(20.0, 20.0, 1, 1.0));
-    let gm = scalar_material(&mut s, "ground", Vec3::splat(0.5), 0.8, 0.0);
-    s.add_draw(ground, gm, Mat4::IDENTITY);
-    s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
-    s.ambient = Vec3::splat(0.1);
-    s
+    glfx_core::viewer::spheres(aspect)
 }
 
 /// A single lit cube (rotated by the demo each tick).

@@ -1,0 +1,159 @@
+//! The whole lit frame against the path tracer (`glfx_tests::path_tracer`): the tracer's own
+//! convergence and energy (a white furnace), then each preset's mean error in linear radiance
+//! on the benchmark scene `spheres` (lit as it is: the sun with its shadow map, the baked sky's
+//! image-based lighting), over all pixels and per object, and what each approximation costs.
+
+use glam::Vec3;
+use glfx_core::{primitives, Camera, Material, Scene};
+use glfx_effects::features::{Environment as FeatureEnvironment, FeatureSet, SceneFeatures, SceneFrame, SceneSettings};
+use glfx_effects::hdr::{HdrFormat, HdrTarget};
+use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
+use glfx_effects::post::Quality;
+use glfx_effects::scene::GpuScene;
+use glfx_effects::sky::Sky;
+use glfx_tests::path_tracer::{luminance, Environment, Image, PathTracer, Settings};
+use glfx_tests::with_gl_sized;
+
+const W: u32 = 128;
+const H: u32 = 72;
+
+/// The lit frame (no post, no sky: geometry only) with the scene features `on` at `quality`,
+/// linear HDR (RGBA16F), bottom row first.
+fn gpu_frame(ctx: &glfx_gl::Context, scene: &Scene, on: SceneFeatures, quality: Quality) -> Vec<Vec3> {
+    let gpu = GpuScene::new(ctx, scene).unwrap();
+    let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+    let sky = Sky::new(ctx).unwrap();
+    let hdr = HdrTarget::new(ctx, (W, H), HdrFormat::Rgba16f).unwrap();
+    let mut set = FeatureSet::new(ctx, (W, H));
+    set.begin(on, &SceneSettings::preset(quality)).unwrap();
+    let camera = &scene.camera;
+    let sun = scene.sun.filter(|s| s.is_above_horizon());
+    let frame = SceneFrame {
+        gpu: &gpu,
+        scene,
+        camera,
+        jittered: camera,
+        sun,
+        depth: None,
+        sky: &sky,
+        environment: &FeatureEnvironment::Sky,
+    };
+    set.prepare(&frame, None).unwrap();
+    hdr.clear();
+    pbr.render(&gpu, &Frame::new(scene, camera, None).with_features(&set), hdr.framebuffer()).unwrap();
+    assert_eq!(unsafe { glfx_gl::gl::GetError() }, 0);
+    hdr.framebuffer().read_rgba_f32(0).chunks(4).map(|p| Vec3::new(p[0], p[1], p[2])).collect()
+}
+
+/// `(mean |a - b| / mean b over the hit pixels, the same on the ground, mean over the other
+/// objects of each one's)`, in luminance.
+fn errors(a: &[Vec3], truth: &Image, ground: u32) -> (f64, f64, f64) {
+    let mut per = std::collections::BTreeMap::<u32, (f64, f64)>::new();
+    let (mut num, mut den) = (0.0, 0.0);
+    for ((got, want), inst) in a.iter().zip(&truth.pixels).zip(&truth.instance) {
+        let (Some(want), Some(inst)) = (want, inst) else { continue };
+        let (e, w) = (f64::from((luminance(*got) - luminance(*want)).abs()), f64::from(luminance(*want)));
+        num += e;
+        den += w;
+        let o = per.entry(*inst).or_default();
+        o.0 += e;
+        o.1 += w;
+    }
+    let rel = |(e, w): (f64, f64)| if w > 0.0 { e / w } else { 0.0 };
+    let ground_err = per.get(&ground).copied().map_or(0.0, rel);
+    let others: Vec<f64> = per.iter().filter(|(k, _)| **k != ground).map(|(_, v)| rel(*v)).collect();
+    (num / den.max(1e-12), ground_err, others.iter().sum::<f64>() / others.len().max(1) as f64)
+}
+
+fn trace(scene: &Scene, s: Settings) -> Image {
+    let pt = PathTracer::new(scene).unwrap();
+    pt.render(&scene.camera, (W, H), &s)
+}
+
+const FULL: Settings =
+    Settings { samples: 1024, bounces: 3, env_visibility: true, environment: Environment::Sky, seed: 1 };
+
+#[test]
+fn a_white_furnace_stays_white_and_the_tracer_converges() {
+    // A white rough dielectric sphere in a uniform environment of radiance 1, many bounces:
+    // what leaves it is what the BRDF conserves (Lambert's (1 - F) plus the specular lobe).
+    let mut s = Scene::new(Camera::looking_at(Vec3::new(0.0, 0.0, 3.0), Vec3::ZERO, 0.8, 1.0, 0.1, 10.0));
+    s.ambient = Vec3::ZERO;
+    let sphere = s.add_mesh(primitives::uv_sphere(1.0, 48, 24));
+    let m = s.add_material(Material { albedo: Vec3::ONE, roughness: 1.0, metallic: 0.0, ..Material::default() });
+    s.add_draw(sphere, m, glam::Mat4::IDENTITY);
+    let settings = Settings {
+        samples: 64,
+        bounces: 4,
+        env_visibility: true,
+        environment: Environment::Constant(Vec3::ONE),
+        seed: 3,
+    };
+    let img = PathTracer::new(&s).unwrap().render(&s.camera, (32, 32), &settings);
+    let lum: Vec<f32> = img.pixels.iter().flatten().map(|c| luminance(*c)).collect();
+    let mean = lum.iter().sum::<f32>() / lum.len() as f32;
+    println!("furnace: {} pixels, mean radiance {mean:.4}, relative error {:.4}", lum.len(), img.relative_error(0.01));
+    assert!(lum.len() > 400 && (0.93..=1.01).contains(&mean), "{mean}");
+    // Two seeds agree within their own error.
+    let other = PathTracer::new(&s).unwrap().render(&s.camera, (32, 32), &Settings { seed: 9, ..settings });
+    let diff: f32 = img
+        .pixels
+        .iter()
+        .zip(&other.pixels)
+        .filter_map(|(a, b)| Some((luminance(*a.as_ref()?) - luminance(*b.as_ref()?)).abs()))
+        .sum::<f32>()
+        / lum.len() as f32;
+    assert!(diff < 4.0 * img.relative_error(0.01) * mean, "seeds differ by {diff}");
+}
+
+#[test]
+fn each_preset_against_the_path_traced_frame() {
+    with_gl_sized(W, H, |ctx| {
+        let scene = glfx_core::viewer::spheres(W as f32 / H as f32);
+        let ground = (scene.items.len() - 1) as u32;
+        let truth = trace(&scene, FULL);
+        let as_px = |img: &Image| img.pixels.iter().map(|p| p.unwrap_or(Vec3::ZERO)).collect::<Vec<_>>();
+        // The truth's own noise: a second, independent trace against it.
+        let again = trace(&scene, Settings { seed: 2, ..FULL });
+        let (floor, floor_g, floor_o) = errors(&as_px(&again), &truth, ground);
+        println!(
+            "path tracer: {} samples, {} bounces, relative standard error {:.4}; two seeds differ by {:.2}% (ground {:.2}%, spheres {:.2}%)",
+            FULL.samples,
+            FULL.bounces,
+            truth.relative_error(0.01),
+            floor * 100.0,
+            floor_g * 100.0,
+            floor_o * 100.0
+        );
+        for n in [16, 64] {
+            let img = trace(&scene, Settings { samples: n, ..FULL });
+            println!("  at {n} samples: relative standard error {:.4}", img.relative_error(0.01));
+        }
+        assert!(floor < 0.01, "the reference is too noisy to judge by: {floor}");
+        let direct_env = trace(&scene, Settings { bounces: 0, ..FULL });
+        let no_visibility = trace(&scene, Settings { bounces: 0, env_visibility: false, ..FULL });
+        let (e, g, o) = errors(&as_px(&direct_env), &truth, ground);
+        println!("no interreflection: {:.2}% (ground {:.2}%, spheres {:.2}%)", e * 100.0, g * 100.0, o * 100.0);
+        let (e2, g2, o2) = errors(&as_px(&no_visibility), &direct_env, ground);
+        println!(
+            "the environment without visibility (vs with): {:.2}% (ground {:.2}%, spheres {:.2}%)",
+            e2 * 100.0,
+            g2 * 100.0,
+            o2 * 100.0
+        );
+        for (name, q) in
+            [("low", Quality::Low), ("medium", Quality::Medium), ("high", Quality::High), ("ultra", Quality::Ultra)]
+        {
+            let frame = gpu_frame(ctx, &scene, SceneFeatures::defaults(), q);
+            assert!(frame.iter().all(|c| c.is_finite()));
+            let (e, g, o) = errors(&frame, &truth, ground);
+            let (ev, _, _) = errors(&frame, &no_visibility, ground);
+            println!("{name}: {:.2}% of the path-traced radiance (ground {:.2}%, spheres {:.2}%); against the tracer's environment without visibility {:.2}%", e * 100.0, g * 100.0, o * 100.0, ev * 100.0);
+            // Measured on llvmpipe (1024 paths a pixel, the two seeds 0.79% apart): 2.5-2.6% from the
+            // truth at every preset, 0.76-0.87% from the tracer's version of the lit pass's own model
+            // (no interreflection, the environment without visibility), i.e. near the noise.
+            assert!(e <= 2.0 * 0.026, "{name}: {e} from the path-traced frame");
+            assert!(ev <= 3.0 * 0.0087 && ev < e, "{name}: {ev} from its own model");
+        }
+    });
+}
