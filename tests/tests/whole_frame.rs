@@ -8,7 +8,7 @@ use glfx_core::{primitives, Camera, Material, Scene};
 use glfx_effects::features::{Environment as FeatureEnvironment, FeatureSet, SceneFeatures, SceneFrame, SceneSettings};
 use glfx_effects::hdr::{HdrFormat, HdrTarget};
 use glfx_effects::pbr::{Frame, Pbr, PbrSettings};
-use glfx_effects::post::Quality;
+use glfx_effects::post::{Quality, SceneDepth};
 use glfx_effects::scene::GpuScene;
 use glfx_effects::sky::Sky;
 use glfx_tests::path_tracer::{luminance, Environment, Image, PathTracer, Settings};
@@ -28,19 +28,26 @@ fn gpu_frame(ctx: &glfx_gl::Context, scene: &Scene, on: SceneFeatures, quality: 
     set.begin(on, &SceneSettings::preset(quality)).unwrap();
     let camera = &scene.camera;
     let sun = scene.sun.filter(|s| s.is_above_horizon());
+    hdr.clear();
+    let prepass = FeatureSet::needs(on).depth_prepass;
+    if prepass {
+        pbr.render_depth(&gpu, &Frame::new(scene, camera, None), hdr.framebuffer()).unwrap();
+    }
+    let depth = prepass.then(|| SceneDepth::standard(hdr.depth()));
     let frame = SceneFrame {
         gpu: &gpu,
         scene,
         camera,
         jittered: camera,
         sun,
-        depth: None,
+        depth,
         sky: &sky,
         environment: &FeatureEnvironment::Sky,
     };
     set.prepare(&frame, None).unwrap();
-    hdr.clear();
-    pbr.render(&gpu, &Frame::new(scene, camera, None).with_features(&set), hdr.framebuffer()).unwrap();
+    let mut lit = Frame::new(scene, camera, None).with_features(&set);
+    lit.depth_prepass = prepass;
+    pbr.render(&gpu, &lit, hdr.framebuffer()).unwrap();
     assert_eq!(unsafe { glfx_gl::gl::GetError() }, 0);
     hdr.framebuffer().read_rgba_f32(0).chunks(4).map(|p| Vec3::new(p[0], p[1], p[2])).collect()
 }
@@ -154,6 +161,16 @@ fn each_preset_against_the_path_traced_frame() {
             // (no interreflection, the environment without visibility), i.e. near the noise.
             assert!(e <= 2.0 * 0.026, "{name}: {e} from the path-traced frame");
             assert!(ev <= 3.0 * 0.0087 && ev < e, "{name}: {ev} from its own model");
+        }
+        // AO stands in for the environment's visibility: measured 2.09% against 2.60% without.
+        let without_ao = errors(&gpu_frame(ctx, &scene, SceneFeatures::defaults(), Quality::High), &truth, ground).0;
+        for (name, q) in [("high + AO", Quality::High), ("ultra + AO", Quality::Ultra)] {
+            let frame = gpu_frame(ctx, &scene, SceneFeatures::defaults().set("ao", true).unwrap(), q);
+            let (e, g, o) = errors(&frame, &truth, ground);
+            let (ed, _, _) = errors(&frame, &direct_env, ground);
+            println!("{name}: {:.2}% (ground {:.2}%, spheres {:.2}%); against the environment with visibility, no interreflection {:.2}%", e * 100.0, g * 100.0, o * 100.0, ed * 100.0);
+            assert!(frame.iter().all(|c| c.is_finite()));
+            assert!(e < without_ao && e <= 2.0 * 0.021, "{name}: {e} (without AO {without_ao})");
         }
     });
 }
