@@ -103,7 +103,7 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--camera 1,2,nan,4,5", "--camera '1,2,nan,4,5': 'nan' is not a finite number"),
         ("--tick-rate 0", "--tick-rate '0': must be within (0, 10000] Hz"),
         ("--tick-rate nan", "--tick-rate 'nan': must be within (0, 10000] Hz"),
-        ("--scene moon", "--scene 'moon': unknown scene, expected default, spheres, cube or furnace"),
+        ("--scene moon", "--scene 'moon': unknown scene, expected default, spheres, cube, furnace or lights"),
         ("--preset extreme", "--preset 'extreme': unknown preset, expected low, medium, high or ultra"),
         ("--tonemap filmic", "--tonemap 'filmic': unknown tone mapper, expected exposure, reinhard, aces, agx"),
         ("--effects fog", "--effects 'fog': unknown effect, expected normal-maps"),
