@@ -6,16 +6,12 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use glam::{Mat4, Quat, Vec3};
 use glfx::cli::{Args, SceneName};
-use glfx_core::texgen::{self, Image8, TextureSet};
-use glfx_core::{
-    primitives, Camera, Material, MaterialId, PointLight, Scene, Sun, TextureDesc, TextureId, TextureSource,
-};
+use glfx_core::texgen::TextureSet;
+use glfx_core::viewer::{textured_material, TEXTURE_SIZE};
+use glfx_core::{primitives, Camera, Material, MaterialId, PointLight, Scene, Sun};
 
-/// Texture size of the procedural PBR sets.
-const TEXTURE_SIZE: u32 = 512;
-
-mod lights;
-pub use lights::{lights, lights_with};
+/// `--scene lights` (`glfx_core::viewer::lights`, where the tests build it too).
+pub use glfx_core::viewer::{lights, lights_with};
 
 /// Where [`assets_dir`] found the assets.
 #[derive(Clone, Debug)]
@@ -53,32 +49,6 @@ pub fn assets_dir() -> Result<Assets> {
 
 fn camera(position: Vec3, target: Vec3, aspect: f32) -> Camera {
     Camera::looking_at(position, target, 60f32.to_radians(), aspect, 0.1, 100.0)
-}
-
-fn texture(scene: &mut Scene, img: Image8, srgb: bool, label: String) -> TextureId {
-    let source = TextureSource::Rgba8 { width: img.width, height: img.height, pixels: img.pixels };
-    scene.add_texture(TextureDesc { source, srgb, label })
-}
-
-/// Adds one procedural texture set as a material.
-fn textured_material(scene: &mut Scene, set: TextureSet, size: u32) -> MaterialId {
-    let t = texgen::generate(set, size);
-    let name = set.name();
-    let albedo_map = Some(texture(scene, t.albedo, true, format!("{name}-albedo")));
-    let roughness_map = Some(texture(scene, t.roughness, false, format!("{name}-roughness")));
-    let metallic_map = Some(texture(scene, t.metallic, false, format!("{name}-metallic")));
-    let normal_map = Some(texture(scene, t.normal, false, format!("{name}-normal")));
-    scene.add_material(Material {
-        name: name.into(),
-        albedo: Vec3::ONE,
-        albedo_map,
-        roughness: 1.0,
-        roughness_map,
-        metallic: 1.0,
-        metallic_map,
-        normal_map,
-        ..Material::default()
-    })
 }
 
 fn scalar_material(scene: &mut Scene, name: &str, albedo: Vec3, roughness: f32, metallic: f32) -> MaterialId {

@@ -1,13 +1,24 @@
-//! A scene that shows one OBJ model: the camera frames its bounds, with a ground plane, a sun
-//! and a light at the eye. This is the demo's `--model`, here so that it can be tested and
-//! fuzzed without a GL context.
+//! The scenes that tests and the demo share, here so that they can be built, tested and
+//! fuzzed without a GL context:
+//! - [`model_scene`] and [`gltf_scene`]: one model, the camera framing its bounds, with a
+//!   ground plane, a sun and a light at the eye (the demo's `--model`);
+//! - [`spheres`]: the benchmark scene;
+//! - [`lights`]: the house at dusk with a street lamp, a lantern and a field of small lights
+//!   (the demo's `--scene lights`, and the whole-frame test's second scene).
 
 use std::path::Path;
 
 use crate::error::CoreError;
 use crate::obj::ObjModel;
-use crate::{primitives, Camera, Material, PointLight, Scene, Sun};
+use crate::texgen::{self, Image8, TextureSet};
+use crate::{primitives, Camera, Material, MaterialId, PointLight, Scene, Sun, TextureDesc, TextureId, TextureSource};
 use glam::{Mat4, Vec3};
+
+mod lights;
+pub use lights::{lights, lights_with};
+
+/// Texture size of the procedural PBR sets in the shared scenes.
+pub const TEXTURE_SIZE: u32 = 512;
 
 /// The largest model extent framed (1e15 units): beyond it the camera's depth range loses all
 /// precision in f32.
@@ -112,4 +123,30 @@ pub fn spheres(aspect: f32) -> Scene {
     s.sun = Some(Sun::new(Vec3::new(-0.5, -1.0, -0.3).normalize(), Vec3::ONE, 3.0));
     s.ambient = Vec3::splat(0.1);
     s
+}
+
+/// Adds one procedural texture set ([`texgen::generate`] at `size`) as a material named after it.
+pub fn textured_material(scene: &mut Scene, set: TextureSet, size: u32) -> MaterialId {
+    let t = texgen::generate(set, size);
+    let name = set.name();
+    let albedo_map = Some(texture(scene, t.albedo, true, format!("{name}-albedo")));
+    let roughness_map = Some(texture(scene, t.roughness, false, format!("{name}-roughness")));
+    let metallic_map = Some(texture(scene, t.metallic, false, format!("{name}-metallic")));
+    let normal_map = Some(texture(scene, t.normal, false, format!("{name}-normal")));
+    scene.add_material(Material {
+        name: name.into(),
+        albedo: Vec3::ONE,
+        albedo_map,
+        roughness: 1.0,
+        roughness_map,
+        metallic: 1.0,
+        metallic_map,
+        normal_map,
+        ..Material::default()
+    })
+}
+
+fn texture(scene: &mut Scene, img: Image8, srgb: bool, label: String) -> TextureId {
+    let source = TextureSource::Rgba8 { width: img.width, height: img.height, pixels: img.pixels };
+    scene.add_texture(TextureDesc { source, srgb, label })
 }

@@ -3,10 +3,10 @@
 //! ground, under a low sun.
 
 use glam::{Mat4, Quat, Vec3};
-use glfx_core::texgen::TextureSet;
-use glfx_core::{primitives, Falloff, Material, MaterialId, PointLight, Scene, SpotLight, Sun};
 
-use super::{camera, scalar_material, textured_material, trs, TEXTURE_SIZE};
+use super::{textured_material, TEXTURE_SIZE};
+use crate::texgen::TextureSet;
+use crate::{primitives, Camera, Falloff, Material, MaterialId, PointLight, Scene, SpotLight, Sun};
 
 /// The house's centre on the ground, and its outer size.
 const HOUSE: Vec3 = Vec3::new(-3.0, 0.0, -2.0);
@@ -25,7 +25,8 @@ pub fn lights(aspect: f32) -> Scene {
 /// The scene with `n` lights in all: the street lamp, then the lantern, then a field of `n - 2`
 /// (spaced as the default's, so the field grows with `n`). For the benchmark's light sweep.
 pub fn lights_with(aspect: f32, n: usize) -> Scene {
-    let mut s = Scene::new(camera(Vec3::new(4.0, 2.4, 6.5), Vec3::new(-1.5, 0.9, -1.2), aspect));
+    let eye = Vec3::new(4.0, 2.4, 6.5);
+    let mut s = Scene::new(Camera::looking_at(eye, Vec3::new(-1.5, 0.9, -1.2), 60f32.to_radians(), aspect, 0.1, 100.0));
     let pave = textured_material(&mut s, TextureSet::Pavement, TEXTURE_SIZE);
     let ground = s.add_mesh(primitives::plane(40.0, 40.0, 1, 10.0));
     s.add_draw(ground, pave, Mat4::IDENTITY);
@@ -81,7 +82,13 @@ fn add_house(s: &mut Scene, lantern: bool) {
 
 /// A pole with a lamp head, lit by a spot shining down.
 fn add_street_lamp(s: &mut Scene, foot: Vec3) {
-    let steel = scalar_material(s, "lamp-pole", Vec3::splat(0.25), 0.45, 1.0);
+    let steel = s.add_material(Material {
+        name: "lamp-pole".into(),
+        albedo: Vec3::splat(0.25),
+        roughness: 0.45,
+        metallic: 1.0,
+        ..Material::default()
+    });
     let pole = s.add_mesh(primitives::cylinder(0.05, 3.2, 16));
     s.add_draw(pole, steel, Mat4::from_translation(foot + Vec3::Y * 1.6));
     let head = s.add_mesh(primitives::cube(1.0));
@@ -132,4 +139,8 @@ fn emissive(s: &mut Scene, name: &str, emissive: Vec3) -> MaterialId {
         emissive,
         ..Material::default()
     })
+}
+
+fn trs(t: Vec3, r: Quat, s: Vec3) -> Mat4 {
+    Mat4::from_scale_rotation_translation(s, r, t)
 }
