@@ -10,9 +10,11 @@
 
 pub mod ao_reference;
 pub mod compare;
+pub mod flat_maps;
 pub mod gltf_write;
 pub mod half;
 pub mod ibl_reference;
+pub mod light_grid;
 pub mod path_tracer;
 pub mod quad;
 pub mod raytrace;

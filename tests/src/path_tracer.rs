@@ -6,13 +6,19 @@
 //! - The glTF BRDF the shaders use ([`glfx_core::brdf::evaluate_vectors`]).
 //! - The sun and the point and spot lights (their falloffs and cones,
 //!   [`glfx_core::punctual::Punctual::attenuation`]) by next-event estimation with a shadow ray;
-//!   every light is occluded (in the rasteriser only those that cast are).
+//!   every light is occluded (in the rasteriser only those that cast are), by what lies more
+//!   than [`LIGHT_BODY`] from it.
 //! - The environment (the baked sky without its disc, or a constant) by BRDF sampling: a
 //!   mixture of cosine and GGX half-vector sampling, weighted by the mixture's pdf.
 //! - [`Settings::bounces`] surfaces after the primary gather light (0: the environment only, no
 //!   interreflection); [`Settings::env_visibility`] off lets environment rays pass through
 //!   geometry (the lit pass's IBL without AO).
-//! - Material factors only: a scene with texture maps is refused, rather than traced wrong.
+//! - Material factors only: a scene with texture maps is refused, rather than traced wrong
+//!   ([`crate::flat_maps::flatten`] folds them into the factors).
+//! - Emissive surfaces light others where a path meets them (the lit pass's emission lights
+//!   nothing): the light sources are the punctual lights, their glowing beads only add.
+//! - The rows are split between the machine's cores; each pixel draws from its own stream, so
+//!   the image does not depend on how many.
 //!
 //! Convergence: each pixel keeps its samples' variance; [`Image::relative_error`] is the mean
 //! standard error over the mean.
@@ -23,6 +29,7 @@ use glfx_core::punctual::Punctual;
 use glfx_core::{Camera, MeshData, Scene, Sun};
 
 use crate::ao_reference::Rng;
+use crate::light_grid::LightGrid;
 use crate::raytrace::{Hit, TraceScene};
 
 /// What lights the scene besides its lights.
@@ -87,6 +94,7 @@ pub struct PathTracer<'a> {
     trace: TraceScene,
     normal_matrices: Vec<Mat3>,
     lights: Vec<Punctual>,
+    grid: LightGrid,
     sun: Option<Sun>,
 }
 
@@ -104,11 +112,13 @@ impl<'a> PathTracer<'a> {
         let normal_matrices =
             scene.items.iter().map(|it| Mat3::from_mat4(it.transform).inverse().transpose()).collect();
         let sun = scene.sun.filter(|s| s.is_above_horizon());
+        let lights: Vec<Punctual> = scene.punctual_lights().collect();
         Ok(PathTracer {
             scene,
             trace: TraceScene::new(&instances),
             normal_matrices,
-            lights: scene.punctual_lights().collect(),
+            grid: LightGrid::new(&lights),
+            lights,
             sun,
         })
     }
@@ -117,22 +127,37 @@ impl<'a> PathTracer<'a> {
     pub fn render(&self, camera: &Camera, size: (u32, u32), s: &Settings) -> Image {
         let n = (size.0 * size.1) as usize;
         let mut img = Image { size, pixels: vec![None; n], std_error: vec![0.0; n], instance: vec![None; n] };
-        let inv = camera.view_projection().inverse();
-        for y in 0..size.1 {
-            for x in 0..size.0 {
-                let ndc = Vec2::new((x as f32 + 0.5) / size.0 as f32, (y as f32 + 0.5) / size.1 as f32) * 2.0 - 1.0;
-                let a = inv.project_point3(ndc.extend(-1.0));
-                let b = inv.project_point3(ndc.extend(1.0));
-                let Some(hit) = self.trace.intersect(a, (b - a).normalize(), (b - a).length()) else { continue };
-                let i = (y * size.0 + x) as usize;
-                let mut rng = Rng::new(s.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
-                let (mean, err) = self.pixel(&hit, -(b - a).normalize(), s, &mut rng);
-                img.pixels[i] = Some(mean);
-                img.std_error[i] = err;
-                img.instance[i] = Some(hit.instance);
+        let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+        let rows_each = size.1.div_ceil(threads as u32).max(1) as usize;
+        let chunk = rows_each * size.0 as usize;
+        std::thread::scope(|scope| {
+            let parts =
+                img.pixels.chunks_mut(chunk).zip(img.std_error.chunks_mut(chunk)).zip(img.instance.chunks_mut(chunk));
+            for (k, ((pixels, errors), instances)) in parts.enumerate() {
+                scope.spawn(move || {
+                    for (j, ((p, e), inst)) in pixels.iter_mut().zip(errors).zip(instances).enumerate() {
+                        let i = k * chunk + j;
+                        if let Some((mean, err, hit)) = self.trace_pixel(camera, size, i, s) {
+                            (*p, *e, *inst) = (Some(mean), err, Some(hit));
+                        }
+                    }
+                });
             }
-        }
+        });
         img
+    }
+
+    /// Pixel `i`'s mean, its standard error and the instance its primary ray hit.
+    fn trace_pixel(&self, camera: &Camera, size: (u32, u32), i: usize, s: &Settings) -> Option<(Vec3, f32, u32)> {
+        let (x, y) = ((i % size.0 as usize) as f32, (i / size.0 as usize) as f32);
+        let inv = camera.view_projection().inverse();
+        let ndc = Vec2::new((x + 0.5) / size.0 as f32, (y + 0.5) / size.1 as f32) * 2.0 - 1.0;
+        let a = inv.project_point3(ndc.extend(-1.0));
+        let b = inv.project_point3(ndc.extend(1.0));
+        let hit = self.trace.intersect(a, (b - a).normalize(), (b - a).length())?;
+        let mut rng = Rng::new(s.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+        let (mean, err) = self.pixel(&hit, -(b - a).normalize(), s, &mut rng);
+        Some((mean, err, hit.instance))
     }
 
     /// A pixel's mean radiance and its standard error (luminance), from its primary hit.
@@ -191,7 +216,7 @@ impl<'a> PathTracer<'a> {
                 sum += sun.color * sun.intensity * f;
             }
         }
-        for light in &self.lights {
+        for light in self.grid.near(at.position).map(|i| &self.lights[i as usize]) {
             let att = light.attenuation(at.position);
             if att <= 0.0 {
                 continue;
@@ -199,8 +224,7 @@ impl<'a> PathTracer<'a> {
             let d = light.position - origin;
             let l = light.to_light(at.position, at.normal);
             let f = brdf(l);
-            if f != Vec3::ZERO
-                && self.trace.intersect(origin, d.normalize_or_zero(), d.length() * (1.0 - 1e-4)).is_none()
+            if f != Vec3::ZERO && self.trace.intersect(origin, d.normalize_or_zero(), d.length() - LIGHT_BODY).is_none()
             {
                 sum += light.radiance * att * f;
             }
@@ -233,6 +257,11 @@ impl<'a> PathTracer<'a> {
         }
     }
 }
+
+/// How far short of a punctual light its shadow ray stops (metres): the light's own glowing
+/// body (the lantern's 8 cm glass) encloses it and must not shadow it. The rasteriser's shadow
+/// pass does not see that body either: it culls the back faces a light sees from inside.
+const LIGHT_BODY: f32 = 0.1;
 
 /// The R3 sequence's increments (the plastic number's powers).
 const R3: [f32; 3] = [0.819_172_5, 0.671_043_6, 0.549_700_5];

@@ -1,7 +1,9 @@
 //! The whole lit frame against the path tracer (`glfx_tests::path_tracer`): the tracer's own
 //! convergence and energy (a white furnace), then each preset's mean error in linear radiance
 //! on the benchmark scene `spheres` (lit as it is: the sun with its shadow map, the baked sky's
-//! image-based lighting), over all pixels and per object, and what each approximation costs.
+//! image-based lighting), over all pixels and per object, and what each approximation costs;
+//! then the same on `--scene lights` (the house at dusk, its spot, its lantern and 256 field
+//! lights), its texture maps folded into its factors.
 
 use glam::Vec3;
 use glfx_core::{primitives, Camera, Material, Scene};
@@ -174,3 +176,82 @@ fn each_preset_against_the_path_traced_frame() {
         }
     });
 }
+
+/// Mean |a - b| / mean b (luminance) over the hit pixels of each material, by name.
+fn by_material(a: &[Vec3], truth: &Image, scene: &Scene) -> Vec<(String, f64)> {
+    let mut per = std::collections::BTreeMap::<String, (f64, f64)>::new();
+    for ((got, want), inst) in a.iter().zip(&truth.pixels).zip(&truth.instance) {
+        let (Some(want), Some(inst)) = (want, inst) else { continue };
+        let item = &scene.items[*inst as usize];
+        let mut name = scene.materials[item.material.0 as usize].name.clone();
+        if name.starts_with("field-") {
+            name = "field beads".into();
+        }
+        let o = per.entry(name).or_default();
+        o.0 += f64::from((luminance(*got) - luminance(*want)).abs());
+        o.1 += f64::from(luminance(*want));
+    }
+    per.into_iter().map(|(k, (e, w))| (k, if w > 0.0 { e / w } else { 0.0 })).collect()
+}
+
+#[test]
+fn the_lights_scene_against_the_path_traced_frame() {
+    with_gl_sized(W, H, |ctx| {
+        // Maps folded into the factors (glfx_tests::flat_maps): both renderers light the same
+        // flat materials, so the difference is light transport.
+        let textured = glfx_core::viewer::lights(W as f32 / H as f32);
+        let scene = glfx_tests::flat_maps::flatten(&textured).unwrap();
+        let settings = Settings { samples: LIGHTS_SAMPLES, bounces: 2, ..FULL };
+        let start = std::time::Instant::now();
+        let truth = trace(&scene, settings);
+        let traced_in = start.elapsed();
+        let as_px = |img: &Image| img.pixels.iter().map(|p| p.unwrap_or(Vec3::ZERO)).collect::<Vec<_>>();
+        let again = trace(&scene, Settings { seed: 2, ..settings });
+        let floor = errors(&as_px(&again), &truth, 0).0;
+        println!(
+            "path tracer on --scene lights: {} samples, {} bounces, {:.1} s; relative standard error {:.4}; two seeds differ by {:.2}%",
+            settings.samples,
+            settings.bounces,
+            traced_in.as_secs_f32(),
+            truth.relative_error(0.01),
+            floor * 100.0
+        );
+        let direct_env = trace(&scene, Settings { bounces: 0, ..settings });
+        let no_visibility = trace(&scene, Settings { bounces: 0, env_visibility: false, ..settings });
+        println!("no interreflection: {:.2}%", errors(&as_px(&direct_env), &truth, 0).0 * 100.0);
+        println!(
+            "the environment without visibility (vs with): {:.2}%",
+            errors(&as_px(&no_visibility), &direct_env, 0).0 * 100.0
+        );
+        assert!(floor < 0.03, "the reference is too noisy to judge by: {floor}");
+        let mut high = f64::NAN;
+        for (name, q) in
+            [("low", Quality::Low), ("medium", Quality::Medium), ("high", Quality::High), ("ultra", Quality::Ultra)]
+        {
+            let frame = gpu_frame(ctx, &scene, SceneFeatures::defaults(), q);
+            assert!(frame.iter().all(|c| c.is_finite()));
+            let (e, _, _) = errors(&frame, &truth, 0);
+            let (ev, _, _) = errors(&frame, &no_visibility, 0);
+            let parts: Vec<String> =
+                by_material(&frame, &truth, &scene).iter().map(|(k, v)| format!("{k} {:.1}%", v * 100.0)).collect();
+            println!("{name}: {:.2}% ({}); against its own model {:.2}%", e * 100.0, parts.join(", "), ev * 100.0);
+            // Measured on llvmpipe (1024 paths, the two seeds 1.95% apart): 5.1% from the truth
+            // at every preset, of which interreflection is 4.7%; 1.5% from the lit pass's own
+            // model, i.e. at the noise. With the lantern shadowed by its own glass in the
+            // tracer, the frame read 14.2%.
+            assert!(e <= 2.0 * 0.051, "{name}: {e} from the path-traced frame");
+            assert!(ev <= 2.0 * 0.0153 && ev < e, "{name}: {ev} from its own model");
+            if name == "high" {
+                high = e;
+            }
+        }
+        // The light shadows bring the frame nearer the truth (measured 5.13% against 5.34%).
+        let unshadowed = SceneFeatures::defaults().set("light-shadows", false).unwrap();
+        let e = errors(&gpu_frame(ctx, &scene, unshadowed, Quality::High), &truth, 0).0;
+        println!("high without light shadows: {:.2}%", e * 100.0);
+        assert!(high < e, "with light shadows {high}, without {e}");
+    });
+}
+
+/// Paths per pixel for `--scene lights`: its light is mostly direct (next-event estimation).
+const LIGHTS_SAMPLES: u32 = 1024;
