@@ -1,11 +1,14 @@
 //! The light sweep (`glfx bench --scene lights`): the frame, the lit pass and the light list's
 //! CPU step against the number of lights, from 1 to 1,024, without culling (a loop over every
-//! light: from uniforms up to 16, then from the buffer) and with clusters at every count.
+//! light: from uniforms up to 16, then from the buffer) and with clusters at every count; then
+//! the frame, the light shadows' faces and the lit pass against the number of lights that cast
+//! shadows, from 0 to 8, redrawn every frame.
 
 use std::fmt::Write;
 
 use anyhow::Result;
 use glfx::cli::Args;
+use glfx_effects::light_shadows::LightShadowSettings;
 use glfx_effects::lights::LightSettings;
 use glfx_gl::Context;
 
@@ -82,6 +85,72 @@ pub fn table(rows: &[LightRow], copy_ms: f64) -> String {
             all.frame_ms,
             cl.frame_ms
         );
+    }
+    s
+}
+
+/// The numbers of casting lights measured: the street lamp (a spot, one face), then the
+/// lantern, then field lights (points, six faces each).
+pub const CASTERS: [usize; 5] = [0, 1, 2, 4, 8];
+
+/// One measurement of the shadow sweep.
+pub struct ShadowRow {
+    pub casters: usize,
+    /// Shadow-map faces drawn each frame.
+    pub faces: usize,
+    pub frame_ms: f64,
+    pub shadow_ms: f64,
+    pub lit_ms: f64,
+}
+
+/// `--scene lights` with the first `k` of [`CASTERS`]' lights casting (a budget of `k`, the
+/// maps redrawn every frame) and the others not, with `features` and the preset's filtering.
+pub fn shadow_sweep(ctx: &Context, args: &Args, features: &Features, frames: usize) -> Result<Vec<ShadowRow>> {
+    let aspect = args.width as f32 / args.height as f32;
+    let mut rows = Vec::new();
+    for k in CASTERS {
+        let mut scene = crate::scenes::lights(aspect);
+        for (i, spot) in scene.spot_lights.iter_mut().enumerate() {
+            spot.shadows = i < k;
+        }
+        let spots = scene.spot_lights.len();
+        for (i, point) in scene.point_lights.iter_mut().enumerate() {
+            point.shadows = spots + i < k;
+        }
+        let mut preset = Preset::from_args(args);
+        if let Some(l) = preset.scene.get_mut::<LightShadowSettings>() {
+            *l = LightShadowSettings { budget: k.max(1), cache: false, ..l.clone() };
+        }
+        let run = run_frames(ctx, args, preset, &scene, features.clone(), frames)?;
+        let pass = |name: &str| run.passes().iter().find(|p| p.0 == name).map_or(0.0, |p| p.2);
+        let faces = k.min(spots) + 6 * k.saturating_sub(spots);
+        let row = ShadowRow {
+            casters: k,
+            faces,
+            frame_ms: run.frame_ms,
+            shadow_ms: pass("light-shadows"),
+            lit_ms: pass("lit"),
+        };
+        eprintln!("{k} casting lights: faces {:.2} ms, lit {:.2} ms", row.shadow_ms, row.lit_ms);
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+/// The shadow sweep's table, in ms and in copy passes.
+pub fn shadow_table(rows: &[ShadowRow], copy_ms: f64) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let mut s = String::from(
+        "\nLight shadows: the cost against the number of casting lights (--scene lights, redrawn every frame; GPU ms, and x one copy pass):\n\n\
+         | casting lights | faces | light-shadow faces | lit pass | frame |\n\
+         |---|---|---|---|---|\n",
+    );
+    let c = |ms: f64| format!("{ms:.2} ({:.1}x)", ms / copy_ms.max(1e-9));
+    for r in rows {
+        let _ =
+            writeln!(s, "| {} | {} | {} | {} | {:.1} |", r.casters, r.faces, c(r.shadow_ms), c(r.lit_ms), r.frame_ms);
     }
     s
 }

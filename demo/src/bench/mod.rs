@@ -199,9 +199,10 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
-    let (mut geometry, mut lods, mut lights) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut geometry, mut lods, mut lights, mut casters) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     if full && args.scene == glfx::cli::SceneName::Lights && args.model.is_none() {
         lights = lights::sweep(&ctx, &args, &lit_step(), frames)?;
+        casters = lights::shadow_sweep(&ctx, &args, &lit_step(), frames)?;
     }
     if full {
         for n in [100, 1000, 10000] {
@@ -234,6 +235,7 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         table.push_str(&geometry::table(&geometry));
         table.push_str(&lod::table(&lods));
         table.push_str(&lights::table(&lights, copy_ms));
+        table.push_str(&lights::shadow_table(&casters, copy_ms));
     }
     if args.all_presets {
         table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
