@@ -39,7 +39,7 @@ fn bad_values_exit_2_before_gl() {
     usage(&["--camera", "1,2,3"], "--camera '1,2,3': expected 5 numbers x,y,z,yaw,pitch, got 3");
     usage(&["--camera", "1,2,3,nan,0"], "--camera '1,2,3,nan,0': 'nan' is not a finite number");
     usage(&["--tick-rate", "0"], "--tick-rate '0': must be within (0, 10000] Hz");
-    usage(&["--scene", "moon"], "--scene 'moon': unknown scene, expected default, spheres, cube or furnace");
+    usage(&["--scene", "moon"], "--scene 'moon': unknown scene, expected default, spheres, cube, furnace or lights");
 }
 
 #[test]
