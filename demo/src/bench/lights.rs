@@ -7,7 +7,7 @@
 use std::fmt::Write;
 
 use anyhow::Result;
-use glfx::cli::Args;
+use glfx::cli::{Args, Named, PresetName};
 use glfx_effects::light_shadows::LightShadowSettings;
 use glfx_effects::lights::LightSettings;
 use glfx_gl::Context;
@@ -95,6 +95,7 @@ pub const CASTERS: [usize; 5] = [0, 1, 2, 4, 8];
 
 /// One measurement of the shadow sweep.
 pub struct ShadowRow {
+    pub preset: PresetName,
     pub casters: usize,
     /// Shadow-map faces drawn each frame.
     pub faces: usize,
@@ -103,54 +104,64 @@ pub struct ShadowRow {
     pub lit_ms: f64,
 }
 
-/// `--scene lights` with the first `k` of [`CASTERS`]' lights casting (a budget of `k`, the
-/// maps redrawn every frame) and the others not, with `features` and the preset's filtering.
+/// `--scene lights` at each preset with the first `k` of [`CASTERS`]' lights casting (a budget
+/// of `k`, the maps redrawn every frame) and the others not, with `features`.
 pub fn shadow_sweep(ctx: &Context, args: &Args, features: &Features, frames: usize) -> Result<Vec<ShadowRow>> {
     let aspect = args.width as f32 / args.height as f32;
     let mut rows = Vec::new();
-    for k in CASTERS {
-        let mut scene = crate::scenes::lights(aspect);
-        for (i, spot) in scene.spot_lights.iter_mut().enumerate() {
-            spot.shadows = i < k;
+    for &(_, preset_name) in PresetName::NAMES {
+        for k in CASTERS {
+            let mut scene = crate::scenes::lights(aspect);
+            let spots = scene.spot_lights.len();
+            for (i, spot) in scene.spot_lights.iter_mut().enumerate() {
+                spot.shadows = i < k;
+            }
+            for (i, point) in scene.point_lights.iter_mut().enumerate() {
+                point.shadows = spots + i < k;
+            }
+            let mut preset = Preset::from_args(&Args { preset: preset_name, ..args.clone() });
+            if let Some(l) = preset.scene.get_mut::<LightShadowSettings>() {
+                *l = LightShadowSettings { budget: k.max(1), cache: false, ..l.clone() };
+            }
+            let run = run_frames(ctx, args, preset, &scene, features.clone(), frames)?;
+            let pass = |name: &str| run.passes().iter().find(|p| p.0 == name).map_or(0.0, |p| p.2);
+            let row = ShadowRow {
+                preset: preset_name,
+                casters: k,
+                faces: k.min(spots) + 6 * k.saturating_sub(spots),
+                frame_ms: run.frame_ms,
+                shadow_ms: pass("light-shadows"),
+                lit_ms: pass("lit"),
+            };
+            eprintln!(
+                "{} with {k} casting lights: faces {:.2} ms, lit {:.2} ms",
+                preset_name.name(),
+                row.shadow_ms,
+                row.lit_ms
+            );
+            rows.push(row);
         }
-        let spots = scene.spot_lights.len();
-        for (i, point) in scene.point_lights.iter_mut().enumerate() {
-            point.shadows = spots + i < k;
-        }
-        let mut preset = Preset::from_args(args);
-        if let Some(l) = preset.scene.get_mut::<LightShadowSettings>() {
-            *l = LightShadowSettings { budget: k.max(1), cache: false, ..l.clone() };
-        }
-        let run = run_frames(ctx, args, preset, &scene, features.clone(), frames)?;
-        let pass = |name: &str| run.passes().iter().find(|p| p.0 == name).map_or(0.0, |p| p.2);
-        let faces = k.min(spots) + 6 * k.saturating_sub(spots);
-        let row = ShadowRow {
-            casters: k,
-            faces,
-            frame_ms: run.frame_ms,
-            shadow_ms: pass("light-shadows"),
-            lit_ms: pass("lit"),
-        };
-        eprintln!("{k} casting lights: faces {:.2} ms, lit {:.2} ms", row.shadow_ms, row.lit_ms);
-        rows.push(row);
     }
     Ok(rows)
 }
 
-/// The shadow sweep's table, in ms and in copy passes.
+/// The shadow sweep's table: per number of casting lights, each preset's faces and lit pass
+/// in ms and in copy passes.
 pub fn shadow_table(rows: &[ShadowRow], copy_ms: f64) -> String {
     if rows.is_empty() {
         return String::new();
     }
     let mut s = String::from(
-        "\nLight shadows: the cost against the number of casting lights (--scene lights, redrawn every frame; GPU ms, and x one copy pass):\n\n\
-         | casting lights | faces | light-shadow faces | lit pass | frame |\n\
-         |---|---|---|---|---|\n",
+        "\nLight shadows against the number of casting lights (--scene lights, redrawn every frame; GPU ms, and x one copy pass):\n\n\
+         | casting lights | faces | preset | light-shadow faces | lit pass | frame |\n\
+         |---|---|---|---|---|---|\n",
     );
     let c = |ms: f64| format!("{ms:.2} ({:.1}x)", ms / copy_ms.max(1e-9));
-    for r in rows {
-        let _ =
-            writeln!(s, "| {} | {} | {} | {} | {:.1} |", r.casters, r.faces, c(r.shadow_ms), c(r.lit_ms), r.frame_ms);
+    for k in CASTERS {
+        for r in rows.iter().filter(|r| r.casters == k) {
+            let (shadow, lit) = (c(r.shadow_ms), c(r.lit_ms));
+            let _ = writeln!(s, "| {k} | {} | {} | {shadow} | {lit} | {:.1} |", r.faces, r.preset.name(), r.frame_ms);
+        }
     }
     s
 }
