@@ -363,3 +363,58 @@ fn a_gltf_files_lights_light_it() {
         assert!(lit > 50 && lit < (N * N / 3) as usize && on_axis, "{lit} lit pixels, the axis lit: {on_axis}");
     });
 }
+
+/// Model only what a scene requires: on a scene with no point or spot light (`spheres`), the
+/// lights and light-shadows features issue no GL call and time no pass, so the frame is the
+/// same work with them on as off.
+#[test]
+fn a_scene_without_lights_pays_nothing_for_them() {
+    use glfx_effects::features::{Environment, FeatureSet, SceneFeatures, SceneFrame, SceneSettings};
+    use glfx_effects::post::Quality;
+    use glfx_effects::sky::Sky;
+    use glfx_gl::{PassTimer, TimingMode};
+    with_gl(|ctx| {
+        let scene = glfx_core::viewer::spheres(1.0);
+        let gpu = GpuScene::new(ctx, &scene).unwrap();
+        let sky = Sky::new(ctx).unwrap();
+        let fb = Framebuffer::new(
+            ctx,
+            vec![Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Rgba16f, "c")).unwrap()],
+            Some(Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Depth24, "d")).unwrap()),
+            "no-lights",
+        )
+        .unwrap();
+        let run = |on: SceneFeatures| {
+            let mut set = FeatureSet::new(ctx, (64, 64));
+            set.begin(on, &SceneSettings::preset(Quality::High)).unwrap();
+            let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
+            let mut timer = PassTimer::new(ctx, TimingMode::Sync);
+            let mut frame = |timer: &mut PassTimer| {
+                let sf = SceneFrame {
+                    gpu: &gpu,
+                    scene: &scene,
+                    camera: &scene.camera,
+                    jittered: &scene.camera,
+                    sun: scene.sun,
+                    depth: None,
+                    sky: &sky,
+                    environment: &Environment::Sky,
+                };
+                set.prepare(&sf, Some(timer)).unwrap();
+                pbr.render(&gpu, &Frame::new(&scene, &scene.camera, None).with_features(&set), &fb).unwrap();
+                timer.end_frame();
+            };
+            frame(&mut timer);
+            counters::reset();
+            frame(&mut timer);
+            let names: Vec<String> = timer.latest().iter().map(|p| p.name.clone()).collect();
+            (counters::get().unwrap(), names)
+        };
+        let all = SceneFeatures::defaults();
+        let without = all.set("lights", false).unwrap().set("light-shadows", false).unwrap();
+        let ((with_calls, with_passes), (without_calls, _)) = (run(all), run(without));
+        println!("spheres, lights features on: {with_calls:?} {with_passes:?}; off: {without_calls:?}");
+        assert_eq!(with_calls, without_calls, "the lights features cost GL calls on a scene without lights");
+        assert!(!with_passes.iter().any(|n| n.starts_with("light")), "{with_passes:?}");
+    });
+}

@@ -26,6 +26,10 @@ impl OneShape for LightShadows {
 
 impl SceneFeature for LightShadows {
     fn prepare(&mut self, frame: &SceneFrame, timer: &mut StageTimer) -> Result<bool> {
+        // A scene with no casting light gets no pass: not even the timer's queries.
+        if !frame.scene.punctual_lights().any(|l| l.shadows) {
+            return Ok(self.render(frame.gpu, frame.scene, frame.camera));
+        }
         Ok(timer.time("light-shadows", || self.render(frame.gpu, frame.scene, frame.camera)))
     }
 }

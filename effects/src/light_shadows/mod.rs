@@ -95,14 +95,15 @@ impl LightShadows {
 
     /// Chooses this frame's casters among `scene`'s lights for `camera`, redraws the rows whose
     /// light, slot or geometry changed, and uploads the table. Returns whether any light casts.
+    /// With no caster it makes no GL call at all.
     pub fn render(&mut self, gpu: &GpuScene, scene: &Scene, camera: &Camera) -> bool {
-        let _state = self.ctx.guard();
         let lights: Vec<Punctual> = scene.punctual_lights().collect();
         self.lights = lights.len();
         self.casters = budget::choose(&lights, camera, self.settings.budget);
         if self.casters.is_empty() {
             return false;
         }
+        let _state = self.ctx.guard();
         let rows = self.assign_rows(&lights, gpu.revision());
         let layout = layout(&self.settings);
         let mut table = vec![Vec4::new(-1.0, 0.0, 0.0, 0.0); lights.len()];

@@ -70,6 +70,11 @@ impl SceneFeature for SceneLights {
     /// Times one CPU step, `light-list`: the scene's lights checked and counted and, above
     /// [`LightSettings::direct_up_to`], packed, culled and uploaded.
     fn prepare(&mut self, frame: &SceneFrame, timer: &mut StageTimer) -> Result<bool> {
+        // A scene with no light gets no pass: not even the timer's queries.
+        if frame.scene.punctual_lights().next().is_none() {
+            self.path = Path::None;
+            return Ok(false);
+        }
         let (ctx, settings, size) = (&self.ctx, &self.settings, self.size);
         let (buffer, path) = (&mut self.buffer, &mut self.path);
         timer.time("light-list", || {
