@@ -22,7 +22,8 @@ pub struct Report<'a> {
     pub vendor: &'a str,
     /// The CPU it ran on: `{ model, cores, isa }` (llvmpipe's costs depend on it).
     pub cpu: crate::cpu::CpuInfo,
-    /// Median ms of one full-screen RGBA16F copy pass.
+    /// Median ms of one full-screen RGBA16F copy pass, timed on its own (each step has its own
+    /// figure too, `steps[].copy_ms`).
     pub copy_ms: f64,
     pub steps: Vec<StepJson<'a>>,
     pub submit: Vec<Submit>,
@@ -56,6 +57,8 @@ pub struct StepJson<'a> {
     pub gl_calls: u64,
     /// Bytes uploaded in one frame (buffers, textures, uniform values).
     pub upload_bytes: u64,
+    /// Median ms of one copy pass timed between this step's frames: divide by this one.
+    pub copy_ms: f64,
 }
 
 /// One pass's medians.
@@ -106,6 +109,7 @@ impl<'a> Report<'a> {
                 passes: r.passes.iter().map(|(n, c, g)| Pass { name: n, cpu_ms: *c, gpu_ms: *g }).collect(),
                 gl_calls: r.counts.calls,
                 upload_bytes: r.counts.upload_bytes,
+                copy_ms: r.copy_ms,
             })
             .collect();
         Report {
@@ -180,7 +184,8 @@ mod tests {
             clip_control: true,
         };
         let counts = glfx_gl::counters::GlCounters { calls: 250, upload_bytes: 208 };
-        let rows = [Step { name: "+PBR".into(), frame_ms: 1.5, passes: vec![("lit".into(), 0.25, f64::NAN)], counts }];
+        let passes = vec![("lit".into(), 0.25, f64::NAN)];
+        let rows = [Step { name: "+PBR".into(), frame_ms: 1.5, passes, counts, copy_ms: 0.375 }];
         let submit =
             [SubmitRow { objects: 100, batched_ms: 0.5, naive_ms: 2.0, batched: counts, naive: Default::default() }];
         let geometry = [GeometryRow { name: "dragon_11k x1".into(), triangles: 11_000, frame_ms: 3.0, depth_ms: 1.0 }];
@@ -205,7 +210,7 @@ mod tests {
             (s["objects"].as_u64(), s["batched_ms"].as_f64(), s["naive_ms"].as_f64()),
             (Some(100), Some(0.5), Some(2.0))
         );
-        assert_eq!(v["copy_ms"].as_f64(), Some(0.125));
+        assert_eq!((v["copy_ms"].as_f64(), step["copy_ms"].as_f64()), (Some(0.125), Some(0.375)));
         assert_eq!((step["gl_calls"].as_u64(), step["upload_bytes"].as_u64()), (Some(250), Some(208)));
         assert_eq!((s["batched_gl_calls"].as_u64(), s["naive_gl_calls"].as_u64()), (Some(250), Some(0)));
         let g = &v["geometry"][0];

@@ -26,6 +26,8 @@ pub struct LightRow {
     pub frame_ms: f64,
     pub lit_ms: f64,
     pub list_ms: f64,
+    /// This row's own copy pass ms.
+    pub copy_ms: f64,
 }
 
 /// The lights scene at each of [`COUNTS`], both ways, with `features`.
@@ -51,6 +53,7 @@ pub fn sweep(ctx: &Context, args: &Args, features: &Features, frames: usize) -> 
                 frame_ms: run.frame_ms,
                 lit_ms: pass("lit"),
                 list_ms: pass("light-list"),
+                copy_ms: run.copy_ms,
             };
             eprintln!("{n} lights, {}: lit {:.2} ms", if culled { "clustered" } else { "every light" }, row.lit_ms);
             rows.push(row);
@@ -60,16 +63,16 @@ pub fn sweep(ctx: &Context, args: &Args, features: &Features, frames: usize) -> 
 }
 
 /// The table, in ms and in copy passes.
-pub fn table(rows: &[LightRow], copy_ms: f64) -> String {
+pub fn table(rows: &[LightRow]) -> String {
     if rows.is_empty() {
         return String::new();
     }
     let mut s = String::from(
-        "\nLights: the lit pass against the number of lights (--scene lights; GPU ms, and x one copy pass):\n\n\
+        "\nLights: the lit pass against the number of lights (--scene lights; GPU ms, and x the row's own copy pass):\n\n\
          | lights | every light: lit pass | clustered: lit pass | clustered: light list (CPU) | frame, every light | frame, clustered |\n\
          |---|---|---|---|---|---|\n",
     );
-    let c = |ms: f64| format!("{ms:.2} ({:.1}x)", ms / copy_ms.max(1e-9));
+    let c = |ms: f64, r: &LightRow| format!("{ms:.2} ({:.1}x)", ms / r.copy_ms.max(1e-9));
     for n in COUNTS {
         let (Some(all), Some(cl)) =
             (rows.iter().find(|r| r.lights == n && !r.culled), rows.iter().find(|r| r.lights == n && r.culled))
@@ -79,8 +82,8 @@ pub fn table(rows: &[LightRow], copy_ms: f64) -> String {
         let _ = writeln!(
             s,
             "| {n} | {} | {} | {:.3} | {:.1} | {:.1} |",
-            c(all.lit_ms),
-            c(cl.lit_ms),
+            c(all.lit_ms, all),
+            c(cl.lit_ms, cl),
             cl.list_ms,
             all.frame_ms,
             cl.frame_ms
@@ -102,6 +105,8 @@ pub struct ShadowRow {
     pub frame_ms: f64,
     pub shadow_ms: f64,
     pub lit_ms: f64,
+    /// This row's own copy pass ms.
+    pub copy_ms: f64,
 }
 
 /// `--scene lights` at each preset with the first `k` of [`CASTERS`]' lights casting (a budget
@@ -132,6 +137,7 @@ pub fn shadow_sweep(ctx: &Context, args: &Args, features: &Features, frames: usi
                 frame_ms: run.frame_ms,
                 shadow_ms: pass("light-shadows"),
                 lit_ms: pass("lit"),
+                copy_ms: run.copy_ms,
             };
             eprintln!(
                 "{} with {k} casting lights: faces {:.2} ms, lit {:.2} ms",
@@ -147,18 +153,18 @@ pub fn shadow_sweep(ctx: &Context, args: &Args, features: &Features, frames: usi
 
 /// The shadow sweep's table: per number of casting lights, each preset's faces and lit pass
 /// in ms and in copy passes.
-pub fn shadow_table(rows: &[ShadowRow], copy_ms: f64) -> String {
+pub fn shadow_table(rows: &[ShadowRow]) -> String {
     if rows.is_empty() {
         return String::new();
     }
     let mut s = String::from(
-        "\nLight shadows against the number of casting lights (--scene lights, redrawn every frame; GPU ms, and x one copy pass):\n\n\
+        "\nLight shadows against the number of casting lights (--scene lights, redrawn every frame; GPU ms, and x the row's own copy pass):\n\n\
          | casting lights | faces | preset | light-shadow faces | lit pass | frame |\n\
          |---|---|---|---|---|---|\n",
     );
-    let c = |ms: f64| format!("{ms:.2} ({:.1}x)", ms / copy_ms.max(1e-9));
     for k in CASTERS {
         for r in rows.iter().filter(|r| r.casters == k) {
+            let c = |ms: f64| format!("{ms:.2} ({:.1}x)", ms / r.copy_ms.max(1e-9));
             let (shadow, lit) = (c(r.shadow_ms), c(r.lit_ms));
             let _ = writeln!(s, "| {k} | {} | {} | {shadow} | {lit} | {:.1} |", r.faces, r.preset.name(), r.frame_ms);
         }

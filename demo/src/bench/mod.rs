@@ -48,6 +48,8 @@ pub struct Step {
     pub passes: Vec<PassRow>,
     /// GL calls and bytes uploaded in one frame (the last).
     pub counts: GlCounters,
+    /// Median ms of one copy pass timed between this step's frames: its own unit.
+    pub copy_ms: f64,
 }
 
 /// The thesis's cumulative rows: no effects, `+PBR`, one row per scene feature that declares
@@ -86,6 +88,8 @@ pub(crate) struct Run {
     pub frame_ms: f64,
     /// GL calls and bytes of the last frame.
     pub counts: GlCounters,
+    /// Median ms of the copy passes timed before each frame and after the last.
+    pub copy_ms: f64,
 }
 
 impl Run {
@@ -102,7 +106,9 @@ impl Run {
     }
 }
 
-/// Renders `frames` frames with `preset` after [`WARMUP`], each between two `glFinish`es.
+/// Renders `frames` frames with `preset` after [`WARMUP`], each between two `glFinish`es, with
+/// a copy pass timed before each frame and after the last: the machine's speed drifts, so each
+/// run carries its own unit.
 pub(crate) fn run_frames(
     ctx: &Context,
     args: &Args,
@@ -113,11 +119,15 @@ pub(crate) fn run_frames(
 ) -> Result<Run> {
     let timer = PassTimer::new(ctx, timing_mode(args.timing, ctx));
     let mut r = Renderer::new(ctx, scene, (args.width, args.height), features, preset, timer)?;
-    let mut times = Vec::new();
+    let probe = CopyProbe::new(ctx, (args.width, args.height))?;
+    let (mut times, mut copies) = (Vec::new(), Vec::new());
     let mut counts = GlCounters::default();
     for i in 0..WARMUP + frames {
         if i == WARMUP {
             r.timer.reset();
+        }
+        if i >= WARMUP {
+            copies.push(probe.time());
         }
         unsafe { gl::Finish() };
         counters::reset();
@@ -129,14 +139,21 @@ pub(crate) fn run_frames(
             counts = counters::get().unwrap_or_default();
         }
     }
-    Ok(Run { renderer: r, frame_ms: median(times.into_iter()), counts })
+    copies.push(probe.time());
+    Ok(Run { renderer: r, frame_ms: median(times.into_iter()), counts, copy_ms: median(copies.into_iter()) })
 }
 
 /// [`run_frames`] with the preset of `args`: the median frame ms, every pass's medians, and the
 /// last frame's GL counts.
 pub(crate) fn measure(ctx: &Context, args: &Args, scene: &Scene, features: Features, frames: usize) -> Result<Step> {
     let run = run_frames(ctx, args, Preset::from_args(args), scene, features, frames)?;
-    Ok(Step { name: String::new(), frame_ms: run.frame_ms, passes: run.passes(), counts: run.counts })
+    Ok(Step {
+        name: String::new(),
+        frame_ms: run.frame_ms,
+        passes: run.passes(),
+        counts: run.counts,
+        copy_ms: run.copy_ms,
+    })
 }
 
 fn named(name: impl Into<String>, step: Step) -> Step {
@@ -224,21 +241,17 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         crate::cpu::CpuInfo::detect().summary()
     );
     let mut table = markdown(&header, &rows);
-    let _ = writeln!(
-        table,
-        "\nReference: one full-screen RGBA16F copy pass at {}x{}: {copy_ms:.3} ms (median)",
-        args.width, args.height
-    );
+    let _ = writeln!(table, "{}", copy_reference(&rows, (args.width, args.height), copy_ms));
     if full {
-        table.push_str(&post_in_copies(&rows, copy_ms));
+        table.push_str(&post_in_copies(&rows));
         table.push_str(&submit::table(&submit));
         table.push_str(&geometry::table(&geometry));
         table.push_str(&lod::table(&lods));
-        table.push_str(&lights::table(&lights, copy_ms));
-        table.push_str(&lights::shadow_table(&casters, copy_ms));
+        table.push_str(&lights::table(&lights));
+        table.push_str(&lights::shadow_table(&casters));
     }
     if args.all_presets {
-        table.push_str(&preset_table(&ctx, &args, &scene, frames, copy_ms)?);
+        table.push_str(&preset_table(&ctx, &args, &scene, frames)?);
         let points = pareto::measure(&ctx, &args, &scene, frames)?;
         table.push_str(&pareto::table(&points, copy_ms));
         let path = args.plot.clone().unwrap_or_else(|| "pareto.svg".into());
@@ -269,9 +282,24 @@ fn sun_stages() -> Vec<&'static str> {
     PostFeatures::defaults().names().filter(needs_depth).collect()
 }
 
-/// P2: the post chain's passes in units of one copy pass (the +post row).
-fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
+/// The copy pass: each step's own figure (timed between its frames) and their spread, and the
+/// figure timed once on its own (`alone`, the unit of the Pareto table and the AA still).
+fn copy_reference(rows: &[Step], size: (u32, u32), alone: f64) -> String {
+    let figures: Vec<f64> = rows.iter().map(|r| r.copy_ms).collect();
+    let (lo, hi) = figures.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &c| (lo.min(c), hi.max(c)));
+    let mut s = format!("\nReference: one full-screen RGBA16F copy pass at {}x{}:", size.0, size.1);
+    if !figures.is_empty() {
+        let mid = median(figures.iter().copied());
+        let _ = write!(s, " {mid:.3} ms median over the steps (each timed between its own frames; {lo:.3}-{hi:.3}),");
+    }
+    let _ = write!(s, " {alone:.3} ms timed alone");
+    s
+}
+
+/// P2: the post chain's passes in units of one copy pass (the +post row, in its own copy figure).
+fn post_in_copies(rows: &[Step]) -> String {
     let Some(post) = rows.iter().find(|r| r.name == "+post") else { return String::new() };
+    let copy_ms = post.copy_ms;
     let post_passes: Vec<&str> = STAGES
         .iter()
         .filter(|e| e.info.slot == Slot::Layer)
@@ -279,7 +307,7 @@ fn post_in_copies(rows: &[Step], copy_ms: f64) -> String {
         .chain(["tonemap"])
         .collect();
     let mut s = String::from(
-        "\nP2, the post chain in copy passes (+post row, GPU ms / copy ms):\n\n| pass | ms | copies |\n|---|---|---|\n",
+        "\nP2, the post chain in copy passes (+post row, GPU ms / the row's copy ms):\n\n| pass | ms | copies |\n|---|---|---|\n",
     );
     let mut total = 0.0;
     for (name, _, gpu) in post.passes.iter().filter(|p| post_passes.iter().any(|n| p.0.starts_with(n))) {
@@ -327,43 +355,56 @@ fn markdown(header: &str, rows: &[Step]) -> String {
     s
 }
 
-/// Median ms of one full-screen copy pass: the floor for any post effect, and the unit of the
+/// One full-screen RGBA16F copy pass: the floor for any post effect, and the unit of the
 /// relative costs in docs/EFFECTS.md.
-pub(crate) fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
-    let mk =
-        |label: &str| glfx_gl::Framebuffer::color_target(ctx, size.0, size.1, glfx_gl::TextureFormat::Rgba16f, label);
-    let (a, b) = (mk("copy-src")?, mk("copy-dst")?);
-    let blit = glfx_effects::tonemap::Blit::new(ctx)?;
-    let mut times = Vec::new();
-    for i in 0..WARMUP + frames {
+pub(crate) struct CopyProbe {
+    src: glfx_gl::Framebuffer,
+    dst: glfx_gl::Framebuffer,
+    blit: glfx_effects::tonemap::Blit,
+}
+
+impl CopyProbe {
+    pub(crate) fn new(ctx: &Context, size: (u32, u32)) -> Result<CopyProbe> {
+        let mk = |label: &str| {
+            glfx_gl::Framebuffer::color_target(ctx, size.0, size.1, glfx_gl::TextureFormat::Rgba16f, label)
+        };
+        Ok(CopyProbe { src: mk("copy-src")?, dst: mk("copy-dst")?, blit: glfx_effects::tonemap::Blit::new(ctx)? })
+    }
+
+    /// Ms of one copy, between two `glFinish`es.
+    pub(crate) fn time(&self) -> f64 {
         unsafe { gl::Finish() };
         let t = Instant::now();
-        blit.copy(a.color(0), &b);
+        self.blit.copy(self.src.color(0), &self.dst);
         unsafe { gl::Finish() };
-        if i >= WARMUP {
-            times.push(t.elapsed().as_secs_f64() * 1e3);
-        }
+        t.elapsed().as_secs_f64() * 1e3
     }
-    Ok(median(times.into_iter()))
+}
+
+/// Median ms of one copy pass over `frames` copies after [`WARMUP`].
+pub(crate) fn copy_cost(ctx: &Context, size: (u32, u32), frames: usize) -> Result<f64> {
+    let probe = CopyProbe::new(ctx, size)?;
+    let times: Vec<f64> = (0..WARMUP + frames).map(|_| probe.time()).collect();
+    Ok(median(times.into_iter().skip(WARMUP)))
 }
 
 /// Every pass's median cost for each preset with all effects on, in ms and in copy passes.
-fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_ms: f64) -> Result<String> {
+fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<String> {
     let all = post_step();
     let mut s = String::from("\nPer-pass cost by preset, all effects on (median ms, and x one copy pass):\n\n| pass |");
     let mut columns = Vec::new();
     for &(n, preset) in PresetName::NAMES {
         let a = Args { preset, ..args.clone() };
-        let Step { frame_ms: frame, passes, .. } = measure(ctx, &a, scene, all.clone(), frames)?;
+        let Step { frame_ms: frame, passes, copy_ms, .. } = measure(ctx, &a, scene, all.clone(), frames)?;
         eprintln!("preset {n}: {frame:.2} ms");
-        columns.push((frame, passes));
+        columns.push((frame, passes, copy_ms));
         let _ = write!(s, " {n} |");
     }
     let _ = writeln!(s, "\n|---|{}", "---|".repeat(columns.len()));
     let pass_names: Vec<String> = columns[0].1.iter().map(|p| p.0.clone()).collect();
     for pass in pass_names {
         let _ = write!(s, "| {pass} |");
-        for (_, passes) in &columns {
+        for (_, passes, copy_ms) in &columns {
             match passes.iter().find(|p| p.0 == pass) {
                 Some((_, _, gpu)) => {
                     let _ = write!(s, " {gpu:.2} ({:.1}x) |", gpu / copy_ms.max(1e-9));
@@ -374,8 +415,12 @@ fn preset_table(ctx: &Context, args: &Args, scene: &Scene, frames: usize, copy_m
         s.push('\n');
     }
     let _ = write!(s, "| whole frame |");
-    for (frame, _) in &columns {
+    for (frame, _, _) in &columns {
         let _ = write!(s, " {frame:.2} |");
+    }
+    let _ = write!(s, "\n| copy pass (its unit) |");
+    for (_, _, copy_ms) in &columns {
+        let _ = write!(s, " {copy_ms:.3} |");
     }
     s.push('\n');
     Ok(s)
