@@ -7,6 +7,10 @@
 //! changed. A failed reload keeps the last good program and logs the error with `file:line`.
 //! The library is stored per context ([`Context::shaders`]); the context itself knows nothing of
 //! it, so the modules depend one way: `shader_lib` → `program` → `context`.
+//!
+//! With `GLFX_SHADER_DUMP=DIR` in the environment every program built writes each stage's final
+//! source (the one handed to the driver) to `DIR`, so that a second compiler can check exactly
+//! the variants a run built (`scripts/glsl_validate.sh` runs the Khronos reference front end).
 
 use std::cell::{Cell, Ref, RefCell};
 use std::collections::HashMap;
@@ -162,7 +166,12 @@ impl ShaderLibrary {
         let pre = preprocess(name, &loader, defines);
         let files = loader.read.into_inner();
         match pre {
-            Ok(pre) => Program::new(ctx, &pre).map(|p| (p, files)),
+            Ok(pre) => {
+                if let Some(dir) = std::env::var_os("GLFX_SHADER_DUMP") {
+                    dump(Path::new(&dir), &pre);
+                }
+                Program::new(ctx, &pre).map(|p| (p, files))
+            }
             Err(e) => Err(e.into()),
         }
     }
@@ -246,5 +255,28 @@ impl Context {
         let lib = self.shaders();
         let mut lib = lib.borrow_mut();
         lib.poll(self)
+    }
+}
+
+/// Writes each stage of `pre` to `dir` as `NAME-HASH.vert` (`.geom`, `.frag`, `.comp`), the hash
+/// of the stage's source telling variants apart. Failures are warnings: the dump is a
+/// diagnostic, never a reason for a program not to build.
+fn dump(dir: &Path, pre: &crate::preprocess::Preprocessed) {
+    use crate::preprocess::Stage;
+    use std::hash::{Hash, Hasher};
+    let stem: String = pre.name.chars().map(|c| if c.is_ascii_alphanumeric() { c } else { '_' }).collect();
+    for st in &pre.stages {
+        let ext = match st.stage {
+            Stage::Vertex => "vert",
+            Stage::Geometry => "geom",
+            Stage::Fragment => "frag",
+            Stage::Compute => "comp",
+        };
+        let mut h = std::collections::hash_map::DefaultHasher::new();
+        st.source.hash(&mut h);
+        let path = dir.join(format!("{stem}-{:016x}.{ext}", h.finish()));
+        if let Err(e) = std::fs::create_dir_all(dir).and_then(|_| std::fs::write(&path, &st.source)) {
+            eprintln!("warning: GLFX_SHADER_DUMP: cannot write {}: {e}", path.display());
+        }
     }
 }
