@@ -3,6 +3,7 @@
 //! GLSL in this folder (`common/*.glsl`) is included by the effects' shaders:
 //! - `fullscreen.glsl`: the vertex stage of a full-screen triangle from `gl_VertexID`;
 //! - `color.glsl`: sRGB transfer functions, luminance, the fp16 clamp;
+//! - `srgb8_table.glsl`: the exact sRGB decode of each 8-bit code, one table read instead of a `pow`;
 //! - `brdf.glsl`: GGX, height-correlated Smith visibility, Schlick Fresnel, Karis falloff.
 
 pub mod sun;
@@ -13,6 +14,7 @@ use glfx_gl::{Buffer, Context, Framebuffer, VertexArray};
 pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/fullscreen.glsl", include_str!("fullscreen.glsl")),
     ("common/color.glsl", include_str!("color.glsl")),
+    ("common/srgb8_table.glsl", include_str!("srgb8_table.glsl")),
     ("common/brdf.glsl", include_str!("brdf.glsl")),
     ("common/object.glsl", include_str!("object.glsl")),
 ];
@@ -117,3 +119,29 @@ impl FullscreenTriangle {
 }
 
 use glfx_gl::gl;
+
+#[cfg(test)]
+mod tests {
+    /// The exact sRGB decode in f64 (IEC 61966-2-1).
+    fn srgb_to_linear(c: f64) -> f64 {
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    }
+
+    #[test]
+    fn the_srgb8_table_is_the_exact_curve_rounded_to_f32() {
+        let src = include_str!("srgb8_table.glsl");
+        let start = src.find("float[256](").expect("the table") + "float[256](".len();
+        let end = start + src[start..].find(");").expect("the table's end");
+        let entries: Vec<f32> =
+            src[start..end].split(',').map(|v| v.trim().parse().expect("an f32 literal")).collect();
+        assert_eq!(entries.len(), 256);
+        for (k, &v) in entries.iter().enumerate() {
+            let exact = srgb_to_linear(k as f64 / 255.0) as f32;
+            assert_eq!(v, exact, "entry {k}: {v} against the exact {exact}");
+        }
+    }
+}

@@ -36,6 +36,10 @@ use crate::Result;
 pub(crate) const SHADERS: &[(&str, &str)] =
     &[("taa/taa.glsl", include_str!("taa.glsl")), ("taa/output.glsl", include_str!("output.glsl"))];
 
+/// What selects a resolve program: reversed depth, motion vectors, the Catmull-Rom history, a
+/// gamma encode, and an RGBA8 input (decoded by table).
+type ProgramKey = (bool, bool, bool, bool, bool);
+
 /// One frame's input besides the image: what the resolve reprojects with.
 #[derive(Clone, Copy)]
 pub struct TaaFrame<'a> {
@@ -57,7 +61,7 @@ pub struct Taa {
     ctx: Context,
     size: (u32, u32),
     settings: TaaSettings,
-    programs: HashMap<(bool, bool, bool, bool), Shader>,
+    programs: HashMap<ProgramKey, Shader>,
     /// The output encode, by whether it is a gamma power.
     encoders: HashMap<bool, Shader>,
     tri: FullscreenTriangle,
@@ -85,7 +89,7 @@ impl Taa {
             current: 0,
             previous: None,
         };
-        taa.program((false, false, taa.settings.catmull_rom, false))?;
+        taa.program((false, false, taa.settings.catmull_rom, false, true))?;
         taa.encoder(false)?;
         Ok(taa)
     }
@@ -128,14 +132,15 @@ impl Taa {
         Ok(())
     }
 
-    fn program(&mut self, key: (bool, bool, bool, bool)) -> Result<&Shader> {
+    fn program(&mut self, key: ProgramKey) -> Result<&Shader> {
         if !self.programs.contains_key(&key) {
-            let (reversed, motion, catmull_rom, gamma) = key;
+            let (reversed, motion, catmull_rom, gamma, unorm8) = key;
             let flags = [
                 ("DEPTH_REVERSED", reversed),
                 ("MOTION", motion),
                 ("HISTORY_CATMULL_ROM", catmull_rom),
                 ("ENCODE_GAMMA", gamma),
+                ("INPUT_UNORM8", unorm8),
             ];
             let defines: Vec<(&str, String)> = flags
                     .into_iter()
@@ -164,7 +169,8 @@ impl Taa {
         }
         let _group = DebugGroup::new("taa");
         let reversed = frame.depth.convention == DepthConvention::Reversed;
-        let key = (reversed, frame.motion.is_some(), self.settings.catmull_rom, frame.gamma.is_some());
+        let unorm8 = input.desc().format == TextureFormat::Rgba8;
+        let key = (reversed, frame.motion.is_some(), self.settings.catmull_rom, frame.gamma.is_some(), unorm8);
         self.encoder(frame.gamma.is_some())?;
         let reproject = reprojection(frame, self.size, self.previous);
         let (feedback, reset) = (self.settings.feedback, self.previous.is_none());

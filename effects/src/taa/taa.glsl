@@ -7,7 +7,9 @@
 // linear values (RGBA16F), so the accumulation is the average a supersampled resolve takes: an
 // edge pixel's mean in encoded values would be up to ~50 codes darker.
 // Defines: ENCODE_GAMMA (the display encode is pow(x, 1/g); else exact sRGB); DEPTH_REVERSED (reverse-Z: the sky at 0, ndc z = depth); MOTION (u_motion is read);
-// HISTORY_CATMULL_ROM (a 5-tap Catmull-Rom history fetch instead of one bilinear one).
+// HISTORY_CATMULL_ROM (a 5-tap Catmull-Rom history fetch instead of one bilinear one);
+// INPUT_UNORM8 (u_current is RGBA8: with the exact sRGB curve each neighbour is decoded by one
+// table read per channel instead of a pow, 27 a pixel).
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -23,6 +25,12 @@ uniform float u_feedback;    // the history's weight on a still pixel
 uniform float u_moving_feedback; // ... and on one moving 0.5 px a frame or more
 uniform float u_reset;       // 1: no usable history
 #include "../tonemap/encode.glsl" // display_decode, by the tone mapper's own encode defines
+#if defined(INPUT_UNORM8) && !defined(ENCODE_GAMMA)
+#include "../common/srgb8_table.glsl"
+vec3 decode_input(vec3 c) { return srgb8_to_linear(c); }
+#else
+vec3 decode_input(vec3 c) { return display_decode(c); }
+#endif
 in vec2 v_uv;
 out vec4 o_color;
 #ifndef VARIANCE_GAMMA
@@ -80,7 +88,7 @@ void main() {
     for (int y = -1; y <= 1; ++y) {
         for (int x = -1; x <= 1; ++x) {
             ivec2 q = clamp(p + ivec2(x, y), ivec2(0), size - 1);
-            vec3 c = to_ycocg(display_decode(texelFetch(u_current, q, 0).rgb));
+            vec3 c = to_ycocg(decode_input(texelFetch(u_current, q, 0).rgb));
             center = (x == 0 && y == 0) ? c : center;
             lo = min(lo, c);
             hi = max(hi, c);
