@@ -122,14 +122,7 @@ use glfx_gl::gl;
 
 #[cfg(test)]
 mod tests {
-    /// The exact sRGB decode in f64 (IEC 61966-2-1).
-    fn srgb_to_linear(c: f64) -> f64 {
-        if c <= 0.04045 {
-            c / 12.92
-        } else {
-            ((c + 0.055) / 1.055).powf(2.4)
-        }
-    }
+    use crate::tonemap::curves::srgb_decode;
 
     #[test]
     fn the_srgb8_table_is_the_exact_curve_rounded_to_f32() {
@@ -140,7 +133,7 @@ mod tests {
             src[start..end].split(',').map(|v| v.trim().parse().expect("an f32 literal")).collect();
         assert_eq!(entries.len(), 256);
         for (k, &v) in entries.iter().enumerate() {
-            let exact = srgb_to_linear(k as f64 / 255.0) as f32;
+            let exact = srgb_decode(k as f64 / 255.0) as f32;
             assert_eq!(v, exact, "entry {k}: {v} against the exact {exact}");
         }
     }

@@ -141,6 +141,16 @@ pub fn srgb_encode(v: f32) -> f32 {
     }
 }
 
+/// The exact piecewise sRGB decode of an encoded value, in f64 (`common/srgb8_table.glsl`'s
+/// entries are this at k/255, rounded to f32).
+pub fn srgb_decode(c: f64) -> f64 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
 /// Encodes a linear value in [0, 1] for display (the input is saturated first).
 pub fn encode_cpu(encode: Encode, v: f32) -> f32 {
     let v = saturate(v);
