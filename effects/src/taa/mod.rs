@@ -43,7 +43,8 @@ type ProgramKey = (bool, bool, bool, bool, bool);
 /// One frame's input besides the image: what the resolve reprojects with.
 #[derive(Clone, Copy)]
 pub struct TaaFrame<'a> {
-    /// This frame's depth, of the input's size.
+    /// This frame's depth, of the input's size. Read by `textureGather` with the texture's own
+    /// wrap mode: clamp to the edge, as glfx's targets and borrowed textures are sampled.
     pub depth: SceneDepth<'a>,
     /// Moving objects' screen motion (`rg = uv_prev - uv_curr`, `a = 1` where written), or
     /// `None`: everything moves with the camera.

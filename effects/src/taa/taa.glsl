@@ -15,7 +15,7 @@
 #FRAGMENT
 uniform sampler2D u_current; // this frame, jittered, display-encoded
 uniform sampler2D u_history; // the previous output (RGBA16F), bilinear
-uniform sampler2D u_depth;   // this frame's depth (compare mode off)
+uniform sampler2D u_depth;   // this frame's depth (compare mode off), clamped to the edge
 #ifdef MOTION
 uniform sampler2D u_motion;  // rg: uv_prev - uv_curr, a: 1 where written
 #endif
@@ -83,7 +83,16 @@ void main() {
     ivec2 size = textureSize(u_current, 0);
     ivec2 p = clamp(ivec2(v_uv * vec2(size)), ivec2(0), size - 1);
     vec3 lo = vec3(1e9), hi = vec3(-1e9), center = vec3(0.0), m1 = vec3(0.0), m2 = vec3(0.0);
-    float closest = texelFetch(u_depth, p, 0).r;
+    // The 3x3 depths in four gathers (one per 2x2 quad around p) rather than nine fetches;
+    // a gather's texels: x (i0, j1), y (i1, j1), z (i1, j0), w (i0, j0). glfx samples every
+    // texture clamped to the edge, as the clamped fetches were.
+    vec2 ts = 1.0 / vec2(size);
+    vec4 g00 = textureGather(u_depth, vec2(p) * ts);
+    vec4 g10 = textureGather(u_depth, vec2(p + ivec2(1, 0)) * ts);
+    vec4 g01 = textureGather(u_depth, vec2(p + ivec2(0, 1)) * ts);
+    vec4 g11 = textureGather(u_depth, vec2(p + ivec2(1, 1)) * ts);
+    float depths[9] = float[9](g00.w, g00.z, g10.z, g00.x, g00.y, g10.y, g01.x, g01.y, g11.y);
+    float closest = depths[4];
     ivec2 cp = p;
     for (int y = -1; y <= 1; ++y) {
         for (int x = -1; x <= 1; ++x) {
@@ -94,7 +103,7 @@ void main() {
             hi = max(hi, c);
             m1 += c;
             m2 += c * c;
-            float d = texelFetch(u_depth, q, 0).r;
+            float d = depths[(y + 1) * 3 + x + 1];
             if (nearer(d, closest)) {
                 closest = d;
                 cp = q;
