@@ -17,12 +17,17 @@ const float STEP[FXAA_STEPS] = FXAA_STEP_SIZES;
 
 float luma(vec3 c) { return dot(c, vec3(0.299, 0.587, 0.114)); }
 float luma_at(vec2 uv) { return luma(textureLod(u_input, uv, 0.0).rgb); }
-#define LUMA_OFF(x, y) luma(textureLodOffset(u_input, uv, 0.0, ivec2(x, y)).rgb)
+// The 3x3 around the pixel sits at texel centres, where a bilinear tap is the texel itself:
+// fetched, each costs one texel read instead of the filter's four. The search and the final
+// tap fall between texels and stay bilinear.
+#define LUMA_OFF(x, y) luma(texelFetch(u_input, clamp(p + ivec2(x, y), ivec2(0), last), 0).rgb)
 
 void main() {
     vec2 texel = 1.0 / vec2(textureSize(u_input, 0));
     vec2 uv = v_uv;
-    vec3 rgb_m = textureLod(u_input, uv, 0.0).rgb;
+    ivec2 last = textureSize(u_input, 0) - 1;
+    ivec2 p = clamp(ivec2(uv / texel), ivec2(0), last);
+    vec3 rgb_m = texelFetch(u_input, p, 0).rgb;
     float m = luma(rgb_m);
     float n = LUMA_OFF(0, 1), s = LUMA_OFF(0, -1), e = LUMA_OFF(1, 0), w = LUMA_OFF(-1, 0);
     float range_max = max(max(n, s), max(max(e, w), m));
