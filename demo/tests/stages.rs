@@ -67,8 +67,17 @@ fn every_scene_feature_is_in_help_bench_and_soak() {
             assert!(help.contains(&key), "--help's keys do not list {key}");
         }
         let list = format!("normal-maps,{n}");
-        let (bench, _) =
-            glfx(&["bench", "-w", "48", "-h", "32", "--frames", "1", "--only-selected", "--effects", &list]);
+        let bench_on = |scene: &str| {
+            let args = ["bench", "--scene", scene, "-w", "48", "-h", "32", "--frames", "1", "--only-selected"];
+            glfx(&[&args[..], &["--effects", &list]].concat()).0
+        };
+        // A feature with nothing to do in the default scene (the light shadows: no point or spot
+        // light there casts) runs no pass and so has no row (tests/lights.rs asserts it costs
+        // nothing); `--scene lights` gives every feature something to do.
+        let mut bench = bench_on("default");
+        if e.info.passes.iter().any(|pass| !bench.contains(&format!("| {pass} |"))) {
+            bench = bench_on("lights");
+        }
         for pass in e.info.passes {
             assert!(bench.contains(&format!("| {pass} |")), "bench --effects {list}: no pass row {pass}\n{bench}");
         }
