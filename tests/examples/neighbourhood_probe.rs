@@ -23,7 +23,7 @@ use glfx_tests::with_gl;
 
 const W: u32 = 1280;
 const H: u32 = 720;
-const TABLE: &str = include_str!("../../effects/src/common/srgb8_table.glsl");
+const TABLE: &str = include_str!("../../effects/src/tonemap/srgb8_table.glsl");
 
 /// The nine decoded neighbours of `p` folded into the box (shared by all three passes).
 const BOX: &str = "vec3 lo = vec3(1e9), hi = vec3(-1e9), m = vec3(0.0);

@@ -3,7 +3,6 @@
 //! GLSL in this folder (`common/*.glsl`) is included by the effects' shaders:
 //! - `fullscreen.glsl`: the vertex stage of a full-screen triangle from `gl_VertexID`;
 //! - `color.glsl`: sRGB transfer functions, luminance, the fp16 clamp;
-//! - `srgb8_table.glsl`: the exact sRGB decode of each 8-bit code, one table read instead of a `pow`;
 //! - `brdf.glsl`: GGX, height-correlated Smith visibility, Schlick Fresnel, Karis falloff.
 
 pub mod sun;
@@ -14,7 +13,6 @@ use glfx_gl::{Buffer, Context, Framebuffer, VertexArray};
 pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/fullscreen.glsl", include_str!("fullscreen.glsl")),
     ("common/color.glsl", include_str!("color.glsl")),
-    ("common/srgb8_table.glsl", include_str!("srgb8_table.glsl")),
     ("common/brdf.glsl", include_str!("brdf.glsl")),
     ("common/object.glsl", include_str!("object.glsl")),
 ];
@@ -119,22 +117,3 @@ impl FullscreenTriangle {
 }
 
 use glfx_gl::gl;
-
-#[cfg(test)]
-mod tests {
-    use crate::tonemap::curves::srgb_decode;
-
-    #[test]
-    fn the_srgb8_table_is_the_exact_curve_rounded_to_f32() {
-        let src = include_str!("srgb8_table.glsl");
-        let start = src.find("float[256](").expect("the table") + "float[256](".len();
-        let end = start + src[start..].find(");").expect("the table's end");
-        let entries: Vec<f32> =
-            src[start..end].split(',').map(|v| v.trim().parse().expect("an f32 literal")).collect();
-        assert_eq!(entries.len(), 256);
-        for (k, &v) in entries.iter().enumerate() {
-            let exact = srgb_decode(k as f64 / 255.0) as f32;
-            assert_eq!(v, exact, "entry {k}: {v} against the exact {exact}");
-        }
-    }
-}

@@ -26,7 +26,7 @@ uniform float u_moving_feedback; // ... and on one moving 0.5 px a frame or more
 uniform float u_reset;       // 1: no usable history
 #include "../tonemap/encode.glsl" // display_decode, by the tone mapper's own encode defines
 #if defined(INPUT_UNORM8) && !defined(ENCODE_GAMMA)
-#include "../common/srgb8_table.glsl"
+#include "../tonemap/srgb8_table.glsl"
 vec3 decode_input(vec3 c) { return srgb8_to_linear(c); }
 #else
 vec3 decode_input(vec3 c) { return display_decode(c); }

@@ -141,7 +141,7 @@ pub fn srgb_encode(v: f32) -> f32 {
     }
 }
 
-/// The exact piecewise sRGB decode of an encoded value, in f64 (`common/srgb8_table.glsl`'s
+/// The exact piecewise sRGB decode of an encoded value, in f64 (`tonemap/srgb8_table.glsl`'s
 /// entries are this at k/255, rounded to f32).
 pub fn srgb_decode(c: f64) -> f64 {
     if c <= 0.04045 {
@@ -198,6 +198,20 @@ pub fn gamma_vs_srgb_max_error(gamma: f32, samples: u32) -> (f32, f32) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_srgb8_table_is_the_exact_curve_rounded_to_f32() {
+        let src = include_str!("srgb8_table.glsl");
+        let start = src.find("float[256](").expect("the table") + "float[256](".len();
+        let end = start + src[start..].find(");").expect("the table's end");
+        let entries: Vec<f32> =
+            src[start..end].split(',').map(|v| v.trim().parse().expect("an f32 literal")).collect();
+        assert_eq!(entries.len(), 256);
+        for (k, &v) in entries.iter().enumerate() {
+            let exact = srgb_decode(k as f64 / 255.0) as f32;
+            assert_eq!(v, exact, "entry {k}: {v} against the exact {exact}");
+        }
+    }
 
     fn ramp() -> Vec<f32> {
         let mut v = vec![0.0];

@@ -50,6 +50,7 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("tonemap/copy.glsl", include_str!("copy.glsl")),
     ("tonemap/display.glsl", include_str!("display.glsl")),
     ("tonemap/encode.glsl", include_str!("encode.glsl")),
+    ("tonemap/srgb8_table.glsl", include_str!("srgb8_table.glsl")),
 ];
 
 /// The `#define`s for `tonemap/display.glsl` (tone mapping inside the lit and sky shaders, for

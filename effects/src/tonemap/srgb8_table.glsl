@@ -1,5 +1,5 @@
 // The exact sRGB decode of each 8-bit code, k/255 -> linear (IEC 61966-2-1), computed in f64 and
-// rounded to f32 (a CPU test, effects/src/common/mod.rs, recomputes every entry). A pass that
+// rounded to f32 (a CPU test, effects/src/tonemap/curves.rs, recomputes every entry). A pass that
 // reads an RGBA8 display-encoded texture decodes each channel with one table read instead of a
 // pow: TAA decodes 9 neighbours a pixel.
 //   vec3 srgb8_to_linear(vec3 c)   c: an 8-bit unorm value as fetched (k/255)
