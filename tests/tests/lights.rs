@@ -32,11 +32,16 @@ fn ground(lights: impl FnOnce(&mut Scene)) -> Scene {
     s
 }
 
+/// An `n`² colour target of `format` with a Depth24 buffer, for the lit pass.
+fn lit_target(ctx: &Context, n: u32, format: TextureFormat, label: &str) -> Framebuffer {
+    let color = Texture2D::new(ctx, &TextureDesc::target(n, n, format, "c")).unwrap();
+    let depth = Texture2D::new(ctx, &TextureDesc::target(n, n, TextureFormat::Depth24, "d")).unwrap();
+    Framebuffer::new(ctx, vec![color], Some(depth), label).unwrap()
+}
+
 /// The lit frame, RGBA32F, bottom row first.
 fn render(ctx: &Context, scene: &Scene, settings: PbrSettings, lights: FrameLights) -> Vec<f32> {
-    let color = Texture2D::new(ctx, &TextureDesc::target(N, N, TextureFormat::Rgba32f, "c")).unwrap();
-    let depth = Texture2D::new(ctx, &TextureDesc::target(N, N, TextureFormat::Depth24, "d")).unwrap();
-    let fb = Framebuffer::new(ctx, vec![color], Some(depth), "lights").unwrap();
+    let fb = lit_target(ctx, N, TextureFormat::Rgba32f, "lights");
     fb.clear([0.0; 4]);
     let gpu = GpuScene::new(ctx, scene).unwrap();
     let mut pbr = Pbr::new(ctx, settings).unwrap();
@@ -271,13 +276,7 @@ fn gl_calls_do_not_grow_with_the_lights() {
             scene.spot_lights.clear();
             let gpu = GpuScene::new(ctx, &scene).unwrap();
             let mut pbr = Pbr::new(ctx, PbrSettings::HIGH).unwrap();
-            let fb = Framebuffer::new(
-                ctx,
-                vec![Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Rgba16f, "c")).unwrap()],
-                Some(Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Depth24, "d")).unwrap()),
-                "calls",
-            )
-            .unwrap();
+            let fb = lit_target(ctx, 64, TextureFormat::Rgba16f, "calls");
             let mut buffer = LightBuffer::new(ctx);
             let mut frame = || {
                 buffer.update(&scene, &scene.camera, (64, 64), &LightSettings::HIGH, true);
@@ -377,13 +376,7 @@ fn a_scene_without_lights_pays_nothing_for_them() {
         let scene = glfx_core::viewer::spheres(1.0);
         let gpu = GpuScene::new(ctx, &scene).unwrap();
         let sky = Sky::new(ctx).unwrap();
-        let fb = Framebuffer::new(
-            ctx,
-            vec![Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Rgba16f, "c")).unwrap()],
-            Some(Texture2D::new(ctx, &TextureDesc::target(64, 64, TextureFormat::Depth24, "d")).unwrap()),
-            "no-lights",
-        )
-        .unwrap();
+        let fb = lit_target(ctx, 64, TextureFormat::Rgba16f, "no-lights");
         let run = |on: SceneFeatures| {
             let mut set = FeatureSet::new(ctx, (64, 64));
             set.begin(on, &SceneSettings::preset(Quality::High)).unwrap();
