@@ -33,6 +33,8 @@ pub enum TextureFormat {
     R32f,
     /// `GL_RG16F`.
     Rg16f,
+    /// `GL_RG32F`.
+    Rg32f,
     /// `GL_DEPTH_COMPONENT24`.
     Depth24,
     /// `GL_DEPTH_COMPONENT32F`: shadow maps.
@@ -54,6 +56,7 @@ impl TextureFormat {
             R16f => (gl::R16F, gl::RED, gl::FLOAT),
             R32f => (gl::R32F, gl::RED, gl::FLOAT),
             Rg16f => (gl::RG16F, gl::RG, gl::FLOAT),
+            Rg32f => (gl::RG32F, gl::RG, gl::FLOAT),
             Depth24 => (gl::DEPTH_COMPONENT24, gl::DEPTH_COMPONENT, gl::FLOAT),
             Depth32f => (gl::DEPTH_COMPONENT32F, gl::DEPTH_COMPONENT, gl::FLOAT),
         }
@@ -62,7 +65,7 @@ impl TextureFormat {
     /// The format whose internal format is `internal`, if glfx knows it.
     pub fn from_gl(internal: GLenum) -> Option<TextureFormat> {
         use TextureFormat::*;
-        [Rgba8, Srgb8Alpha8, R8, Rg8, Rgba16f, Rgba32f, R11g11b10f, R16f, R32f, Rg16f, Depth24, Depth32f]
+        [Rgba8, Srgb8Alpha8, R8, Rg8, Rgba16f, Rgba32f, R11g11b10f, R16f, R32f, Rg16f, Rg32f, Depth24, Depth32f]
             .into_iter()
             .find(|f| f.gl().0 == internal)
     }

@@ -4,8 +4,9 @@
 // integrate the cosine-weighted visibility between the two horizons analytically, weighted by
 // the projected normal's length (ao/math.rs holds the same formulas, tested on the CPU).
 // Slice angles and step offsets are rotated per pixel by a 4x4 pattern that the denoise pass
-// averages away. Output: the visibility, 1 unoccluded on average (one pixel's slices may
-// exceed it), at the target's size.
+// averages away. Output, at the target's size: red, the visibility, 1 unoccluded on average
+// (one pixel's slices may exceed it); green, the texel's linear depth, which the denoise and
+// the upsample read with it (one gather gives both's four texels).
 // Defines: SLICES, STEPS; BASE_LEVEL (the depth MIP level of the target's size: 0 full, 1
 // half resolution); NORMALS (view-space normals in u_normals; else from the depth).
 #VERTEX
@@ -20,7 +21,7 @@ uniform float u_radius;     // R, world (= view) units
 uniform float u_falloff;    // share of R over which an occluder's weight fades
 uniform float u_far_cap;    // linear depth of the sky
 uniform float u_max_level;  // the chain's last level
-out float o_ao;
+out vec2 o_ao;
 
 const float PI = 3.14159265358979;
 const float HALF_PI = 1.57079632679490;
@@ -66,7 +67,7 @@ void main() {
     vec2 uv = (vec2(p) + 0.5) * texel;
     float z = depth_at(p);
     if (z >= u_far_cap) {
-        o_ao = 1.0;
+        o_ao = vec2(1.0, z);
         return;
     }
     vec3 c = view_position(uv, z);
@@ -123,5 +124,5 @@ void main() {
     // Not clamped to 1: one slice's share of the integral can exceed it where another pixel's
     // falls short (only the mean over slice angles is 1 for an open hemisphere); the denoise
     // averages the 4x4 pattern's angles first and clamps after.
-    o_ao = max(visibility / float(SLICES), 0.0);
+    o_ao = vec2(max(visibility / float(SLICES), 0.0), z);
 }

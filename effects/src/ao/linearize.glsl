@@ -1,26 +1,13 @@
-// AO pass 1: the scene depth as linear view depth (distance along -z, R32F, level 0 of the
-// depth MIP chain). NDC z is 2d - 1 (GL's default) or, with DEPTH_REVERSED (reverse-Z with
-// ZERO_TO_ONE), d itself; linear = p32 / (z_ndc + p22). The sky (d at the far value) and
-// anything beyond u_far_cap are written as u_far_cap, which no occluder test can reach.
+// AO pass 1 (full resolution only): the scene depth as linear view depth (R32F, level 0 of the
+// depth MIP chain; linear_depth.glsl).
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
+#include "linear_depth.glsl"
 uniform sampler2D u_depth; // the scene depth (compare mode off)
-uniform float u_p22, u_p32;
-uniform float u_far_cap;
 out float o_depth;
 
 void main() {
     ivec2 size = textureSize(u_depth, 0);
-    float d = texelFetch(u_depth, min(ivec2(gl_FragCoord.xy), size - 1), 0).r;
-#if defined(DEPTH_REVERSED)
-    bool sky = d <= 0.0;
-    float z_ndc = d;
-#else
-    bool sky = d >= 1.0;
-    float z_ndc = 2.0 * d - 1.0;
-#endif
-    float z = u_p32 / (z_ndc + u_p22);
-    // NaN, negative (behind the eye) or beyond the cap: as far as the sky.
-    o_depth = (sky || !(z > 0.0) || z > u_far_cap) ? u_far_cap : z;
+    o_depth = linear_depth(texelFetch(u_depth, min(ivec2(gl_FragCoord.xy), size - 1), 0).r);
 }

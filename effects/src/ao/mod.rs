@@ -1,15 +1,18 @@
 //! # Ambient occlusion: GTAO from depth
 //!
 //! Ground-truth-based ambient occlusion over a depth buffer, in four passes:
-//! 1. **linearize** the scene depth (either convention) into linear view depth (R32F);
-//! 2. **depth MIP chain**: up to 4 more levels, each the nearest of 2×2, so that the wide
-//!    samples of a large radius read a small level instead of thrashing level 0;
-//! 3. **GTAO** ([`AoSettings::slices`] directions, [`AoSettings::steps`] samples each way, at
+//! 1. **linear depth MIP chain** (R32F): linear view depth from the scene depth (either
+//!    convention), then up to 4 more levels, each the nearest of 2×2, so that the wide samples
+//!    of a large radius read a small level instead of thrashing level 0. At half resolution
+//!    the first level written is level 1, straight from the scene depth: nothing reads a
+//!    full-resolution level there;
+//! 2. **GTAO** ([`AoSettings::slices`] directions, [`AoSettings::steps`] samples each way, at
 //!    full or half resolution): per slice the two horizons within the world-space radius, the
-//!    cosine-weighted visibility between them integrated analytically ([`math`]);
-//! 4. **denoise**: a depth-aware 4×4 box at the estimate's resolution that averages the
+//!    cosine-weighted visibility between them integrated analytically ([`math`]). It writes
+//!    the texel's depth beside its AO, so the next two passes gather both;
+//! 3. **denoise**: a depth-aware 4×4 box at the estimate's resolution that averages the
 //!    per-pixel rotation pattern away;
-//! 5. (half resolution) **upsample** by depth to the scene's size; then intensity and power,
+//! 4. (half resolution) **upsample** by depth to the scene's size; then intensity and power,
 //!    into an R8 texture of the scene's size (255 = unoccluded).
 //!
 //! Normals come from the depth (the smaller one-sided difference on each axis, as Filament's
@@ -39,6 +42,7 @@ use crate::Result;
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
+    ("ao/linear_depth.glsl", include_str!("linear_depth.glsl")),
     ("ao/linearize.glsl", include_str!("linearize.glsl")),
     ("ao/downsample.glsl", include_str!("downsample.glsl")),
     ("ao/gtao.glsl", include_str!("gtao.glsl")),
@@ -128,7 +132,8 @@ impl Ao {
         self.targets.as_ref().map(|t| t.out.color(0))
     }
 
-    /// The raw AO before the denoise (R16F, the estimate's resolution), for inspection.
+    /// The raw AO before the denoise (RG32F, the estimate's resolution: the AO in red, the
+    /// linear depth in green), for inspection.
     pub fn raw_texture(&self) -> Option<&Texture2D> {
         self.targets.as_ref().map(|t| t.raw.color(0))
     }
@@ -144,15 +149,19 @@ impl Ao {
     }
 
     /// Compiles (once) the programs of this settings' variant: the GTAO pass for its slices,
-    /// steps and level, with or without normals, and the depth passes for `reversed`.
+    /// steps and level, with or without normals, and the passes that read the scene depth for
+    /// `reversed`.
     fn build(&mut self, reversed: bool, normals: bool) -> Result<()> {
-        let mut variants = vec![
-            ("ao/linearize.glsl", if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() }),
-            ("ao/downsample.glsl", Vec::new()),
-            ("ao/denoise.glsl", denoise_defines(self.base_level())),
-            ("ao/upsample.glsl", Vec::new()),
-        ];
-        variants.push(("ao/gtao.glsl", self.gtao_defines(normals)));
+        let scene = depth_defines(reversed);
+        let mut variants = vec![("ao/downsample.glsl", Vec::new()), ("ao/gtao.glsl", self.gtao_defines(normals))];
+        if self.base_level() == 0 {
+            variants.push(("ao/linearize.glsl", scene));
+            variants.push(("ao/denoise.glsl", vec![("FINAL", "1".to_string())]));
+        } else {
+            variants.push(("ao/downsample.glsl", from_scene(&scene)));
+            variants.push(("ao/denoise.glsl", Vec::new()));
+            variants.push(("ao/upsample.glsl", scene));
+        }
         for (file, defines) in variants {
             let key = format!("{file}{defines:?}");
             if !self.programs.contains_key(&key) {
@@ -213,43 +222,53 @@ impl Ao {
         self.gtao(input);
         let t = self.targets.as_ref().expect("made above");
         let out = output.unwrap_or(&t.out);
-        let p = self.program("ao/denoise.glsl", &denoise_defines(self.base_level())).bind();
-        t.raw.color(0).bind(0);
-        p.set_i32("u_ao", 0);
-        t.depth.bind(1);
-        p.set_i32("u_depth", 1);
-        p.set_f32("u_intensity", self.settings.intensity);
-        p.set_f32("u_power", self.settings.power);
         let Some(denoised) = &t.denoised else {
+            let p = self.program("ao/denoise.glsl", &[("FINAL", "1".to_string())]).bind();
+            t.raw.color(0).bind(0);
+            p.set_i32("u_ao", 0);
+            p.set_f32("u_intensity", self.settings.intensity);
+            p.set_f32("u_power", self.settings.power);
             self.tri.draw_to(out);
             return Ok(());
         };
+        let p = self.program("ao/denoise.glsl", &[]).bind();
+        t.raw.color(0).bind(0);
+        p.set_i32("u_ao", 0);
         self.tri.draw_to(denoised);
-        let p = self.program("ao/upsample.glsl", &[]).bind();
+        let p = self.program("ao/upsample.glsl", &depth_defines(reversed)).bind();
         denoised.color(0).bind(0);
         p.set_i32("u_ao", 0);
-        t.depth.bind(1);
+        input.depth.texture.bind(1);
         p.set_i32("u_depth", 1);
+        set_linear_depth(&p, input);
         p.set_f32("u_intensity", self.settings.intensity);
         p.set_f32("u_power", self.settings.power);
         self.tri.draw_to(out);
         Ok(())
     }
 
+    /// The linear depth chain from the scene depth: level 0 at full resolution; at half, level
+    /// 1 from the scene depth's 2×2s (level 0 is then never written), then each level from the
+    /// one above.
     fn depth_chain(&self, input: &AoInput, reversed: bool) {
         let t = self.targets.as_ref().expect("made by passes");
-        let defines = if reversed { vec![("DEPTH_REVERSED", "1".to_string())] } else { Vec::new() };
-        let p = self.program("ao/linearize.glsl", &defines).bind();
+        let scene = depth_defines(reversed);
+        let first = self.base_level() as usize;
+        let p = if first == 0 {
+            self.program("ao/linearize.glsl", &scene).bind()
+        } else {
+            let p = self.program("ao/downsample.glsl", &from_scene(&scene)).bind();
+            p.set_i32("u_source", 0);
+            p
+        };
         input.depth.texture.bind(0);
         p.set_i32("u_depth", 0);
-        p.set_f32("u_p22", input.projection.z_axis.z);
-        p.set_f32("u_p32", input.projection.w_axis.z);
-        p.set_f32("u_far_cap", FAR_CAP);
-        self.tri.draw_to(&t.levels[0]);
+        set_linear_depth(&p, input);
+        self.tri.draw_to(&t.levels[first]);
         let p = self.program("ao/downsample.glsl", &[]).bind();
         t.depth.bind(0);
         p.set_i32("u_depth", 0);
-        for (level, fb) in t.levels.iter().enumerate().skip(1) {
+        for (level, fb) in t.levels.iter().enumerate().skip(first + 1) {
             p.set_i32("u_source", level as i32 - 1);
             self.tri.draw_to(fb);
         }
@@ -274,14 +293,27 @@ impl Ao {
     }
 }
 
-/// The denoise's variant: at full resolution it writes the result (`FINAL`), at half the
-/// upsample does.
-fn denoise_defines(base: u32) -> Vec<(&'static str, String)> {
-    let mut d = vec![("BASE_LEVEL", base.to_string())];
-    if base == 0 {
-        d.push(("FINAL", "1".to_string()));
+/// The variant of a pass that linearizes the scene depth: its convention.
+fn depth_defines(reversed: bool) -> Vec<(&'static str, String)> {
+    if reversed {
+        vec![("DEPTH_REVERSED", "1".to_string())]
+    } else {
+        Vec::new()
     }
+}
+
+/// The downsample's variant that reads the scene depth (`scene`: its convention).
+fn from_scene(scene: &[(&'static str, String)]) -> Vec<(&'static str, String)> {
+    let mut d = scene.to_vec();
+    d.push(("FROM_SCENE", "1".to_string()));
     d
+}
+
+/// linear_depth.glsl's uniforms for `input`'s projection.
+fn set_linear_depth(p: &glfx_gl::program::Program, input: &AoInput) {
+    p.set_f32("u_p22", input.projection.z_axis.z);
+    p.set_f32("u_p32", input.projection.w_axis.z);
+    p.set_f32("u_far_cap", FAR_CAP);
 }
 
 /// Levels of the depth chain for `size` (at least 1).
@@ -298,9 +330,9 @@ fn targets(ctx: &Context, (w, h): (u32, u32), base: u32) -> Result<Targets> {
     let fbs: Result<Vec<Framebuffer>> =
         (0..levels).map(|l| Ok(Framebuffer::mip_level(ctx, &depth, l, &format!("ao-depth-{l}"))?)).collect();
     let (rw, rh) = depth.level_size(base.min(levels - 1));
-    let raw = Framebuffer::color_target(ctx, rw, rh, TextureFormat::R16f, "ao-raw")?;
+    let raw = Framebuffer::color_target(ctx, rw, rh, TextureFormat::Rg32f, "ao-raw")?;
     let denoised = if base.min(levels - 1) > 0 {
-        Some(Framebuffer::color_target(ctx, rw, rh, TextureFormat::R16f, "ao-denoised")?)
+        Some(Framebuffer::color_target(ctx, rw, rh, TextureFormat::Rg32f, "ao-denoised")?)
     } else {
         None
     };

@@ -18,22 +18,22 @@ const RAYS: u32 = 512;
 
 /// docs/effects/ao.md: (scene, preset, mean error, discontinuity error).
 const QUOTED: [(&str, &str, f64, f64); 16] = [
-    ("box on plane", "low", 0.0289, 0.0303),
-    ("box on plane", "medium", 0.0246, 0.0231),
-    ("box on plane", "high", 0.0229, 0.0229),
-    ("box on plane", "ultra", 0.0224, 0.0225),
-    ("sphere near wall", "low", 0.0839, 0.0901),
-    ("sphere near wall", "medium", 0.0616, 0.0767),
-    ("sphere near wall", "high", 0.0404, 0.0623),
-    ("sphere near wall", "ultra", 0.0361, 0.0571),
-    ("pole and far wall", "low", 0.0275, 0.0274),
-    ("pole and far wall", "medium", 0.0236, 0.0198),
-    ("pole and far wall", "high", 0.0194, 0.0171),
-    ("pole and far wall", "ultra", 0.0194, 0.0165),
-    ("bunny on plane", "low", 0.0368, 0.0427),
-    ("bunny on plane", "medium", 0.0287, 0.0323),
-    ("bunny on plane", "high", 0.0271, 0.0333),
-    ("bunny on plane", "ultra", 0.0269, 0.0328),
+    ("box on plane", "low", 0.0285, 0.0299),
+    ("box on plane", "medium", 0.0242, 0.0226),
+    ("box on plane", "high", 0.0225, 0.0224),
+    ("box on plane", "ultra", 0.0219, 0.0219),
+    ("sphere near wall", "low", 0.0838, 0.0900),
+    ("sphere near wall", "medium", 0.0615, 0.0766),
+    ("sphere near wall", "high", 0.0402, 0.0621),
+    ("sphere near wall", "ultra", 0.0358, 0.0569),
+    ("pole and far wall", "low", 0.0270, 0.0270),
+    ("pole and far wall", "medium", 0.0233, 0.0194),
+    ("pole and far wall", "high", 0.0190, 0.0167),
+    ("pole and far wall", "ultra", 0.0190, 0.0161),
+    ("bunny on plane", "low", 0.0365, 0.0423),
+    ("bunny on plane", "medium", 0.0284, 0.0319),
+    ("bunny on plane", "high", 0.0267, 0.0329),
+    ("bunny on plane", "ultra", 0.0265, 0.0323),
 ];
 
 /// Pixels next to a depth step of more than 10% (or to the sky).
