@@ -43,11 +43,13 @@ impl MipChain {
         if s.threshold > 0.0 {
             first_defines.push(("THRESHOLD", String::new()));
         }
+        // A tent one texel wide is four bilinear taps (upsample.glsl), any other nine.
+        let up_defines = if s.upsample_radius == 1.0 { vec![("TENT_TEXELS", String::new())] } else { Vec::new() };
         Ok(MipChain {
             first: crate::shader(ctx, "bloom/downsample.glsl", &first_defines)?,
             down: crate::shader(ctx, "bloom/downsample.glsl", &[])?,
-            up: crate::shader(ctx, "bloom/upsample.glsl", &[])?,
-            last_up: crate::shader(ctx, "bloom/upsample.glsl", &[("FINAL", String::new())])?,
+            up: crate::shader(ctx, "bloom/upsample.glsl", &up_defines)?,
+            last_up: crate::shader(ctx, "bloom/upsample.glsl", &[up_defines.as_slice(), &[("FINAL", String::new())]].concat())?,
             vao: VertexArray::new(ctx, "bloom-upsample-triangle"),
             mip_count: s.mip_count,
             first_shift: stride.trailing_zeros(),
