@@ -28,9 +28,9 @@ impl Sampler {
         Sampler { ctx: ctx.clone(), id }
     }
 
-    /// Binds to texture unit `unit`.
+    /// Binds to texture unit `unit`, until a texture bound there next unbinds it.
     pub fn bind(&self, unit: u32) {
-        unsafe { gl::BindSampler(unit, self.id) };
+        self.ctx.state().bind_sampler(unit, self.id);
     }
 
     /// Unbinds any sampler from `unit`.

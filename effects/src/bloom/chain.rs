@@ -1,7 +1,7 @@
 //! The mip-chain mode: 13-tap downsamples from the input to `mip_count` mips (half resolution
 //! first), then tent upsamples added back up the chain, ending in a half-resolution bloom texture.
 
-use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat, VertexArray};
+use glfx_gl::{gl, Context, DebugGroup, Framebuffer, Sampler, Shader, Texture2D, TextureFormat, VertexArray};
 
 use super::kernels::threshold_params;
 use super::settings::BloomSettings;
@@ -22,6 +22,9 @@ pub(super) struct MipChain {
     down: Shader,
     up: Shader,
     last_up: Shader,
+    /// The first downsample gathers its input unfiltered and clamped to the edge, whatever the
+    /// input texture's own wrap mode.
+    raw: Sampler,
     vao: VertexArray,
     mip_count: u32,
     /// Mip k is the input's size >> (k + first_shift): 1 (half) or 2 (quarter resolution).
@@ -50,6 +53,7 @@ impl MipChain {
             down: crate::shader(ctx, "bloom/downsample.glsl", &[])?,
             up: crate::shader(ctx, "bloom/upsample.glsl", &up_defines)?,
             last_up: crate::shader(ctx, "bloom/upsample.glsl", &[up_defines.as_slice(), &[("FINAL", String::new())]].concat())?,
+            raw: Sampler::raw(ctx),
             vao: VertexArray::new(ctx, "bloom-upsample-triangle"),
             mip_count: s.mip_count,
             first_shift: stride.trailing_zeros(),
@@ -117,6 +121,7 @@ impl MipChain {
             p.set_vec2("u_target_texel", [1.0 / w as f32, 1.0 / h as f32].into());
             if k == 0 {
                 input.bind(0);
+                self.raw.bind(0);
             } else {
                 t.mips[k - 1].color(0).bind(0);
             }

@@ -2,8 +2,8 @@
 // corners; taps a b c / d e f / g h i sit at ±2 texels, j k / l m at ±1, each a 2x2 average.
 // Boxes: j k l m weighs 0.5, (a b d e) (b c e f) (d e g h) (e f h i) 0.125 each.
 // FIRST (input -> mip 0, FIRST_STRIDE 2 or 4 input texels per mip texel): the 6x6 texels are
-// fetched one by one, sanitized and thresholded
-// before any averaging, so a NaN or Inf texel cannot reach a filter; KARIS weights each box by
+// gathered unfiltered, each sanitized and thresholded before any averaging, so a NaN or Inf
+// texel cannot reach a filter; KARIS weights each box by
 // 1 / (1 + luma) and renormalises. Later mips use bilinear taps.
 #VERTEX
 #include "../common/fullscreen.glsl"
@@ -16,20 +16,24 @@ out vec4 o_color;
 #ifdef FIRST
 vec3 g_texels[36];
 
+// Nine gathers a channel: the 2x2 whose lower-left texel is o comes back as (o + (0, 1),
+// o + (1, 1), o + (1, 0), o). The pass binds a nearest, clamp-to-edge sampler, so an edge texel
+// repeats as a clamped texelFetch would.
 void load_texels() {
-    ivec2 size = textureSize(u_source, 0);
+    vec2 ts = 1.0 / vec2(textureSize(u_source, 0));
     // The target texel's centre: the source corner FIRST_STRIDE * x + FIRST_STRIDE / 2.
     ivec2 base = ivec2(gl_FragCoord.xy) * FIRST_STRIDE + FIRST_STRIDE / 2;
-    // Clamp-to-edge per row and column (12 clamps, not 36: measurably cheaper on llvmpipe).
-    int xs[6];
-    int ys[6];
-    for (int i = 0; i < 6; ++i) {
-        xs[i] = clamp(base.x + i - 3, 0, size.x - 1);
-        ys[i] = clamp(base.y + i - 3, 0, size.y - 1);
-    }
-    for (int j = 0; j < 6; ++j) {
-        for (int i = 0; i < 6; ++i) {
-            g_texels[j * 6 + i] = bloom_prefilter(texelFetch(u_source, ivec2(xs[i], ys[j]), 0).rgb);
+    for (int b = 0; b < 3; ++b) {
+        for (int a = 0; a < 3; ++a) {
+            vec2 corner = vec2(base + ivec2(2 * a - 2, 2 * b - 2)) * ts;
+            vec4 r = textureGather(u_source, corner, 0);
+            vec4 g = textureGather(u_source, corner, 1);
+            vec4 bl = textureGather(u_source, corner, 2);
+            int k = 12 * b + 2 * a;
+            g_texels[k] = bloom_prefilter(vec3(r.w, g.w, bl.w));
+            g_texels[k + 1] = bloom_prefilter(vec3(r.z, g.z, bl.z));
+            g_texels[k + 6] = bloom_prefilter(vec3(r.x, g.x, bl.x));
+            g_texels[k + 7] = bloom_prefilter(vec3(r.y, g.y, bl.y));
         }
     }
 }

@@ -372,6 +372,31 @@ fn a_constant_image_stays_constant_through_the_karis_chain() {
     });
 }
 
+/// The first downsample gathers its 6×6 texels with its own clamp-to-edge sampler: an input
+/// whose own wrap mode repeats blooms as the clamped one does. A bright column at the left edge
+/// would otherwise bleed onto the right edge through the wrap.
+#[test]
+fn the_input_texture_s_wrap_mode_does_not_reach_the_first_downsample() {
+    use glfx_gl::{Texture2D, TextureDesc, Wrap};
+    with_gl(|ctx| {
+        let (w, h) = (64u32, 32u32);
+        let px: Vec<f32> = (0..w * h)
+            .flat_map(|i| if i % w == 0 { [50.0f32, 40.0, 30.0, 1.0] } else { [0.1, 0.1, 0.1, 1.0] })
+            .collect();
+        let run = |wrap: Wrap| {
+            let desc = TextureDesc { wrap, ..TextureDesc::target(w, h, TextureFormat::Rgba32f, "bloom-wrap-input") };
+            let input = Texture2D::new(ctx, &desc).unwrap();
+            input.upload_f32(0, &px);
+            let out = target(ctx, w, h, TextureFormat::Rgba32f);
+            let mut bloom = Bloom::new(ctx, (w, h), BloomSettings::ULTRA).unwrap();
+            bloom.apply(&input, &out).unwrap();
+            out.read_rgba_f32(0)
+        };
+        let (clamped, repeated) = (run(Wrap::Clamp), run(Wrap::Repeat));
+        assert_close("bloom-wrap", &repeated, &clamped, w, h, Tolerance::all_within(1e-6));
+    });
+}
+
 // ---------------------------------------------------------------------------------------------
 // Cost
 
