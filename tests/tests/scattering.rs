@@ -94,9 +94,10 @@ fn f16v(v: Vec3) -> Vec3 {
     Vec3::new(round_to_f16(v.x), round_to_f16(v.y), round_to_f16(v.z))
 }
 
-/// The occlusion buffer: each texel averages its d x d block of depth texels, lit where the
-/// depth is 1 (sky) and the texel centre is within `radius` radians of the sun.
-fn cpu_occlusion(depth: &[f32], w: usize, h: usize, d: usize, sun: &SunScreen, radius: f32, color: Vec3) -> Img {
+/// The occlusion buffer: each texel averages its d x d block of depth texels, lit (1) where the
+/// depth is 1 (sky) and the texel centre is within `radius` radians of the sun; the lit
+/// fraction in every channel.
+fn cpu_occlusion(depth: &[f32], w: usize, h: usize, d: usize, sun: &SunScreen, radius: f32) -> Img {
     let (ow, oh) = (w.div_ceil(d), h.div_ceil(d));
     let inv = sun.uv_per_radian.inverse();
     let mut px = Vec::with_capacity(ow * oh);
@@ -113,7 +114,7 @@ fn cpu_occlusion(depth: &[f32], w: usize, h: usize, d: usize, sun: &SunScreen, r
                     }
                 }
             }
-            px.push(f16v(color * (lit / (d * d) as f32)));
+            px.push(f16v(Vec3::splat(lit / (d * d) as f32)));
         }
     }
     Img { w: ow, h: oh, px }
@@ -121,8 +122,8 @@ fn cpu_occlusion(depth: &[f32], w: usize, h: usize, d: usize, sun: &SunScreen, r
 
 /// Mitchell's radial blur, normalised by the sample count: sample i at uv - (i+½)·Δ,
 /// Δ = (uv - sun)·density/N, weight decay^(100/N)^(i+½) · exposure · weight · 100/N · fade;
-/// samples outside [0,1]² are black.
-fn cpu_blur(occ: &Img, sun_uv: Vec2, s: &ScatteringSettings, fade: f32) -> Img {
+/// samples outside [0,1]² are black; the sum times the sun's `color`.
+fn cpu_blur(occ: &Img, sun_uv: Vec2, s: &ScatteringSettings, fade: f32, color: Vec3) -> Img {
     let n = s.samples as usize;
     let step_decay = s.decay.powf(100.0 / n as f32);
     let scale = s.exposure * s.weight * 100.0 / n as f32 * fade;
@@ -139,7 +140,7 @@ fn cpu_blur(occ: &Img, sun_uv: Vec2, s: &ScatteringSettings, fade: f32) -> Img {
                 }
                 wgt *= step_decay;
             }
-            px.push(f16v(sum * scale));
+            px.push(f16v(color * (sum * scale)));
         }
     }
     Img { w: occ.w, h: occ.h, px }
@@ -206,9 +207,9 @@ fn occlusion_buffer_matches_cpu() {
             fx.apply(&input, &depth, &sun, SUN_COLOR, &out).unwrap();
             let occ = fx.occlusion_texture().unwrap();
             let d = downsample as usize;
-            let cpu = cpu_occlusion(&depth_px, w as usize, h as usize, d, &sun, 0.12, SUN_COLOR);
+            let cpu = cpu_occlusion(&depth_px, w as usize, h as usize, d, &sun, 0.12);
             assert_eq!(occ.size(), (cpu.w as u32, cpu.h as u32));
-            let expected: Vec<f32> = cpu.px.iter().flat_map(|c| [c.x, c.y, c.z, 1.0]).collect();
+            let expected: Vec<f32> = cpu.px.iter().flat_map(|c| [c.x, 0.0, 0.0, 1.0]).collect();
             let lit = cpu.px.iter().filter(|c| c.x > 0.0).count();
             assert!(lit > 20, "the sun disk covers {lit} texels");
             let tol = Tolerance { max_abs: 1e-3, max_fail_fraction: 0.02 };
@@ -233,8 +234,8 @@ fn rays_512_samples_match_the_cpu_reference() {
         let sun = sun_for(w, h);
         let settings = ScatteringSettings { samples: 512, sun_radius: 0.12, ..Default::default() };
         let (out, input) = render(ctx, w, h, settings.clone(), &sun);
-        let occ = cpu_occlusion(&scene_depth(w, h), w as usize, h as usize, 2, &sun, 0.12, SUN_COLOR);
-        let rays = cpu_blur(&occ, sun.uv, &settings, sun.fade);
+        let occ = cpu_occlusion(&scene_depth(w, h), w as usize, h as usize, 2, &sun, 0.12);
+        let rays = cpu_blur(&occ, sun.uv, &settings, sun.fade, SUN_COLOR);
         let expected = cpu_composite(&input, &rays, w as usize, h as usize);
         let peak = rays.px.iter().map(|c| c.max_element()).fold(0.0, f32::max);
         assert!(peak > 0.5, "the rays are visible: peak {peak}");

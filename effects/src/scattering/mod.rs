@@ -2,9 +2,9 @@
 //! Light Scattering as a Post-Process*, GPU Gems 3, chapter 13 (2007).
 //!
 //! Three passes:
-//! 1. **Occlusion** at 1/2 or 1/4 resolution (`occlusion.glsl`): from the scene depth, a texel is
-//!    the sun colour × intensity where the scene shows sky (depth == 1.0) inside a sun disk of
-//!    angular radius `sun_radius` around the sun's screen position, black elsewhere. Each texel
+//! 1. **Occlusion** at 1/2 or 1/4 resolution (`occlusion.glsl`, one R16F channel): from the
+//!    scene depth, a texel is lit (1) where the scene shows sky (depth == 1.0) inside a sun disk
+//!    of angular radius `sun_radius` around the sun's screen position, 0 elsewhere. Each texel
 //!    box-averages its 2×2 or 4×4 block of depth texels, so the disk edge and the occluders'
 //!    silhouettes are antialiased. (The HDR input's own sky brightness is not used: the light
 //!    source is the analytic disk only, which keeps the buffer independent of tone and bloom.)
@@ -12,7 +12,7 @@
 //!    a pixel at `uv`, sample `i = 0..N-1` lies at `uv - (i + 1/2)·Δ`, `Δ = (uv - sun)·density/N`,
 //!    and weighs `decay'^(i + 1/2)`: the midpoint rule over the march, where Mitchell places
 //!    sample `i` at `(i + 1)·Δ` and weighs it `decay^i`. The sum is multiplied by
-//!    `exposure · weight · 100/N · fade`. Mitchell's sum grows linearly with `N`; here it is
+//!    `exposure · weight · 100/N · fade` and by the sun colour × intensity. Mitchell's sum grows linearly with `N`; here it is
 //!    **normalised by the sample count** (to the demo's N = 100) and `decay' = decay^(100/N)`
 //!    (`ScatteringSettings::step_decay`, `sum_scale`, `sample_weights`), so every preset shows
 //!    the same brightness and only the sampling noise changes. Samples off the screen count as
@@ -111,11 +111,14 @@ impl Scattering {
             return Ok(());
         }
         let (w, h) = reduced_size(size, self.settings.downsample);
-        let target = |label: &str| -> Result<Framebuffer> {
-            let tex = Texture2D::new(&self.ctx, &TextureDesc::target(w, h, TextureFormat::Rgba16f, label))?;
+        let target = |label: &str, format: TextureFormat| -> Result<Framebuffer> {
+            let tex = Texture2D::new(&self.ctx, &TextureDesc::target(w, h, format, label))?;
             Ok(Framebuffer::new(&self.ctx, vec![tex], None, &format!("{label}-fbo"))?)
         };
-        self.targets = Some(Targets { occlusion: target("scattering-occlusion")?, rays: target("scattering-rays")? });
+        self.targets = Some(Targets {
+            occlusion: target("scattering-occlusion", TextureFormat::R16f)?,
+            rays: target("scattering-rays", TextureFormat::Rgba16f)?,
+        });
         Ok(())
     }
 
@@ -168,8 +171,9 @@ impl Scattering {
             && s.exposure * s.weight > 0.0
     }
 
-    /// The light/occlusion buffer of the last `apply` (for the debug overlay); `None` at a zero
-    /// size.
+    /// The light/occlusion buffer of the last `apply` (for the debug overlay): the lit fraction
+    /// of each reduced texel (R16F, 1 where all of its block shows the sun disk); `None` at a
+    /// zero size.
     pub fn occlusion_texture(&self) -> Option<&Texture2D> {
         self.targets.as_ref().map(|t| t.occlusion.color(0))
     }
@@ -211,12 +215,12 @@ impl Scattering {
             return None;
         }
         let targets = self.targets.as_ref()?;
-        self.occlusion_pass(targets, depth, sun, sun_color);
-        self.blur_pass(targets, sun);
+        self.occlusion_pass(targets, depth, sun);
+        self.blur_pass(targets, sun, sun_color);
         Some(targets)
     }
 
-    fn occlusion_pass(&self, targets: &Targets, depth: &Texture2D, sun: &SunScreen, sun_color: Vec3) {
+    fn occlusion_pass(&self, targets: &Targets, depth: &Texture2D, sun: &SunScreen) {
         let _pass = DebugGroup::new("scattering-occlusion");
         let j = sun.uv_per_radian;
         let det = j.determinant();
@@ -231,12 +235,11 @@ impl Scattering {
         p.set_i32("u_depth", 0);
         p.set_vec2("u_sun_uv", sun.uv);
         p.set_f32("u_radius", radius);
-        p.set_vec3("u_sun_color", sanitize_color(sun_color * self.settings.sun_intensity));
         unsafe { gl::UniformMatrix2fv(p.location("u_radian_per_uv"), 1, gl::FALSE, inv.as_ref().as_ptr()) };
         self.triangle.draw_to(&targets.occlusion);
     }
 
-    fn blur_pass(&self, targets: &Targets, sun: &SunScreen) {
+    fn blur_pass(&self, targets: &Targets, sun: &SunScreen, sun_color: Vec3) {
         let _pass = DebugGroup::new("scattering-radial-blur");
         let s = &self.settings;
         let p = self.blur.bind();
@@ -244,6 +247,7 @@ impl Scattering {
         p.set_i32("u_occlusion", 0);
         p.set_vec2("u_sun_uv", sun.uv);
         p.set_i32("u_samples", s.samples as i32);
+        p.set_vec3("u_sun_color", sanitize_color(sun_color * s.sun_intensity));
         p.set_f32("u_density", s.density);
         p.set_f32("u_step_decay", s.step_decay());
         p.set_f32("u_scale", s.sum_scale() * sun.fade.clamp(0.0, 1.0));

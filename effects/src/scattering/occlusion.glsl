@@ -1,8 +1,9 @@
-// Light scattering, pass 1: the occlusion (light) buffer at 1/DOWNSAMPLE resolution.
-// Each output texel is the box average of its DOWNSAMPLE x DOWNSAMPLE block of scene depth
-// texels: a texel is lit (sun colour) when it is sky (depth == 1.0; 0.0 with DEPTH_REVERSED)
-// and inside the sun disk (angular radius u_radius around the sun), black otherwise. Defines:
-// DOWNSAMPLE (2 or 4), DEPTH_REVERSED (a reverse-Z scene depth).
+// Light scattering, pass 1: the occlusion (light) buffer at 1/DOWNSAMPLE resolution, one
+// channel. Each output texel is the box average of its DOWNSAMPLE x DOWNSAMPLE block of scene
+// depth texels: a texel is lit (1) when it is sky (depth == 1.0; 0.0 with DEPTH_REVERSED) and
+// inside the sun disk (angular radius u_radius around the sun), 0 otherwise. The lit fraction,
+// k / 4 or k / 16, is exact in R16F; the radial blur multiplies its sum by the sun's colour.
+// Defines: DOWNSAMPLE (2 or 4), DEPTH_REVERSED (a reverse-Z scene depth).
 #VERTEX
 #include "../common/fullscreen.glsl"
 
@@ -13,10 +14,9 @@ uniform sampler2D u_depth;      // the scene depth (compare mode off), full reso
 uniform vec2 u_sun_uv;          // sun position in screen uv
 uniform mat2 u_radian_per_uv;   // inverse of SunScreen.uv_per_radian
 uniform float u_radius;         // sun disk angular radius, radians
-uniform vec3 u_sun_color;       // colour x intensity, sanitised on the CPU
 
 in vec2 v_uv;
-out vec4 o_color;
+out float o_lit;
 
 void main() {
     ivec2 dsize = textureSize(u_depth, 0);
@@ -36,5 +36,5 @@ void main() {
             lit += sky * disk;
         }
     }
-    o_color = vec4(sanitize_hdr(u_sun_color * (lit / float(DOWNSAMPLE * DOWNSAMPLE))), 1.0);
+    o_lit = lit / float(DOWNSAMPLE * DOWNSAMPLE);
 }
