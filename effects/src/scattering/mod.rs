@@ -12,8 +12,9 @@
 //!    a pixel at `uv`, sample `i = 0..N-1` lies at `uv - (i + 1/2)·Δ`, `Δ = (uv - sun)·density/N`,
 //!    and weighs `decay'^(i + 1/2)`: the midpoint rule over the march, where Mitchell places
 //!    sample `i` at `(i + 1)·Δ` and weighs it `decay^i`. The sum is multiplied by
-//!    `exposure · weight · 100/N · fade` and by the sun colour × intensity. Mitchell's sum grows linearly with `N`; here it is
-//!    **normalised by the sample count** (to the demo's N = 100) and `decay' = decay^(100/N)`
+//!    `exposure · weight · 100/N · fade` and by the sun colour × intensity. Mitchell's sum
+//!    grows linearly with `N`; here it is **normalised by the sample count** (to the demo's
+//!    N = 100) and `decay' = decay^(100/N)`
 //!    (`ScatteringSettings::step_decay`, `sum_scale`, `sample_weights`), so every preset shows
 //!    the same brightness and only the sampling noise changes. Samples off the screen count as
 //!    black.
