@@ -177,6 +177,8 @@ effects! {
         fxaa::Fxaa,
         smaa::Smaa,
         taa::Taa,
+        chromatic_aberration::ChromaticAberration,
+        vignette::Vignette,
     ],
 }
 

@@ -1,0 +1,165 @@
+//! # Vignette: the cosine-fourth law of natural vignetting
+//!
+//! A display stage over the tone-mapped, display-encoded image. Each pixel is decoded to linear
+//! display light, scaled by `cosⁿθ` and encoded again, where θ is the angle between the pixel's
+//! ray and the optical axis. With `n = 4` this is the natural vignetting of an ideal lens: the
+//! illuminance of an off-axis image point falls as `cos⁴θ` (the inverse square of the longer
+//! path, the obliquity at the sensor, and the aperture's foreshortening seen from the point).
+//! θ follows from the camera's field of view alone. At NDC `(x, y)`, `tan θ = |(x tan(fov_x/2),
+//! y tan(fov_y/2))|` and `cosⁿθ = (1 + tan²θ)^(-n/2)`. There is no free radius or softness; an
+//! orthographic camera (all rays parallel to the axis) has none.
+//!
+//! It runs after tone mapping, as a display stage: the falloff scales the displayed light, not
+//! the scene's HDR radiance, so a pixel the tone curve saturated darkens by the same factor as
+//! any other. One full-screen pass, one texel fetch a pixel.
+//!
+//! The falloff against its closed form and the cost are in `docs/effects/lens.md`, asserted by
+//! `tests/tests/lens.rs`.
+//!
+//! References: the cosine-fourth law, e.g. D. A. Kerr, "Derivation of the Cosine Fourth Law for
+//! Falloff of Illuminance Across a Camera Image" (2007); S. F. Ray, "Applied Photographic
+//! Optics" (3rd ed., 2002), on natural vignetting.
+
+mod settings;
+mod stage;
+
+pub use settings::VignetteSettings;
+
+use glam::{Mat4, Vec2};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Texture2D};
+
+use crate::common::{EncodedPrograms, FullscreenTriangle};
+use crate::tonemap::Encode;
+use crate::Result;
+
+/// GLSL files of this module, by logical name.
+pub(crate) const SHADERS: &[(&str, &str)] = &[("vignette/vignette.glsl", include_str!("vignette.glsl"))];
+
+/// `cosⁿθ` at `ndc` for a camera whose half field of view has tangents `tan_half` (x, y): the
+/// factor the pass applies. 1 on the axis; `(1 + |ndc · tan_half|²)^(-n/2)` elsewhere.
+pub fn falloff(ndc: Vec2, tan_half: Vec2, power: f32) -> f32 {
+    let t = ndc * tan_half;
+    (1.0 + t.dot(t)).powf(-0.5 * power)
+}
+
+/// The tangents of half the horizontal and vertical field of view of a symmetric perspective
+/// camera, from its world → clip matrix: the lengths of the matrix's first two rows (without
+/// their translation) are `1/tan(fov_x/2)` and `1/tan(fov_y/2)`, whatever the view's rotation.
+/// `Vec2::ZERO` (no falloff) for an orthographic or degenerate matrix.
+pub fn tan_half_fov(view_projection: Mat4) -> Vec2 {
+    let row = |i: usize| view_projection.row(i).truncate().length();
+    let (x, y, w) = (row(0), row(1), row(3));
+    // A perspective matrix's last row is the view's -forward: unit length. An orthographic
+    // one's is (0, 0, 0, 1).
+    if !(w > 0.5 && x.is_finite() && y.is_finite() && x > 1e-6 && y > 1e-6) {
+        return Vec2::ZERO;
+    }
+    Vec2::new(w / x, w / y)
+}
+
+/// The vignette pass.
+pub struct Vignette {
+    ctx: Context,
+    size: (u32, u32),
+    settings: VignetteSettings,
+    programs: EncodedPrograms,
+    tri: FullscreenTriangle,
+    tan_half: Vec2,
+    encode: Encode,
+}
+
+impl Vignette {
+    /// Validates `settings` and builds the pass. Until [`Vignette::set_lens`] is called, the
+    /// field of view is 60° vertically at `size`'s aspect, and the input exactly sRGB-encoded.
+    pub fn new(ctx: &Context, size: (u32, u32), settings: VignetteSettings) -> Result<Vignette> {
+        let _state = ctx.guard();
+        settings.validate()?;
+        let programs = EncodedPrograms::new(ctx, "vignette/vignette.glsl", &[])?;
+        let t = (std::f32::consts::PI / 6.0).tan();
+        let aspect = if size.1 > 0 { size.0 as f32 / size.1 as f32 } else { 1.0 };
+        let tri = FullscreenTriangle::new(ctx);
+        Ok(Vignette { ctx: ctx.clone(), size, settings, programs, tri, tan_half: Vec2::new(t * aspect, t), encode: Encode::Srgb })
+    }
+
+    /// Records the new size.
+    pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.size = size;
+        Ok(())
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &VignetteSettings {
+        &self.settings
+    }
+
+    /// Validates and applies new settings (on error nothing changes).
+    pub fn set_settings(&mut self, settings: VignetteSettings) -> Result<()> {
+        settings.validate()?;
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// The camera and the input's encode: `tan_half` from [`tan_half_fov`] (non-finite or
+    /// negative values are taken as 0, no falloff), `encode` the tone mapper's.
+    pub fn set_lens(&mut self, tan_half: Vec2, encode: Encode) {
+        let clean = |v: f32| if v.is_finite() { v.max(0.0) } else { 0.0 };
+        self.tan_half = Vec2::new(clean(tan_half.x), clean(tan_half.y));
+        self.encode = encode;
+    }
+
+    /// Vignettes `input` (display-encoded LDR, the size given to `new`) into `output` (its
+    /// viewport, of the same size).
+    pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
+            return Ok(());
+        }
+        let _group = DebugGroup::new("vignette");
+        let p = self.programs.bind(self.encode);
+        input.bind(0);
+        p.set_i32("u_input", 0);
+        p.set_vec2("u_tan_half", self.tan_half);
+        p.set_f32("u_power", self.settings.power);
+        self.tri.draw_to(output);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{falloff, tan_half_fov};
+    use glam::{Mat4, Vec2, Vec3};
+    use glfx_core::camera::Camera;
+
+    #[test]
+    fn the_field_of_view_comes_back_from_any_view_of_a_perspective_camera() {
+        for (fov, aspect) in [(60f32, 16.0 / 9.0), (20.0, 1.0), (120.0, 0.5)] {
+            for (pos, yaw, pitch) in [(Vec3::ZERO, 0.0, 0.0), (Vec3::new(3.0, -2.0, 9.0), 2.4, -1.0)] {
+                let cam = Camera::new(pos, yaw, pitch, fov.to_radians(), aspect, 0.1, 500.0);
+                let t = tan_half_fov(cam.view_projection());
+                let ty = (fov.to_radians() / 2.0).tan();
+                assert!((t.y - ty).abs() < 1e-4 * ty, "fov {fov}: {t}");
+                assert!((t.x - ty * aspect).abs() < 1e-4 * ty * aspect, "fov {fov}: {t}");
+            }
+        }
+        // An orthographic projection of an 8 × 6 box, 0.1 to 100 deep.
+        let ortho = Mat4::from_scale(Vec3::new(0.25, 1.0 / 3.0, -2.0 / 99.9)) * Mat4::from_translation(Vec3::new(0.0, 0.0, 50.05));
+        assert_eq!(tan_half_fov(ortho), Vec2::ZERO);
+        assert_eq!(tan_half_fov(Mat4::ZERO), Vec2::ZERO);
+        assert_eq!(tan_half_fov(Mat4::from_cols_array(&[f32::NAN; 16])), Vec2::ZERO);
+    }
+
+    #[test]
+    fn falloff_is_the_cosine_power_of_the_ray_angle() {
+        let tan_half = Vec2::new(0.9, 0.6);
+        for ndc in [Vec2::ZERO, Vec2::new(1.0, 1.0), Vec2::new(-0.3, 0.8), Vec2::new(1.0, -1.0)] {
+            // The ray through the pixel, on a plane at distance 1.
+            let ray = Vec3::new(ndc.x * tan_half.x, ndc.y * tan_half.y, 1.0);
+            let cos = ray.z / ray.length();
+            for n in [0.0, 1.0, 4.0, 8.0] {
+                assert!((falloff(ndc, tan_half, n) - cos.powf(n)).abs() < 1e-6, "{ndc} {n}");
+            }
+        }
+        assert_eq!(falloff(Vec2::new(1.0, 1.0), Vec2::ZERO, 4.0), 1.0);
+    }
+}
