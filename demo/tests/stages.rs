@@ -14,6 +14,12 @@ fn glfx(args: &[&str]) -> (String, String) {
     (stdout, stderr)
 }
 
+/// `glfx bench` of one frame at 64×64, the configuration `args` selects alone.
+fn bench_64(args: &[&str]) -> String {
+    let base = ["bench", "-w", "64", "-h", "64", "--frames", "1", "--only-selected"];
+    glfx(&base.iter().copied().chain(args.iter().copied()).collect::<Vec<_>>()).0
+}
+
 #[test]
 fn every_stage_is_in_help_bench_and_soak() {
     let (help, _) = glfx(&["--help"]);
@@ -26,23 +32,17 @@ fn every_stage_is_in_help_bench_and_soak() {
     for e in STAGES.iter().filter(|e| e.info.group.is_some()).chain(STAGES.iter().take(1)) {
         let list = plain.iter().copied().chain([e.info.name]).collect::<Vec<_>>().join(",");
         // The default scene toward the sun, so the sun's stages run.
-        let (bench, _) = glfx(&[
-            "bench",
-            "-w",
-            "64",
-            "-h",
-            "64",
-            "--frames",
-            "1",
-            "--only-selected",
-            "--camera",
-            "0.3,1.6,-9.5,-128,4",
-            "--effects",
-            &list,
-        ]);
+        let bench = bench_64(&["--camera", "0.3,1.6,-9.5,-128,4", "--effects", &list]);
         for s in STAGES.iter().filter(|s| list.split(',').any(|n| n == s.info.name)) {
             let row = format!("| {} |", s.info.passes[0]);
             assert!(bench.contains(&row), "bench --effects {list}: no pass row {row}\n{bench}");
+        }
+    }
+    // Off, a stage costs nothing: no pass of any stage runs in a frame that lists none.
+    let bench = bench_64(&["--effects", "shadows", "--aa", "none"]);
+    for s in STAGES.iter() {
+        for pass in s.info.passes {
+            assert!(!bench.contains(&format!("| {pass} |")), "bench --effects shadows: a {pass} row\n{bench}");
         }
     }
     let (soak, _) = glfx(&["soak", "--frames", "2", "-w", "32", "-h", "32", "--preset", "low"]);

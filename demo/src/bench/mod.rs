@@ -195,24 +195,7 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         let step = measure(&ctx, &args, &scene, Features { post, ..post_step() }, frames)?;
         let name = format!("+post without {}", sun.join(" and "));
         rows.push(named(&name, Step { name: name.clone(), ..step }));
-        // Each anti-aliasing method on top of +post.
-        for aa in aa::supported(&ctx).filter(|a| *a != Aa::NONE) {
-            let post = match aa.stage {
-                Some(i) => PostFeatures::defaults().set(STAGES[i].info.name, true).expect("registered"),
-                None => PostFeatures::defaults(),
-            };
-            let step = measure(&ctx, &args, &scene, Features { post, msaa: aa.msaa, ..post_step() }, frames)?;
-            let name = format!("+post +{}", aa.name());
-            rows.push(named(&name, Step { name: name.clone(), ..step }));
-        }
-        // Each scene feature with a row of its own ([`BenchRow::OnPost`]) on top of +post.
-        for (i, e) in SCENE_FEATURES.iter().enumerate().filter(|(_, e)| e.info.bench == BenchRow::OnPost) {
-            let post = post_step();
-            let features = Features { scene: post.scene.set_index(i, true), ..post };
-            let step = measure(&ctx, &args, &scene, features, frames)?;
-            let name = format!("+post +{}", e.info.name);
-            rows.push(named(&name, Step { name: name.clone(), ..step }));
-        }
+        rows.extend(on_post_rows(&ctx, &args, &scene, frames)?);
     }
     let copy_ms = copy_cost(&ctx, (args.width, args.height), frames)?;
     let mut submit = Vec::new();
@@ -273,6 +256,38 @@ pub fn run(args: &Args, scene: Scene) -> Result<()> {
         eprintln!("wrote {}", path.display());
     }
     Ok(())
+}
+
+/// The rows on top of `+post`: each anti-aliasing method, each stage that is off by default and
+/// in no group, and each scene feature with a row of its own.
+fn on_post_rows(ctx: &Context, args: &Args, scene: &Scene, frames: usize) -> Result<Vec<Step>> {
+    let mut rows = Vec::new();
+    // Each anti-aliasing method on top of +post.
+    for aa in aa::supported(ctx).filter(|a| *a != Aa::NONE) {
+        let post = match aa.stage {
+            Some(i) => PostFeatures::defaults().set(STAGES[i].info.name, true).expect("registered"),
+            None => PostFeatures::defaults(),
+        };
+        let step = measure(ctx, args, scene, Features { post, msaa: aa.msaa, ..post_step() }, frames)?;
+        let name = format!("+post +{}", aa.name());
+        rows.push(named(&name, Step { name: name.clone(), ..step }));
+    }
+    // Each stage that is off by default and in no group (the lens's) on top of +post.
+    for e in STAGES.iter().filter(|e| e.info.group.is_none() && !e.info.on_by_default) {
+        let post = PostFeatures::defaults().set(e.info.name, true).expect("registered");
+        let step = measure(ctx, args, scene, Features { post, ..post_step() }, frames)?;
+        let name = format!("+post +{}", e.info.name);
+        rows.push(named(&name, Step { name: name.clone(), ..step }));
+    }
+    // Each scene feature with a row of its own ([`BenchRow::OnPost`]) on top of +post.
+    for (i, e) in SCENE_FEATURES.iter().enumerate().filter(|(_, e)| e.info.bench == BenchRow::OnPost) {
+        let post = post_step();
+        let features = Features { scene: post.scene.set_index(i, true), ..post };
+        let step = measure(ctx, args, scene, features, frames)?;
+        let name = format!("+post +{}", e.info.name);
+        rows.push(named(&name, Step { name: name.clone(), ..step }));
+    }
+    Ok(rows)
 }
 
 /// The default stages that need the scene depth: the sun's, which draw nothing with the sun
