@@ -321,6 +321,57 @@ fn auto_exposure_converges_to_key_over_luminance_and_adapts_at_its_speed() {
     });
 }
 
+/// The frames that break a meter (issue 26): black, a sky at the fp16 maximum, and NaN and Inf
+/// pixels. Each keeps a finite exposure, the one the clamped log-average gives.
+#[test]
+fn auto_exposure_stays_finite_on_black_sky_and_non_finite_frames() {
+    with_gl(|ctx| {
+        let (w, h) = (64u32, 32u32);
+        let auto = AutoExposureSettings::DEFAULT;
+        let (lo, hi) = (auto.min_luminance.log2(), auto.max_luminance.log2());
+        let luminance = |c: [f32; 3]| 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
+        // Per pixel as luminance.glsl: NaN to 0, clamped to [0, fp16 max], log2 clamped.
+        let metered = |px: &[[f32; 3]]| {
+            let log = |c: [f32; 3]| {
+                let c = c.map(|v| if v.is_nan() { 0.0 } else { v.clamp(0.0, 65504.0) });
+                (luminance(c).max(1e-30) as f64).log2().clamp(lo as f64, hi as f64)
+            };
+            (px.iter().map(|&c| log(c)).sum::<f64>() / px.len() as f64).exp2() as f32
+        };
+        let (nan, inf) = (f32::NAN, f32::INFINITY);
+        let mixed: Vec<[f32; 3]> = (0..w * h)
+            .map(|i| match i % 4 {
+                0 => [nan; 3],
+                1 => [inf; 3],
+                2 => [-inf, 1.0, nan],
+                _ => [0.5; 3],
+            })
+            .collect();
+        let frames = [
+            ("black", vec![[0.0f32; 3]; (w * h) as usize]),
+            ("a sky at the fp16 maximum", vec![[65504.0f32; 3]; (w * h) as usize]),
+            ("NaN, +Inf, -Inf and grey", mixed),
+        ];
+        for (name, px) in frames {
+            let input = float_texture(ctx, w, h, TextureFormat::Rgba32f, &px);
+            let s = TonemapSettings { auto_exposure: Some(auto.clone()), ..TonemapSettings::THESIS };
+            let out = target(ctx, w, h, TextureFormat::Rgba16f);
+            let mut tm = Tonemap::new(ctx, (w, h), s).unwrap();
+            tm.set_frame_time(1.0 / 60.0);
+            for _ in 0..5 {
+                tm.apply(&input, &out).unwrap();
+            }
+            let e = tm.current_exposure();
+            let want = auto.key / metered(&px);
+            println!("auto exposure on {name}: exposure {e:e} (the clamped log-average gives {want:e})");
+            assert!(e.is_finite() && e > 0.0, "{name}: exposure {e}");
+            assert!((e / want - 1.0).abs() < 1e-3, "{name}: exposure {e}, want {want}");
+            let img = out.read_rgba_f32(0);
+            assert!(img.iter().all(|v| v.is_finite()), "{name}: a non-finite pixel in the output");
+        }
+    });
+}
+
 #[test]
 fn copy_pass_reproduces_its_input_and_drops_nan() {
     with_gl(|ctx| {
