@@ -49,6 +49,16 @@ pub enum CoreError {
         /// What is wrong with it.
         message: String,
     },
+    /// A [`crate::lens::ThinLens`] field is outside its documented range.
+    #[error("lens {field} is {value}, expected {range}")]
+    InvalidLens {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f32,
+        /// The range it must be in.
+        range: &'static str,
+    },
 }
 
 impl CoreError {

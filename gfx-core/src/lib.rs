@@ -38,6 +38,7 @@ pub mod error;
 pub mod gltf_load;
 pub mod hdr_file;
 pub mod image_diff;
+pub mod lens;
 pub mod light;
 pub mod lod;
 pub mod mesh;
