@@ -171,14 +171,14 @@ effects! {
     modules: [common, scene, features, pbr, hdr, tonemap, debug, motion, sky],
     features: [lights::SceneLights, light_shadows::LightShadows, shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
     stages: [
+        chromatic_aberration::ChromaticAberration,
+        vignette::Vignette,
         bloom::Bloom,
         scattering::Scattering,
         flare::Flare,
         fxaa::Fxaa,
         smaa::Smaa,
         taa::Taa,
-        chromatic_aberration::ChromaticAberration,
-        vignette::Vignette,
     ],
 }
 

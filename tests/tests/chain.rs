@@ -1,7 +1,8 @@
-//! The whole post chain (bloom → scattering → flare → tone mapping) on extreme inputs: HDR values
-//! of 1e5, beyond the fp16 maximum, Inf and NaN; exposure 1e-4 and 1e4; targets of 1x1 and
-//! 4096x2160; resizing to 0x0 and back. No NaN or Inf may come out of any stage, and no GL error.
-//! This runs the library's own chain ([`glfx_effects::post::PostChain`]), as the demo does.
+//! The whole post chain (the HDR stages, bloom, scattering, the flare, tone mapping) on extreme
+//! inputs: HDR values of 1e5, beyond the fp16 maximum, Inf and NaN; exposure 1e-4 and 1e4;
+//! targets of 1x1 and 4096x2160; resizing to 0x0 and back. No NaN or Inf may come out of any
+//! stage, and no GL error. This runs the library's own chain
+//! ([`glfx_effects::post::PostChain`]), as the demo does.
 
 use glam::Vec3;
 use glfx_core::{Camera, Sun};
@@ -160,9 +161,10 @@ fn every_stage_writes_only_finite_values() {
         chain.post.set_features(PostFeatures::NONE);
         let raw = markers(&chain.run(ctx, &input));
         assert!(raw > 100, "the hostile input itself must show markers ({raw})");
-        // The layer stages, whose output reaches the tone mapper (a display stage reads its
-        // 8-bit output: finite by construction).
-        let layers: Vec<&str> = STAGES.iter().filter(|e| e.info.slot == Slot::Layer).map(|e| e.info.name).collect();
+        // The HDR and layer stages, whose output reaches the tone mapper (a display stage reads
+        // its 8-bit output: finite by construction).
+        let layers: Vec<&str> =
+            STAGES.iter().filter(|e| matches!(e.info.slot, Slot::Layer | Slot::Hdr)).map(|e| e.info.name).collect();
         for bits in 1..1u32 << layers.len() {
             let on = |i: usize| bits >> i & 1 == 1;
             let f = (layers.iter().enumerate()).fold(PostFeatures::NONE, |f, (i, n)| f.set(n, on(i)).unwrap());
@@ -226,5 +228,46 @@ fn folded_chain_matches_the_unfolded_composites() {
         println!("folded vs unfolded: max {max} code(s), {:.3}% of values differ", differ * 100.0);
         assert!(max <= 1, "folded and unfolded chains differ by {max} codes");
         assert!(differ < 0.01, "{:.3}% of values differ by a code", differ * 100.0);
+    });
+}
+
+/// An HDR stage's output is the frame's colour for the layers and the tone mapper: the chain
+/// with the vignette and bloom gives, bit for bit, what the vignette applied by hand into an
+/// RGBA16F target gives through the chain with bloom alone.
+#[test]
+fn an_hdr_stage_feeds_the_layers_and_the_tone_mapper() {
+    use glfx_effects::bloom::Bloom;
+    use glfx_effects::vignette::{tan_half_fov, Vignette, VignetteSettings};
+    with_gl(|ctx| {
+        let size = (96u32, 64u32);
+        let px: Vec<f32> = (0..size.0 * size.1)
+            .flat_map(|i| {
+                let (x, y) = ((i % size.0) as f32, (i / size.0) as f32);
+                let v = if (x - 70.0).abs() < 3.0 && (y - 20.0).abs() < 3.0 { 400.0 } else { 0.02 * x + 0.01 * y };
+                [v, 0.7 * v, 0.4 * v, 1.0]
+            })
+            .collect();
+        let input =
+            Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "smooth")).unwrap();
+        input.upload_f32(0, &px);
+        let mut chain = Chain::new(ctx, size, TonemapSettings::FILMIC);
+        let both = PostFeatures::NONE.with::<Vignette>().with::<Bloom>();
+        chain.post.set_features(both);
+        let through_chain = chain.run(ctx, &input);
+        // The same vignette by hand, with the camera Chain::run renders with.
+        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let vignetted = float_target(ctx, size, TextureFormat::Rgba16f, "vignetted");
+        let mut v = Vignette::new(ctx, size, VignetteSettings::default()).unwrap();
+        v.set_lens(tan_half_fov(camera.view_projection()));
+        v.apply(&input, &vignetted).unwrap();
+        chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
+        let by_hand = chain.run(ctx, vignetted.color(0));
+        let differ = through_chain.iter().zip(&by_hand).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "values that differ between the chain's vignette and the one by hand");
+        // And the vignette did something: without it the corners are brighter.
+        chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
+        let plain = chain.run(ctx, &input);
+        let corner = ((size.1 - 1) * size.0 + size.0 - 1) as usize * 4;
+        assert!(plain[corner] > through_chain[corner] + 0.01, "{} against {}", plain[corner], through_chain[corner]);
     });
 }

@@ -1,36 +1,47 @@
-// Lateral chromatic aberration (chromatic_aberration/mod.rs): red read from c + (q - c)/(1 + k),
-// blue from c + (q - c)/(1 - k), green at the pixel; each channel's 2x2 texels gathered, decoded
-// to linear display light and filtered bilinearly there, then encoded. Defines: ENCODE_GAMMA
-// (the display encode is pow(x, 1/g)); else exact sRGB.
+// Lateral chromatic aberration (chromatic_aberration/mod.rs) on linear HDR: red read from
+// c + (q - c)/(1 + k), blue from c + (q - c)/(1 - k), green at the pixel; each channel's 2x2
+// texels gathered and sanitised (NaN to 0, clamped to the fp16 maximum), then filtered
+// bilinearly.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
-#include "../tonemap/encode.glsl"
-uniform sampler2D u_input; // display-encoded LDR, of the output's size; nearest, clamp to edge
+#include "../common/color.glsl"
+uniform sampler2D u_input; // linear HDR, of the output's size; nearest, clamp to edge
 uniform float u_k;         // the relative magnification difference, in [0, 0.5]
 in vec2 v_uv;
 out vec4 o_color;
 
-vec4 decode4(vec4 v) {
-    return vec4(display_decode(v.xyz), display_decode(v.www).x);
+vec4 sanitize4(vec4 v) {
+    return clamp(mix(v, vec4(0.0), isnan(v)), vec4(0.0), vec4(FP16_MAX));
 }
 
-// The bilinear weights of the 2x2 footprint textureGather reads at uv, applied to its texels in
-// gather order (i0 j1, i1 j1, i1 j0, i0 j0).
-float bilinear(vec4 g, vec2 uv, vec2 size) {
-    vec2 f = fract(uv * size - 0.5);
+// The 2x2 texels around `pos` (in texels) and their bilinear weights: the gather is taken at the
+// footprint's shared corner, so that the texels it returns are the ones the weights are for
+// whatever the rounding of `pos`. Gather order: (i0 j1, i1 j1, i1 j0, i0 j0).
+struct Footprint {
+    vec2 corner; // uv of the footprint's centre
+    vec2 f;      // the weights of the second column and row
+};
+Footprint footprint(vec2 pos, vec2 size) {
+    vec2 st = pos - 0.5;
+    vec2 i0 = floor(st);
+    return Footprint((i0 + 1.0) / size, st - i0);
+}
+float bilinear(vec4 g, vec2 f) {
     return mix(mix(g.w, g.z, f.x), mix(g.x, g.y, f.x), f.y);
 }
 
 void main() {
     ivec2 isize = textureSize(u_input, 0);
     vec2 size = vec2(isize);
-    vec2 d = v_uv - 0.5; // from the centre, in uv
-    vec2 uv_r = 0.5 + d / (1.0 + u_k);
-    vec2 uv_b = 0.5 + d / (1.0 - u_k);
-    float r = bilinear(decode4(textureGather(u_input, uv_r, 0)), uv_r, size);
-    float b = bilinear(decode4(textureGather(u_input, uv_b, 2)), uv_b, size);
-    vec3 c = texelFetch(u_input, clamp(ivec2(v_uv * size), ivec2(0), isize - 1), 0).rgb;
-    float g = display_decode(c).g;
-    o_color = vec4(display_encode(vec3(r, g, b)), 1.0);
+    // This pixel's centre in texels, exact (v_uv is interpolated and not), and the image's.
+    vec2 q = floor(v_uv * size) + 0.5;
+    vec2 c = 0.5 * size;
+    Footprint fr = footprint(c + (q - c) / (1.0 + u_k), size);
+    Footprint fb = footprint(c + (q - c) / (1.0 - u_k), size);
+    float r = bilinear(sanitize4(textureGather(u_input, fr.corner, 0)), fr.f);
+    float b = bilinear(sanitize4(textureGather(u_input, fb.corner, 2)), fb.f);
+    vec4 t = texelFetch(u_input, clamp(ivec2(q), ivec2(0), isize - 1), 0);
+    float g = sanitize_hdr(t.rgb).g;
+    o_color = vec4(r, g, b, isnan(t.a) ? 1.0 : clamp(t.a, 0.0, 1.0));
 }

@@ -1,6 +1,7 @@
 //! # Chromatic aberration: lateral colour, stated in pixels at the image corner
 //!
-//! A display stage over the tone-mapped, display-encoded image. Lateral chromatic aberration is
+//! An HDR stage, before bloom and tone mapping: it happens in the lens, so it parts the light
+//! the sensor receives. Lateral chromatic aberration is
 //! a lens's magnification differing with wavelength: the red image is slightly larger than the
 //! green one and the blue one slightly smaller, all about the optical axis. So a point's colours
 //! part along the radius, by an amount proportional to its distance from the centre. The one
@@ -10,10 +11,11 @@
 //! Each output pixel `q` takes red from `c + (q - c) / (1 + k)` and blue from `c + (q - c) /
 //! (1 - k)`, `c` the image centre and `k = corner_px / r_corner`: the inverse of the two
 //! magnifications, so that a point at `p` lands exactly at `c + (p - c)(1 ± k)`. Each channel is
-//! read by one `textureGather` of its 2×2 texels, decoded to linear display light and filtered
-//! bilinearly there; outside the image the edge texels repeat (clamp to edge, through the pass's
-//! own sampler, whatever the input's wrap mode). `k` is at most 0.5, which a target smaller
-//! than `4 · corner_px` across reaches.
+//! read by one `textureGather` of its 2×2 texels, each texel sanitised (NaN to 0, clamped to
+//! the fp16 maximum) before the bilinear filter so that a bad texel cannot spread; outside the
+//! image the edge texels repeat (clamp to edge, through the pass's own sampler, whatever the
+//! input's wrap mode). `k` is at most 0.5, which a target smaller than `4 · corner_px` across
+//! reaches.
 //!
 //! The displacement of a point against its closed form and the cost are in
 //! `docs/effects/lens.md`, asserted by `tests/tests/lens.rs`.
@@ -27,10 +29,9 @@ mod stage;
 
 pub use settings::ChromaticAberrationSettings;
 
-use glfx_gl::{Context, DebugGroup, Framebuffer, Sampler, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Sampler, Shader, Texture2D};
 
-use crate::common::{EncodedPrograms, FullscreenTriangle};
-use crate::tonemap::Encode;
+use crate::common::FullscreenTriangle;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.
@@ -57,21 +58,19 @@ pub struct ChromaticAberration {
     ctx: Context,
     size: (u32, u32),
     settings: ChromaticAberrationSettings,
-    programs: EncodedPrograms,
+    shader: Shader,
     sampler: Sampler,
     tri: FullscreenTriangle,
-    encode: Encode,
 }
 
 impl ChromaticAberration {
-    /// Validates `settings` and builds the pass; the input is taken as exactly sRGB-encoded until
-    /// [`ChromaticAberration::set_encode`].
+    /// Validates `settings` and builds the pass.
     pub fn new(ctx: &Context, size: (u32, u32), settings: ChromaticAberrationSettings) -> Result<ChromaticAberration> {
         let _state = ctx.guard();
         settings.validate()?;
-        let programs = EncodedPrograms::new(ctx, "chromatic_aberration/chromatic_aberration.glsl", &[])?;
+        let shader = crate::shader(ctx, "chromatic_aberration/chromatic_aberration.glsl", &[])?;
         let (sampler, tri) = (Sampler::raw(ctx), FullscreenTriangle::new(ctx));
-        Ok(ChromaticAberration { ctx: ctx.clone(), size, settings, programs, sampler, tri, encode: Encode::Srgb })
+        Ok(ChromaticAberration { ctx: ctx.clone(), size, settings, shader, sampler, tri })
     }
 
     /// Records the new size.
@@ -92,21 +91,15 @@ impl ChromaticAberration {
         Ok(())
     }
 
-    /// The input's display encode (the tone mapper's): the channels are filtered in the linear
-    /// light it decodes to.
-    pub fn set_encode(&mut self, encode: Encode) {
-        self.encode = encode;
-    }
-
-    /// Parts the colours of `input` (display-encoded LDR, the size given to `new`) into `output`
-    /// (its viewport, of the same size).
+    /// Parts the colours of `input` (linear HDR, the size given to `new`) into `output` (its
+    /// viewport, of the same size; RGBA16F or wider).
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
             return Ok(());
         }
         let _group = DebugGroup::new("chromatic-aberration");
-        let p = self.programs.bind(self.encode);
+        let p = self.shader.bind();
         input.bind(0);
         self.sampler.bind(0);
         p.set_i32("u_input", 0);

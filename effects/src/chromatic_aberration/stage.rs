@@ -1,5 +1,4 @@
-//! Chromatic aberration as a post-chain stage: a display pass after tone mapping and
-//! anti-aliasing.
+//! Chromatic aberration as a post-chain stage: an HDR pass before the layers and tone mapping.
 
 use glfx_gl::{Framebuffer, Texture2D};
 
@@ -12,8 +11,7 @@ crate::stage_settings!(ChromaticAberrationSettings);
 crate::one_shape!(ChromaticAberration, ChromaticAberrationSettings);
 
 impl Stage for ChromaticAberration {
-    fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
-        self.set_encode(frame.encode);
+    fn hdr(&mut self, _frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         self.apply(input, output)
     }
 }
@@ -22,7 +20,7 @@ impl PostStage for ChromaticAberration {
     const INFO: StageInfo = StageInfo {
         name: "ca",
         about: "lateral chromatic aberration: red and blue parted along the radius, in pixels at the corner",
-        slot: Slot::Display,
+        slot: Slot::Hdr,
         needs: Needs { depth: false, depth_target: false, history: false },
         passes: &["ca"],
         group: None,

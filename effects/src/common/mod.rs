@@ -117,28 +117,3 @@ impl FullscreenTriangle {
 }
 
 use glfx_gl::gl;
-
-/// A display pass's program in both display encodes: exact sRGB, and `ENCODE_GAMMA` (a
-/// `pow(x, 1/g)` encode), for the passes over the tone-mapped image that decode it to linear
-/// light with `tonemap/encode.glsl`.
-pub(crate) struct EncodedPrograms {
-    programs: [glfx_gl::Shader; 2],
-}
-
-impl EncodedPrograms {
-    /// Builds `name` with `defines`, once as is and once with `ENCODE_GAMMA`.
-    pub(crate) fn new(ctx: &Context, name: &str, defines: &[(&str, String)]) -> crate::Result<EncodedPrograms> {
-        let mut gamma = defines.to_vec();
-        gamma.push(("ENCODE_GAMMA", "1".to_string()));
-        Ok(EncodedPrograms { programs: [crate::shader(ctx, name, defines)?, crate::shader(ctx, name, &gamma)?] })
-    }
-
-    /// Binds the variant of `encode` and sets its gamma uniform.
-    pub(crate) fn bind(&self, encode: crate::tonemap::Encode) -> std::cell::Ref<'_, glfx_gl::Program> {
-        let p = self.programs[usize::from(encode.gamma().is_some())].bind();
-        if let Some(g) = encode.gamma() {
-            p.set_f32("u_inv_gamma", 1.0 / g);
-        }
-        p
-    }
-}

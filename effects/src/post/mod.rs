@@ -4,6 +4,11 @@
 //! way a host wants it: hand [`PostChain::apply`] the scene's linear HDR colour (and depth, for
 //! the stages that need it) and an output framebuffer, your own or borrowed.
 //!
+//! **HDR stages, first.** A stage over the scene's linear HDR colour (the lens's vignette and
+//! chromatic aberration) runs before everything else, each on the previous one's output through
+//! the chain's two RGBA16F targets; the layer stages and the tone mapper then read the last
+//! one's output as the frame's colour. With none enabled no HDR target exists.
+//!
 //! **Layer stages, folded.** Bloom renders its reduced-resolution bloom texture, scattering its
 //! reduced-resolution rays, the flare draws its sprites over black into its lens target; then
 //! one full-resolution pass adds all of them to the input and tone maps the sum
@@ -108,6 +113,8 @@ pub struct PostChain {
     depth_fbo: Option<(u32, Framebuffer)>,
     /// The LDR ping-pong targets, made when a display stage first runs.
     ldr: Vec<Framebuffer>,
+    /// The HDR ping-pong targets (RGBA16F), made when an HDR stage first runs.
+    hdr: Vec<Framebuffer>,
     tonemap: Tonemap,
 }
 
@@ -119,7 +126,16 @@ impl PostChain {
         settings.validate()?;
         let tonemap = Tonemap::new(ctx, size, settings.tonemap.clone())?;
         let stages = STAGES.iter().map(|_| None).collect();
-        Ok(PostChain { ctx: ctx.clone(), size, settings, stages, depth_fbo: None, ldr: Vec::new(), tonemap })
+        Ok(PostChain {
+            ctx: ctx.clone(),
+            size,
+            settings,
+            stages,
+            depth_fbo: None,
+            ldr: Vec::new(),
+            hdr: Vec::new(),
+            tonemap,
+        })
     }
 
     /// Resizes every live stage.
@@ -128,6 +144,7 @@ impl PostChain {
         self.size = size;
         self.depth_fbo = None;
         self.ldr.clear();
+        self.hdr.clear();
         self.tonemap.resize(size)?;
         for s in self.stages.iter_mut().flatten() {
             s.resize(size)?;
@@ -259,12 +276,16 @@ impl PostChain {
                 self.depth_fbo = Some((d.id(), fbo));
             }
         }
-        let displays = (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == Slot::Display);
-        let needed = displays.count().min(2);
-        while self.ldr.len() < needed {
-            let (w, h) = self.size;
-            let label = if self.ldr.is_empty() { "post-ldr-a" } else { "post-ldr-b" };
-            self.ldr.push(Framebuffer::color_target(&self.ctx, w, h, TextureFormat::Rgba8, label)?);
+        let (w, h) = self.size;
+        for (slot, format, targets) in
+            [(Slot::Display, TextureFormat::Rgba8, &mut self.ldr), (Slot::Hdr, TextureFormat::Rgba16f, &mut self.hdr)]
+        {
+            let needed = (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == slot).count().min(2);
+            while targets.len() < needed {
+                let label =
+                    format!("post-{}-{}", if slot == Slot::Hdr { "hdr" } else { "ldr" }, ["a", "b"][targets.len()]);
+                targets.push(Framebuffer::color_target(&self.ctx, w, h, format, &label)?);
+            }
         }
         Ok(())
     }
@@ -278,7 +299,7 @@ impl PostChain {
         let on: Vec<bool> = (0..STAGES.len()).map(|i| self.runs(i, input.depth.is_some())).collect();
         self.ensure(input.depth, &on)?;
         let sun = input.sun.filter(|s| s.is_above_horizon());
-        let frame = StageFrame {
+        let mut frame = StageFrame {
             color: input.color,
             depth: input.depth,
             depth_target: self.depth_fbo.as_ref().map(|(_, fb)| fb),
@@ -296,8 +317,16 @@ impl PostChain {
                 s.idle();
             }
         }
-        let displays: Vec<usize> =
-            (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == Slot::Display).collect();
+        let of_slot = |slot: Slot| -> Vec<usize> {
+            (0..STAGES.len()).filter(|&i| on[i] && STAGES[i].info.slot == slot).collect()
+        };
+        let (hdrs, displays) = (of_slot(Slot::Hdr), of_slot(Slot::Display));
+        for (n, &i) in hdrs.iter().enumerate() {
+            let dst = &self.hdr[n % 2];
+            let stage = self.stages[i].as_mut().expect("created by ensure");
+            timer.time(STAGES[i].info.passes[0], || stage.hdr(&frame, frame.color, dst))?;
+            frame.color = dst.color(0);
+        }
         {
             let mut layers = Vec::new();
             for (i, s) in self.stages.iter_mut().enumerate() {
@@ -308,7 +337,7 @@ impl PostChain {
             let layers = Layers::new(layers)?;
             let tonemapped = if displays.is_empty() { output } else { &self.ldr[0] };
             let tonemap = &mut self.tonemap;
-            timer.time("tonemap", || tonemap.apply_layers(input.color, &layers, tonemapped))?;
+            timer.time("tonemap", || tonemap.apply_layers(frame.color, &layers, tonemapped))?;
         }
         for (n, &i) in displays.iter().enumerate() {
             let src = &self.ldr[n % 2];

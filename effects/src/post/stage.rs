@@ -20,6 +20,12 @@ use crate::Result;
 /// Where in the chain a stage runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Slot {
+    /// A pass over the scene's linear HDR colour, before the layers and tone mapping: what a
+    /// lens does to the light before the sensor (the vignette, chromatic aberration). HDR
+    /// stages run first, in registration order, ping-ponging between the chain's RGBA16F
+    /// targets; the layer stages and tone mapping read the result as the frame's colour
+    /// ([`StageFrame::color`]).
+    Hdr,
     /// Renders a texture that is folded into the tone-mapping pass ([`Layer`]): bloom, rays,
     /// the flare. Layer stages run in registration order and their layers apply in that order.
     Layer,
@@ -129,7 +135,8 @@ pub struct StageInfo {
 
 /// One frame as a stage sees it.
 pub struct StageFrame<'a> {
-    /// The scene's linear HDR colour.
+    /// The scene's linear HDR colour: the host's, or after the HDR stages (an HDR stage is
+    /// handed its own input).
     pub color: &'a Texture2D,
     /// The scene depth and its convention, when the host gave one.
     pub depth: Option<SceneDepth<'a>>,
@@ -253,6 +260,11 @@ pub trait Stage: AsAny + Reshape + 'static {
     /// no pass ran).
     fn layer(&mut self, _frame: &StageFrame, _timer: &mut StageTimer) -> Result<Option<Layer<'_>>> {
         Ok(None)
+    }
+    /// ([`Slot::Hdr`]) Filters the linear HDR `input` into `output` (RGBA16F, of the chain's
+    /// size), writing finite values only.
+    fn hdr(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {
+        Ok(())
     }
     /// ([`Slot::Display`]) Filters the display-encoded `input` into `output`.
     fn display(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {

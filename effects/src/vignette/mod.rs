@@ -1,17 +1,17 @@
 //! # Vignette: the cosine-fourth law of natural vignetting
 //!
-//! A display stage over the tone-mapped, display-encoded image. Each pixel is decoded to linear
-//! display light, scaled by `cosⁿθ` and encoded again, where θ is the angle between the pixel's
-//! ray and the optical axis. With `n = 4` this is the natural vignetting of an ideal lens: the
-//! illuminance of an off-axis image point falls as `cos⁴θ` (the inverse square of the longer
-//! path, the obliquity at the sensor, and the aperture's foreshortening seen from the point).
-//! θ follows from the camera's field of view alone. At NDC `(x, y)`, `tan θ = |(x tan(fov_x/2),
-//! y tan(fov_y/2))|` and `cosⁿθ = (1 + tan²θ)^(-n/2)`. There is no free radius or softness; an
-//! orthographic camera (all rays parallel to the axis) has none.
+//! An HDR stage: the scene's linear radiance is scaled by `cosⁿθ` before bloom and tone mapping,
+//! where θ is the angle between the pixel's ray and the optical axis. With `n = 4` this is the
+//! natural vignetting of an ideal lens: the illuminance of an off-axis image point falls as
+//! `cos⁴θ` (the inverse square of the longer path, the obliquity at the sensor, and the
+//! aperture's foreshortening seen from the point). It happens in the lens, so it scales the
+//! light the sensor receives: a highlight darkens before it blooms, and the tone curve sees the
+//! darkened value. θ follows from the camera's field of view alone. At NDC `(x, y)`,
+//! `tan θ = |(x tan(fov_x/2), y tan(fov_y/2))|` and `cosⁿθ = (1 + tan²θ)^(-n/2)`. There is no free
+//! radius or softness; an orthographic camera (all rays parallel to the axis) has none.
 //!
-//! It runs after tone mapping, as a display stage: the falloff scales the displayed light, not
-//! the scene's HDR radiance, so a pixel the tone curve saturated darkens by the same factor as
-//! any other. One full-screen pass, one texel fetch a pixel.
+//! One full-screen pass, one texel fetch a pixel; NaN becomes 0 and values clamp to the fp16
+//! maximum, as the layers' composite does.
 //!
 //! The falloff against its closed form and the cost are in `docs/effects/lens.md`, asserted by
 //! `tests/tests/lens.rs`.
@@ -26,10 +26,9 @@ mod stage;
 pub use settings::VignetteSettings;
 
 use glam::{Mat4, Vec2};
-use glfx_gl::{Context, DebugGroup, Framebuffer, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
-use crate::common::{EncodedPrograms, FullscreenTriangle};
-use crate::tonemap::Encode;
+use crate::common::FullscreenTriangle;
 use crate::Result;
 
 /// GLSL files of this module, by logical name.
@@ -62,23 +61,22 @@ pub struct Vignette {
     ctx: Context,
     size: (u32, u32),
     settings: VignetteSettings,
-    programs: EncodedPrograms,
+    shader: Shader,
     tri: FullscreenTriangle,
     tan_half: Vec2,
-    encode: Encode,
 }
 
 impl Vignette {
     /// Validates `settings` and builds the pass. Until [`Vignette::set_lens`] is called, the
-    /// field of view is 60° vertically at `size`'s aspect, and the input exactly sRGB-encoded.
+    /// field of view is 60° vertically at `size`'s aspect.
     pub fn new(ctx: &Context, size: (u32, u32), settings: VignetteSettings) -> Result<Vignette> {
         let _state = ctx.guard();
         settings.validate()?;
-        let programs = EncodedPrograms::new(ctx, "vignette/vignette.glsl", &[])?;
+        let shader = crate::shader(ctx, "vignette/vignette.glsl", &[])?;
         let t = (std::f32::consts::PI / 6.0).tan();
         let aspect = if size.1 > 0 { size.0 as f32 / size.1 as f32 } else { 1.0 };
         let tri = FullscreenTriangle::new(ctx);
-        Ok(Vignette { ctx: ctx.clone(), size, settings, programs, tri, tan_half: Vec2::new(t * aspect, t), encode: Encode::Srgb })
+        Ok(Vignette { ctx: ctx.clone(), size, settings, shader, tri, tan_half: Vec2::new(t * aspect, t) })
     }
 
     /// Records the new size.
@@ -99,23 +97,22 @@ impl Vignette {
         Ok(())
     }
 
-    /// The camera and the input's encode: `tan_half` from [`tan_half_fov`] (non-finite or
-    /// negative values are taken as 0, no falloff), `encode` the tone mapper's.
-    pub fn set_lens(&mut self, tan_half: Vec2, encode: Encode) {
+    /// The camera: `tan_half` from [`tan_half_fov`] (non-finite or negative values are taken as
+    /// 0, no falloff).
+    pub fn set_lens(&mut self, tan_half: Vec2) {
         let clean = |v: f32| if v.is_finite() { v.max(0.0) } else { 0.0 };
         self.tan_half = Vec2::new(clean(tan_half.x), clean(tan_half.y));
-        self.encode = encode;
     }
 
-    /// Vignettes `input` (display-encoded LDR, the size given to `new`) into `output` (its
-    /// viewport, of the same size).
+    /// Vignettes `input` (linear HDR, the size given to `new`) into `output` (its viewport, of
+    /// the same size; RGBA16F or wider).
     pub fn apply(&mut self, input: &Texture2D, output: &Framebuffer) -> Result<()> {
         let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
             return Ok(());
         }
         let _group = DebugGroup::new("vignette");
-        let p = self.programs.bind(self.encode);
+        let p = self.shader.bind();
         input.bind(0);
         p.set_i32("u_input", 0);
         p.set_vec2("u_tan_half", self.tan_half);

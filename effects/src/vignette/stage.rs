@@ -1,4 +1,4 @@
-//! The vignette as a post-chain stage: a display pass after tone mapping and anti-aliasing.
+//! The vignette as a post-chain stage: an HDR pass before the layers and tone mapping.
 
 use glfx_gl::{Framebuffer, Texture2D};
 
@@ -11,8 +11,8 @@ crate::stage_settings!(VignetteSettings);
 crate::one_shape!(Vignette, VignetteSettings);
 
 impl Stage for Vignette {
-    fn display(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
-        self.set_lens(tan_half_fov(frame.view_projection), frame.encode);
+    fn hdr(&mut self, frame: &StageFrame, input: &Texture2D, output: &Framebuffer) -> Result<()> {
+        self.set_lens(tan_half_fov(frame.view_projection));
         self.apply(input, output)
     }
 }
@@ -21,7 +21,7 @@ impl PostStage for Vignette {
     const INFO: StageInfo = StageInfo {
         name: "vignette",
         about: "the cos⁴ falloff of natural vignetting, from the camera's field of view",
-        slot: Slot::Display,
+        slot: Slot::Hdr,
         needs: Needs { depth: false, depth_target: false, history: false },
         passes: &["vignette"],
         group: None,
