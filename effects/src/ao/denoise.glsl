@@ -5,7 +5,8 @@
 // the texel's surface: its reciprocal depth (linear in screen space on a plane) against the
 // plane through the texel, by 5%. So the AO of a near object does not bleed onto the far one
 // behind it, and a slanted floor still averages its whole box. The box's AO and depths come
-// from nine gathers of each channel (a 6x6 block; its last row and column weigh nothing).
+// from nine gathers of each channel (a 6x6 block; its last row and column weigh nothing), and
+// so do the four neighbours' depths that tilt the plane.
 // Defines: FINAL (write the result: intensity and power applied, (1 - i (1 - ao))^p; else the
 // denoised AO in red and the texel's depth in green, for upsample.glsl).
 #VERTEX
@@ -19,10 +20,6 @@ out float o_ao;
 out vec2 o_ao;
 #endif
 
-float inv_depth(ivec2 q, ivec2 last) {
-    return 1.0 / texelFetch(u_ao, clamp(q, ivec2(0), last), 0).g;
-}
-
 // Of the two one-sided differences, the smaller (an edge on one side does not tilt the plane).
 float slope(float back, float here, float ahead) {
     float a = ahead - here, b = here - back;
@@ -32,10 +29,6 @@ float slope(float back, float here, float ahead) {
 void main() {
     ivec2 a = ivec2(gl_FragCoord.xy);
     ivec2 size = textureSize(u_ao, 0), last = size - 1;
-    vec2 here = texelFetch(u_ao, a, 0).rg;
-    float wa = 1.0 / here.g;
-    vec2 grad = vec2(slope(inv_depth(a - ivec2(1, 0), last), wa, inv_depth(a + ivec2(1, 0), last)),
-                     slope(inv_depth(a - ivec2(0, 1), last), wa, inv_depth(a + ivec2(0, 1), last)));
     ivec2 centre = ivec2(
         last.x >= 4 ? clamp(a.x, 2, last.x - 2) : a.x,
         last.y >= 4 ? clamp(a.y, 2, last.y - 2) : a.y);
@@ -53,6 +46,15 @@ void main() {
             inv[k] = 1.0 / z.w; inv[k + 1] = 1.0 / z.z; inv[k + 6] = 1.0 / z.x; inv[k + 7] = 1.0 / z.y;
         }
     }
+    // The texel's four neighbours are in the block: block index o holds the texel
+    // clamp(centre - 2 + o), and a neighbour's offset from centre - 2 is within -1..5, where
+    // -1 (the texel left of or below the image's first) is the border texel at 0.
+    ivec2 o = a - centre + 2;
+    #define AT(d) (6 * clamp(o.y + (d).y, 0, 5) + clamp(o.x + (d).x, 0, 5))
+    vec2 here = texelFetch(u_ao, a, 0).rg;
+    float wa = 1.0 / here.g;
+    vec2 grad = vec2(slope(inv[AT(ivec2(-1, 0))], wa, inv[AT(ivec2(1, 0))]),
+                     slope(inv[AT(ivec2(0, -1))], wa, inv[AT(ivec2(0, 1))]));
     float tolerance = 0.05 * wa;
     float sum = 0.0, weight = 0.0;
     for (int j = -2; j <= 2; ++j) {
