@@ -32,11 +32,6 @@ impl Sampler {
     pub fn bind(&self, unit: u32) {
         self.ctx.state().bind_sampler(unit, self.id);
     }
-
-    /// Unbinds any sampler from `unit`.
-    pub fn unbind(unit: u32) {
-        unsafe { gl::BindSampler(unit, 0) };
-    }
 }
 
 impl Drop for Sampler {
