@@ -84,6 +84,19 @@ impl ThinLens {
         2.0 * (0.5 * self.sensor_height / self.image_distance()).atan()
     }
 
+    /// This lens with the focal length that gives it the vertical field of view `fov_y`
+    /// (radians, in `(0, π)`) at its focus distance and sensor height: `v_s = h / (2 tan(fov/2))`
+    /// and `f = v_s s / (s + v_s)`. A camera with that field of view then sees what the lens
+    /// images. Outside the range, the lens as it is.
+    pub fn with_fov_y(self, fov_y: f32) -> ThinLens {
+        if !(fov_y > 0.0 && fov_y < std::f32::consts::PI) {
+            return self;
+        }
+        let v = 0.5 * self.sensor_height / (0.5 * fov_y).tan();
+        let s = self.focus_distance;
+        ThinLens { focal_length: v * s / (s + v), ..self }
+    }
+
     /// The signed circle of confusion on the sensor, in metres, of a point at axial depth
     /// `depth` (metres in front of the lens): negative nearer than the focus plane, positive
     /// beyond it, 0 on it. Depths under a micrometre are taken as one micrometre, so the value
@@ -197,6 +210,21 @@ mod tests {
                     && lens.coc_on_sensor(2.0 * lens.focus_distance) > 0.0
             );
         }
+    }
+
+    #[test]
+    fn a_field_of_view_gives_back_its_focal_length() {
+        for fov in [0.2f32, 1.047, 2.0] {
+            for s in [0.3, 5.0, 100.0] {
+                let lens = ThinLens { focus_distance: s, ..ThinLens::default() }.with_fov_y(fov);
+                lens.validate().unwrap();
+                assert!((lens.fov_y() - fov).abs() < 1e-5, "fov {fov} at {s} m: {}", lens.fov_y());
+            }
+        }
+        // The scenes' 60° on a 24 mm sensor, focused far: about 20.8 mm.
+        let f = ThinLens { focus_distance: 1e4, ..ThinLens::default() }.with_fov_y(60f32.to_radians()).focal_length;
+        assert!((f - 0.020785).abs() < 1e-5, "{f}");
+        assert_eq!(ThinLens::default().with_fov_y(f32::NAN), ThinLens::default());
     }
 
     #[test]
