@@ -1,0 +1,194 @@
+//! # Depth of field: a thin lens's blur, gathered with a near and a far field
+//!
+//! An HDR stage over the scene's linear radiance and depth, before bloom and tone mapping.
+//! Each pixel's circle of confusion follows from the lens alone ([`glfx_core::lens::ThinLens`]:
+//! `c(d) = A v_s (1/s - 1/d)`, no free strength) and its depth, read back to a linear distance
+//! through the camera's projection. One full-screen pass gathers `taps` texels on an
+//! equal-area spiral over a disc of [`DofSettings::max_blur_px`] and splits them in two fields,
+//! after Jimenez's near/far separation:
+//! - the **far field** (texels level with the pixel or behind it) blurs onto the pixel only as
+//!   far as the pixel's own circle reaches: a texel behind an in-focus object cannot show
+//!   through it, so an in-focus silhouette stays sharp over a blurred background;
+//! - the **near field** (texels in front of the pixel) spreads by its own circle: each tap whose
+//!   disc covers the pixel adds its colour with the share of the disc's area the tap stands for,
+//!   and the sum of those shares is how much of the pixel's view the near field covers (its
+//!   alpha), so a blurred foreground spreads over sharp ground.
+//!
+//! The result is the near field over the far one by that alpha. Texels are fetched, not
+//! filtered (a filtered depth would invent a surface between two), and sanitised.
+//!
+//! The error against an accumulation of pinhole renders over the aperture and the cost are in
+//! `docs/effects/dof.md`, asserted by `tests/tests/dof.rs`.
+//!
+//! References: J. Jimenez, "Next Generation Post Processing in Call of Duty: Advanced Warfare"
+//! (SIGGRAPH 2014 course), the near/far split and scatter-as-gather; M. McGuire, "The Skylanders
+//! SWAP Force Depth-of-Field Shader" (2014), the background's blur bounded by the pixel's own;
+//! Potmesil and Chakravarty (SIGGRAPH 1981), the circle of confusion in rendering.
+
+mod settings;
+mod stage;
+
+pub use settings::DofSettings;
+
+use glam::{Mat4, Vec2};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Sampler, Shader, Texture2D};
+
+use crate::common::{DepthConvention, FullscreenTriangle};
+use crate::post::SceneDepth;
+use crate::Result;
+
+/// GLSL files of this module, by logical name.
+pub(crate) const SHADERS: &[(&str, &str)] = &[("dof/dof.glsl", include_str!("dof.glsl"))];
+
+/// What the pass reads: the linear HDR colour, the scene depth of the same size and the
+/// world → clip matrix it was rendered with (a perspective one; its jitter does not matter).
+pub struct DofInput<'a> {
+    /// Linear HDR colour.
+    pub color: &'a Texture2D,
+    /// The scene depth and its convention.
+    pub depth: SceneDepth<'a>,
+    /// The camera's world → clip matrix.
+    pub view_projection: Mat4,
+}
+
+/// The projection's `(P[2][2], P[3][2])` from a perspective world → clip matrix `P V` with a
+/// rigid `V`: its last row is `-V`'s third, and its third `P[2][2]` times that plus
+/// `P[3][2]` in `w`. `None` for a matrix that is not perspective.
+pub fn depth_params(view_projection: Mat4) -> Option<(f32, f32)> {
+    let (r2, r3) = (view_projection.row(2), view_projection.row(3));
+    let n = r3.truncate().length_squared();
+    if !(n > 0.25 && n.is_finite()) {
+        return None;
+    }
+    let p22 = -r2.truncate().dot(r3.truncate()) / n;
+    let p32 = r2.w + p22 * r3.w;
+    (p22.is_finite() && p32.is_finite()).then_some((p22, p32))
+}
+
+/// `taps` offsets on the unit disc, an equal-area (Vogel) spiral: radius `sqrt((i + 0.5) / n)`,
+/// angle `i` times the golden angle.
+pub fn spiral(taps: u32) -> Vec<Vec2> {
+    let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
+    (0..taps)
+        .map(|i| {
+            let r = ((i as f32 + 0.5) / taps as f32).sqrt();
+            let a = i as f32 * golden;
+            r * Vec2::new(a.cos(), a.sin())
+        })
+        .collect()
+}
+
+/// The depth-of-field pass.
+pub struct Dof {
+    ctx: Context,
+    size: (u32, u32),
+    settings: DofSettings,
+    programs: [Option<Shader>; 2],
+    raw: Sampler,
+    tri: FullscreenTriangle,
+}
+
+impl Dof {
+    /// Validates `settings`; the programs are built on first use (one per depth convention).
+    pub fn new(ctx: &Context, size: (u32, u32), settings: DofSettings) -> Result<Dof> {
+        let _state = ctx.guard();
+        settings.validate()?;
+        let (raw, tri) = (Sampler::raw(ctx), FullscreenTriangle::new(ctx));
+        Ok(Dof { ctx: ctx.clone(), size, settings, programs: [None, None], raw, tri })
+    }
+
+    /// Records the new size.
+    pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
+        self.size = size;
+        Ok(())
+    }
+
+    /// The settings in use.
+    pub fn settings(&self) -> &DofSettings {
+        &self.settings
+    }
+
+    /// Validates and applies new settings (a new tap count rebuilds the programs; on error
+    /// nothing changes).
+    pub fn set_settings(&mut self, settings: DofSettings) -> Result<()> {
+        settings.validate()?;
+        if settings.taps != self.settings.taps {
+            self.programs = [None, None];
+        }
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// Builds the program of a depth convention if it is not built yet; returns its index.
+    fn program(&mut self, reversed: bool) -> Result<usize> {
+        let slot = &mut self.programs[usize::from(reversed)];
+        if slot.is_none() {
+            let taps = spiral(self.settings.taps);
+            let list: Vec<String> = taps.iter().map(|t| format!("vec2({:.6}, {:.6})", t.x, t.y)).collect();
+            let mut defines = vec![("DOF_TAPS", taps.len().to_string()), ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", ")))];
+            if reversed {
+                defines.push(("DEPTH_REVERSED", "1".to_string()));
+            }
+            *slot = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
+        }
+        Ok(usize::from(reversed))
+    }
+
+    /// Blurs `input.color` by the lens into `output` (RGBA16F or wider, its viewport of the
+    /// input's size). A matrix that is not perspective blurs nothing: the colour is copied.
+    pub fn apply(&mut self, input: &DofInput, output: &Framebuffer) -> Result<()> {
+        let _state = self.ctx.guard();
+        if self.size.0 == 0 || self.size.1 == 0 || output.size().0 == 0 || output.size().1 == 0 {
+            return Ok(());
+        }
+        let _group = DebugGroup::new("dof");
+        let lens = self.settings.lens;
+        let (p22, p32, scale) = match depth_params(input.view_projection) {
+            Some((p22, p32)) => (p22, p32, lens.aperture() * lens.image_distance() / lens.sensor_height * self.size.1 as f32),
+            None => (1.0, 1.0, 0.0),
+        };
+        let max_blur = self.settings.max_blur_px;
+        let i = self.program(input.depth.convention == DepthConvention::Reversed)?;
+        let p = self.programs[i].as_ref().expect("built by program").bind();
+        input.color.bind(0);
+        input.depth.texture.bind(1);
+        self.raw.bind(1);
+        p.set_i32("u_color", 0);
+        p.set_i32("u_depth", 1);
+        p.set_f32("u_p22", p22);
+        p.set_f32("u_p32", p32);
+        p.set_f32("u_far_cap", 1e7);
+        p.set_f32("u_coc_scale", scale);
+        p.set_f32("u_inv_focus", 1.0 / lens.focus_distance);
+        p.set_f32("u_max_radius", max_blur);
+        self.tri.draw_to(output);
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{depth_params, spiral};
+    use glam::{Mat4, Vec3};
+    use glfx_core::camera::Camera;
+
+    #[test]
+    fn the_depth_parameters_come_back_from_any_view() {
+        let cam = Camera::new(Vec3::new(2.0, 1.0, -3.0), 1.1, 0.4, 0.9, 1.5, 0.05, 200.0);
+        let p = cam.projection();
+        let (p22, p32) = depth_params(cam.view_projection()).unwrap();
+        assert!((p22 - p.z_axis.z).abs() < 1e-5 * p.z_axis.z.abs(), "{p22} {}", p.z_axis.z);
+        assert!((p32 - p.w_axis.z).abs() < 1e-4 * p.w_axis.z.abs(), "{p32} {}", p.w_axis.z);
+        assert_eq!(depth_params(Mat4::IDENTITY), None);
+    }
+
+    #[test]
+    fn the_spiral_covers_the_disc_with_equal_areas() {
+        let s = spiral(64);
+        assert!(s.iter().all(|t| t.length() < 1.0));
+        let r2 = s.iter().map(|t| t.length_squared()).sum::<f32>() / 64.0;
+        assert!((r2 - 0.5).abs() < 1e-3, "{r2}");
+        let mean = s.iter().copied().sum::<glam::Vec2>() / 64.0;
+        assert!(mean.length() < 0.05, "{mean}");
+    }
+}
