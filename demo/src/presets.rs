@@ -1,6 +1,7 @@
 //! Quality presets and the CLI's tone-mapping options mapped to every effect's settings.
 
 use glfx_effects::ao::AoSettings;
+use glfx_effects::dof::DofSettings;
 use glfx_effects::features::{Environment, SceneSettings};
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::ibl::IblSettings;
@@ -94,7 +95,8 @@ impl Preset {
 impl Preset {
     /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`
     /// (the sun's and the lights' maps),
-    /// `--ao-radius`, `--ao-falloff`, and the benchmark scene's shadow-map size.
+    /// `--ao-radius`, `--ao-falloff`, the depth of field's lens (`--focus`, `--f-stop`,
+    /// `--focal-length`), and the benchmark scene's shadow-map size.
     pub fn feature_options(&mut self, args: &Args) {
         if let Some(ibl) = self.scene.get_mut::<IblSettings>() {
             ibl.multi_scatter = args.multi_scatter;
@@ -112,6 +114,10 @@ impl Preset {
         if let Some(ao) = self.scene.get_mut::<AoSettings>() {
             ao.radius = args.ao_radius.unwrap_or(ao.radius);
             ao.falloff = args.ao_falloff.unwrap_or(ao.falloff);
+        }
+        if let Some(dof) = self.post.get::<DofSettings>() {
+            let dof = DofSettings { lens: glfx::cli::lens(args), ..dof.clone() };
+            self.post.set(dof);
         }
     }
 }

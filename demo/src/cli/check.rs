@@ -61,6 +61,52 @@ pub fn ao_falloff(s: &str) -> Result<f32, UsageError> {
     within("--ao-falloff", s, 0.0..=1.0, "0..=1 (0: a hard cutoff at the radius)")
 }
 
+/// `--focus`: the focus distance in metres, 0.01 to 10 km (beyond the focal length: checked
+/// with the lens, [`lens`]).
+pub fn focus(s: &str) -> Result<f32, UsageError> {
+    within("--focus", s, 0.01..=10_000.0, "0.01..=10000 metres")
+}
+
+/// `--f-stop`: the f-number, within `ThinLens`' range.
+pub fn f_stop(s: &str) -> Result<f32, UsageError> {
+    within("--f-stop", s, 0.5..=64.0, "0.5..=64")
+}
+
+/// `--focal-length`: millimetres, within `ThinLens`' range.
+pub fn focal_length(s: &str) -> Result<f32, UsageError> {
+    within("--focal-length", s, 1.0..=1000.0, "1..=1000 mm")
+}
+
+/// The lens of `--focus`, `--f-stop` and `--focal-length` over the default one. Without
+/// `--focal-length`, the focal length that frames the scenes' field of view (the default
+/// camera's 60°) at the focus distance, so that the blur matches the image; with it, the view
+/// is framed through the lens. An error when the focus is not beyond the focal length (nothing
+/// could be in focus).
+pub fn lens(
+    focus: Option<f32>,
+    f_stop: Option<f32>,
+    focal_length_mm: Option<f32>,
+) -> Result<glfx_core::lens::ThinLens, UsageError> {
+    let d = glfx_core::lens::ThinLens::default();
+    let lens = glfx_core::lens::ThinLens {
+        focus_distance: focus.unwrap_or(d.focus_distance),
+        f_number: f_stop.unwrap_or(d.f_number),
+        ..d
+    };
+    let lens = match focal_length_mm {
+        Some(mm) => glfx_core::lens::ThinLens { focal_length: mm / 1000.0, ..lens },
+        None => lens.with_fov_y(glfx_core::Camera::default().fov_y),
+    };
+    if lens.focus_distance <= lens.focal_length {
+        return Err(usage!(
+            "--focus {} m: must be beyond the focal length ({} mm)",
+            lens.focus_distance,
+            lens.focal_length * 1000.0
+        ));
+    }
+    Ok(lens)
+}
+
 /// `--gamma`: `srgb` or a number in [`GAMMA_RANGE`].
 pub fn gamma(s: &str) -> Result<Gamma, UsageError> {
     if s.trim().eq_ignore_ascii_case("srgb") {
@@ -171,6 +217,7 @@ pub fn combination(a: &Args) -> Result<(), UsageError> {
         let name = Effect::Feature(i).name();
         return Err(usage!("--debug {name}: {name} is not in --effects, so there is nothing to show"));
     }
+    lens(a.focus, a.f_stop, a.focal_length_mm)?;
     Ok(())
 }
 

@@ -72,6 +72,12 @@ pub struct Args {
     pub ao_radius: Option<f32>,
     /// `--ao-falloff`: the AO falloff (None: the preset's).
     pub ao_falloff: Option<f32>,
+    /// `--focus`: depth of field's focus distance in metres (None: the lens's default).
+    pub focus: Option<f32>,
+    /// `--f-stop`: depth of field's f-number (None: the lens's default).
+    pub f_stop: Option<f32>,
+    /// `--focal-length`: depth of field's focal length in millimetres (None: the lens's default).
+    pub focal_length_mm: Option<f32>,
     pub gamma: Gamma,
     pub camera: Option<[f32; 5]>,
     pub headless: bool,
@@ -115,6 +121,9 @@ impl Default for Args {
             lod: None,
             ao_radius: None,
             ao_falloff: None,
+            focus: None,
+            f_stop: None,
+            focal_length_mm: None,
             gamma: Gamma::Srgb,
             camera: None,
             headless: false,
@@ -172,6 +181,13 @@ pub const UNIFORM_RADIANCE: f32 = 0.5;
 /// The largest accepted width and height.
 pub const MAX_SIZE: u32 = 16384;
 
+/// The depth of field's lens: `--focus`, `--f-stop` and `--focal-length` over the default
+/// `ThinLens`, its focal length fitted to the scenes' field of view unless given (validated by
+/// [`parse`]; the default lens for a combination it would refuse).
+pub fn lens(a: &Args) -> glfx_core::lens::ThinLens {
+    check::lens(a.focus, a.f_stop, a.focal_length_mm).unwrap_or_default()
+}
+
 /// Parses the arguments after the program name. Pure: no file system access, no panics.
 pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageError> {
     use lexopt::Arg::{Long, Short, Value};
@@ -206,6 +222,9 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("gamma") => a.gamma = check::gamma(&text(&mut p, "--gamma")?)?,
             Long("ao-radius") => a.ao_radius = Some(check::ao_radius(&text(&mut p, "--ao-radius")?)?),
             Long("ao-falloff") => a.ao_falloff = Some(check::ao_falloff(&text(&mut p, "--ao-falloff")?)?),
+            Long("focus") => a.focus = Some(check::focus(&text(&mut p, "--focus")?)?),
+            Long("f-stop") => a.f_stop = Some(check::f_stop(&text(&mut p, "--f-stop")?)?),
+            Long("focal-length") => a.focal_length_mm = Some(check::focal_length(&text(&mut p, "--focal-length")?)?),
             Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
             Long("headless") => a.headless = true,
             Long("frames") => a.frames = Some(check::frames(&text(&mut p, "--frames")?)?),
@@ -269,6 +288,11 @@ OPTIONS:
         --ao-radius <M>       ambient occlusion radius in metres (with --effects ao; default 0.5)
         --ao-falloff <F>      share of the radius over which an occluder fades, 0..=1 (0: exactly the
                               cosine-weighted visibility within the radius; default 0.3)
+        --focus <M>           depth of field's focus distance in metres (with --effects dof; default 5)
+        --f-stop <N>          depth of field's f-number, 0.5..=64 (default 2.8)
+        --focal-length <MM>   depth of field's focal length in millimetres, 1..=1000, on a 24 mm
+                              sensor; with dof on, the view is framed through it (default: the
+                              focal length of the view's 60°, about 21 mm)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
         --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)

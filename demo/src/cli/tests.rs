@@ -120,6 +120,11 @@ fn bad_values_name_the_input_and_the_cause() {
         ("stray", "unexpected argument 'stray'"),
         ("--environment moon.png", "--environment moon.png: expected sky, none, uniform or a path to a Radiance .hdr"),
         ("--multi-scatter maybe", "--multi-scatter maybe: expected on or off"),
+        ("--focus 0", "--focus '0': must be within 0.01..=10000 metres"),
+        ("--focus nan", "--focus 'nan': must be within 0.01..=10000 metres"),
+        ("--f-stop 0.2", "--f-stop '0.2': must be within 0.5..=64"),
+        ("--focal-length 5000", "--focal-length '5000': must be within 1..=1000 mm"),
+        ("--focus 0.04 --focal-length 50", "--focus 0.04 m: must be beyond the focal length (50 mm)"),
     ];
     for (input, want) in cases {
         let got = err(input);

@@ -224,6 +224,11 @@ pub fn build(args: &Args) -> Result<Scene> {
     for w in scene.check_lights() {
         eprintln!("warning: {w}");
     }
+    // Given a focal length, depth of field frames the view through its lens (without one, the
+    // lens is fitted to the view: glfx::cli::lens).
+    if args.focal_length_mm.is_some() && args.effects.iter().any(|e| e.name() == "dof") {
+        scene.camera.fov_y = glfx::cli::lens(args).fov_y();
+    }
     if let Some([x, y, z, yaw, pitch]) = args.camera {
         let c = &mut scene.camera;
         c.position = Vec3::new(x, y, z);
