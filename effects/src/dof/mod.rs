@@ -3,9 +3,10 @@
 //! An HDR stage over the scene's linear radiance and depth, before bloom and tone mapping.
 //! Each pixel's circle of confusion follows from the lens alone ([`glfx_core::lens::ThinLens`]:
 //! `c(d) = A v_s (1/s - 1/d)`, no free strength) and its depth, read back to a linear distance
-//! through the camera's projection. One full-screen pass gathers `taps` texels on an
-//! equal-area spiral over a disc of [`DofSettings::max_blur_px`] and splits them in two fields,
-//! after Jimenez's near/far separation:
+//! through the camera's projection. A first pass packs each pixel's colour and linear depth
+//! into one RGBA16F texel; the second gathers `taps` of those on an equal-area spiral over a
+//! disc of [`DofSettings::max_blur_px`] and splits them in two fields, after Jimenez's near/far
+//! separation:
 //! - the **far field** (texels level with the pixel or behind it) blurs onto the pixel only as
 //!   far as the pixel's own circle reaches: a texel behind an in-focus object cannot show
 //!   through it, so an in-focus silhouette stays sharp over a blurred background;
@@ -31,7 +32,7 @@ mod stage;
 pub use settings::DofSettings;
 
 use glam::{Mat4, Vec2};
-use glfx_gl::{Context, DebugGroup, Framebuffer, Sampler, Shader, Texture2D};
+use glfx_gl::{Context, DebugGroup, Framebuffer, Sampler, Shader, Texture2D, TextureFormat};
 
 use crate::common::{DepthConvention, FullscreenTriangle};
 use crate::post::SceneDepth;
@@ -78,28 +79,34 @@ pub fn spiral(taps: u32) -> Vec<Vec2> {
         .collect()
 }
 
-/// The depth-of-field pass.
+/// The depth-of-field passes and their one target.
 pub struct Dof {
     ctx: Context,
     size: (u32, u32),
     settings: DofSettings,
-    programs: [Option<Shader>; 2],
+    /// The pack pass, by depth convention (standard, reversed); built on first use.
+    pack: [Option<Shader>; 2],
+    /// The gather, of the settings' tap count; built on first use.
+    gather: Option<Shader>,
+    /// The colour and linear depth (RGBA16F) the gather reads; made on first use.
+    packed: Option<Framebuffer>,
     raw: Sampler,
     tri: FullscreenTriangle,
 }
 
 impl Dof {
-    /// Validates `settings`; the programs are built on first use (one per depth convention).
+    /// Validates `settings`; the programs and the target are made on first use.
     pub fn new(ctx: &Context, size: (u32, u32), settings: DofSettings) -> Result<Dof> {
         let _state = ctx.guard();
         settings.validate()?;
         let (raw, tri) = (Sampler::raw(ctx), FullscreenTriangle::new(ctx));
-        Ok(Dof { ctx: ctx.clone(), size, settings, programs: [None, None], raw, tri })
+        Ok(Dof { ctx: ctx.clone(), size, settings, pack: [None, None], gather: None, packed: None, raw, tri })
     }
 
-    /// Records the new size.
+    /// Records the new size (the target is made again at it).
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
         self.size = size;
+        self.packed = None;
         Ok(())
     }
 
@@ -108,30 +115,39 @@ impl Dof {
         &self.settings
     }
 
-    /// Validates and applies new settings (a new tap count rebuilds the programs; on error
-    /// nothing changes).
+    /// Validates and applies new settings (a new tap count rebuilds the gather; on error nothing
+    /// changes).
     pub fn set_settings(&mut self, settings: DofSettings) -> Result<()> {
         settings.validate()?;
         if settings.taps != self.settings.taps {
-            self.programs = [None, None];
+            self.gather = None;
         }
         self.settings = settings;
         Ok(())
     }
 
-    /// Builds the program of a depth convention if it is not built yet; returns its index.
-    fn program(&mut self, reversed: bool) -> Result<usize> {
-        let slot = &mut self.programs[usize::from(reversed)];
-        if slot.is_none() {
-            let taps = spiral(self.settings.taps);
-            let list: Vec<String> = taps.iter().map(|t| format!("vec2({:.6}, {:.6})", t.x, t.y)).collect();
-            let mut defines = vec![("DOF_TAPS", taps.len().to_string()), ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", ")))];
+    /// Builds what `apply` needs and has not been built yet: the pack pass of the depth
+    /// convention, the gather and the packed target.
+    fn ensure(&mut self, reversed: bool) -> Result<()> {
+        let pack = &mut self.pack[usize::from(reversed)];
+        if pack.is_none() {
+            let mut defines = vec![("PACK", "1".to_string())];
             if reversed {
                 defines.push(("DEPTH_REVERSED", "1".to_string()));
             }
-            *slot = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
+            *pack = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
         }
-        Ok(usize::from(reversed))
+        if self.gather.is_none() {
+            let taps = spiral(self.settings.taps);
+            let list: Vec<String> = taps.iter().map(|t| format!("vec2({:.6}, {:.6})", t.x, t.y)).collect();
+            let defines = [("DOF_TAPS", taps.len().to_string()), ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", ")))];
+            self.gather = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
+        }
+        if self.packed.is_none() {
+            let (w, h) = self.size;
+            self.packed = Some(Framebuffer::color_target(&self.ctx, w, h, TextureFormat::Rgba16f, "dof-packed")?);
+        }
+        Ok(())
     }
 
     /// Blurs `input.color` by the lens into `output` (RGBA16F or wider, its viewport of the
@@ -142,25 +158,34 @@ impl Dof {
             return Ok(());
         }
         let _group = DebugGroup::new("dof");
+        let reversed = input.depth.convention == DepthConvention::Reversed;
+        self.ensure(reversed)?;
         let lens = self.settings.lens;
         let (p22, p32, scale) = match depth_params(input.view_projection) {
             Some((p22, p32)) => (p22, p32, lens.aperture() * lens.image_distance() / lens.sensor_height * self.size.1 as f32),
             None => (1.0, 1.0, 0.0),
         };
-        let max_blur = self.settings.max_blur_px;
-        let i = self.program(input.depth.convention == DepthConvention::Reversed)?;
-        let p = self.programs[i].as_ref().expect("built by program").bind();
-        input.color.bind(0);
-        input.depth.texture.bind(1);
-        self.raw.bind(1);
-        p.set_i32("u_color", 0);
-        p.set_i32("u_depth", 1);
-        p.set_f32("u_p22", p22);
-        p.set_f32("u_p32", p32);
-        p.set_f32("u_far_cap", 1e7);
+        let packed = self.packed.as_ref().expect("made by ensure");
+        {
+            let p = self.pack[usize::from(reversed)].as_ref().expect("built by ensure").bind();
+            input.color.bind(0);
+            input.depth.texture.bind(1);
+            self.raw.bind(1);
+            p.set_i32("u_color", 0);
+            p.set_i32("u_depth", 1);
+            p.set_f32("u_p22", p22);
+            p.set_f32("u_p32", p32);
+            p.set_f32("u_far_cap", 1e7);
+            self.tri.draw_to(packed);
+        }
+        let p = self.gather.as_ref().expect("built by ensure").bind();
+        packed.color(0).bind(0);
+        input.color.bind(1);
+        p.set_i32("u_packed", 0);
+        p.set_i32("u_alpha", 1);
         p.set_f32("u_coc_scale", scale);
         p.set_f32("u_inv_focus", 1.0 / lens.focus_distance);
-        p.set_f32("u_max_radius", max_blur);
+        p.set_f32("u_max_radius", self.settings.max_blur_px);
         self.tri.draw_to(output);
         Ok(())
     }

@@ -27,7 +27,7 @@ impl PostStage for Dof {
         needs: Needs { depth: true, depth_target: false, history: false },
         passes: &["dof"],
         group: None,
-        key: None,
+        key: Some('o'),
         label: "depth of field",
         on_by_default: false,
     };
