@@ -271,3 +271,54 @@ fn an_hdr_stage_feeds_the_layers_and_the_tone_mapper() {
         assert!(plain[corner] > through_chain[corner] + 0.01, "{} against {}", plain[corner], through_chain[corner]);
     });
 }
+
+/// Depth of field runs before bloom, so bloom's glow is not blurred by it (the review of bevy PR
+/// #13009): the chain with both gives, bit for bit, depth of field applied by hand into an
+/// RGBA16F target and then the chain with bloom alone.
+#[test]
+fn depth_of_field_runs_before_bloom() {
+    use glfx_effects::bloom::Bloom;
+    use glfx_effects::dof::{Dof, DofInput, DofSettings};
+    with_gl(|ctx| {
+        let size = (96u32, 64u32);
+        let px: Vec<f32> = (0..size.0 * size.1)
+            .flat_map(|i| {
+                let (x, y) = ((i % size.0) as f32, (i / size.0) as f32);
+                let v = if (x - 30.0).abs() < 2.0 && (y - 30.0).abs() < 2.0 { 2.0 } else { 0.05 };
+                [v, v, v, 1.0]
+            })
+            .collect();
+        let input = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "spot")).unwrap();
+        input.upload_f32(0, &px);
+        let mut chain = Chain::new(ctx, size, TonemapSettings::FILMIC);
+        // Chain::run clears the depth to the far plane: everything is at infinity, blurred by
+        // a 50 mm f/1.4 lens focused at 0.5 m into circles about 10 px across.
+        let lens = glfx_core::lens::ThinLens { f_number: 1.4, focus_distance: 0.5, ..Default::default() };
+        let settings = DofSettings { lens, ..DofSettings::default() };
+        chain.post.set_stage_settings(settings.clone()).unwrap();
+        chain.post.set_features(PostFeatures::NONE.with::<Dof>().with::<Bloom>());
+        let through_chain = chain.run(ctx, &input);
+        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let blurred = float_target(ctx, size, TextureFormat::Rgba16f, "blurred");
+        let mut dof = Dof::new(ctx, size, settings).unwrap();
+        let frame = DofInput {
+            color: &input,
+            depth: SceneDepth::standard(chain.hdr.depth()),
+            view_projection: camera.view_projection(),
+        };
+        dof.apply(&frame, &blurred).unwrap();
+        chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
+        let by_hand = chain.run(ctx, blurred.color(0));
+        let differ = through_chain.iter().zip(&by_hand).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "values that differ between the chain's depth of field and the one by hand");
+        chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
+        let sharp = chain.run(ctx, &input);
+        let spot = (30 * size.0 + 30) as usize * 4;
+        assert!(
+            sharp[spot] > through_chain[spot] + 0.01,
+            "the spot was blurred: {} against {}",
+            sharp[spot],
+            through_chain[spot]
+        );
+    });
+}

@@ -154,6 +154,15 @@ fn depth_of_field_is_near_the_accumulated_truth() {
                 }
                 img.save(glfx_tests::output_dir().join("dof-strip.png")).unwrap();
             }
+            // The in-focus card keeps every value inside it (away from the bar's blur): no
+            // blurred background bleeds over an in-focus silhouette, at any resolution (the
+            // halos of filament PR #3918, the quarter-resolution aliasing of filament#3221).
+            let inside = near(43, 72, 42, 78);
+            let moved = inside
+                .iter()
+                .filter(|&&i| (got[i] - colour[i]).abs().max_element() > 1e-3 * colour[i].max_element())
+                .count();
+            assert_eq!(moved, 0, "{name}: {moved} of the in-focus card's inner pixels changed");
             let e = [error(&got, &truth, &all), error(&got, &truth, &card_edge), error(&got, &truth, &bar)];
             println!("dof {name}: all {:.4}, card edge {:.4}, bar {:.4}", e[0], e[1], e[2]);
             for k in 0..3 {
