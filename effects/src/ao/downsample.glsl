@@ -1,13 +1,13 @@
 // AO pass 2: one level of the depth MIP chain from the level above it: the nearest of each
 // 2x2 (so a wide sample never looks through a thin occluder; XeGTAO's depth MIP chain).
 // With FROM_SCENE (the half-resolution estimate's first level) the 2x2 is read from the scene
-// depth itself and its nearest linearized (linear_depth.glsl is monotonic, so this is the
+// depth itself and its nearest linearized (common/linear_depth.glsl is monotonic, so this is the
 // nearest of the four linear depths): no full-resolution level is written.
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
 #if defined(FROM_SCENE)
-#include "linear_depth.glsl"
+#include "../common/linear_depth.glsl"
 #endif
 uniform sampler2D u_depth;
 uniform int u_source; // the level read

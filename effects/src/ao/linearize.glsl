@@ -1,9 +1,9 @@
 // AO pass 1 (full resolution only): the scene depth as linear view depth (R32F, level 0 of the
-// depth MIP chain; linear_depth.glsl).
+// depth MIP chain; common/linear_depth.glsl).
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
-#include "linear_depth.glsl"
+#include "../common/linear_depth.glsl"
 uniform sampler2D u_depth; // the scene depth (compare mode off)
 out float o_depth;
 

@@ -42,7 +42,6 @@ use crate::Result;
 
 /// GLSL files of this module, by logical name.
 pub(crate) const SHADERS: &[(&str, &str)] = &[
-    ("ao/linear_depth.glsl", include_str!("linear_depth.glsl")),
     ("ao/linearize.glsl", include_str!("linearize.glsl")),
     ("ao/downsample.glsl", include_str!("downsample.glsl")),
     ("ao/gtao.glsl", include_str!("gtao.glsl")),
@@ -309,7 +308,7 @@ fn from_scene(scene: &[(&'static str, String)]) -> Vec<(&'static str, String)> {
     d
 }
 
-/// linear_depth.glsl's uniforms for `input`'s projection.
+/// common/linear_depth.glsl's uniforms for `input`'s projection.
 fn set_linear_depth(p: &glfx_gl::program::Program, input: &AoInput) {
     p.set_f32("u_p22", input.projection.z_axis.z);
     p.set_f32("u_p32", input.projection.w_axis.z);

@@ -9,7 +9,7 @@
 #include "../common/fullscreen.glsl"
 #FRAGMENT
 #include "shape.glsl"
-#include "linear_depth.glsl"
+#include "../common/linear_depth.glsl"
 uniform sampler2D u_ao;     // denoise.glsl's output (AO red, linear depth green), half size
 uniform sampler2D u_depth;  // the scene depth (compare mode off)
 out float o_ao;

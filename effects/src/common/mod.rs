@@ -3,7 +3,9 @@
 //! GLSL in this folder (`common/*.glsl`) is included by the effects' shaders:
 //! - `fullscreen.glsl`: the vertex stage of a full-screen triangle from `gl_VertexID`;
 //! - `color.glsl`: sRGB transfer functions, luminance, the fp16 clamp;
-//! - `brdf.glsl`: GGX, height-correlated Smith visibility, Schlick Fresnel, Karis falloff.
+//! - `brdf.glsl`: GGX, height-correlated Smith visibility, Schlick Fresnel, Karis falloff;
+//! - `linear_depth.glsl`: a scene depth value as linear view depth, either convention (AO, depth
+//!   of field).
 
 pub mod sun;
 
@@ -15,6 +17,7 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[
     ("common/color.glsl", include_str!("color.glsl")),
     ("common/brdf.glsl", include_str!("brdf.glsl")),
     ("common/object.glsl", include_str!("object.glsl")),
+    ("common/linear_depth.glsl", include_str!("linear_depth.glsl")),
 ];
 
 /// How a depth buffer's values run from the camera out. The passes that read a host's scene

@@ -7,7 +7,7 @@
 //   share of its disc each tap stands for as coverage); the near field over the far one by that
 //   coverage. The input's alpha comes through from u_alpha.
 // Defines: DOF_TAPS, DOF_TAP_LIST (vec2[] on the unit disc), DEPTH_REVERSED (reverse-Z, see
-// ao/linear_depth.glsl; the pack pass).
+// common/linear_depth.glsl; the pack pass).
 #VERTEX
 #include "../common/fullscreen.glsl"
 #FRAGMENT
@@ -15,7 +15,7 @@
 in vec2 v_uv;
 out vec4 o_color;
 #if defined(PACK)
-#include "../ao/linear_depth.glsl"
+#include "../common/linear_depth.glsl"
 uniform sampler2D u_color;    // linear HDR
 uniform sampler2D u_depth;    // the scene depth, raw (nearest, no comparison)
 
