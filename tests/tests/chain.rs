@@ -26,6 +26,29 @@ fn float_target(ctx: &Context, size: (u32, u32), format: TextureFormat, label: &
     Framebuffer::color_target(ctx, size.0.max(1), size.1.max(1), format, label).unwrap()
 }
 
+/// The camera `Chain::run` renders with (and a stage applied by hand must use).
+fn camera() -> Camera {
+    Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0)
+}
+
+/// An RGBA32F texture of `size` whose pixel (x, y) is `shade(x, y)`, alpha 1.
+fn rgba32f(ctx: &Context, size: (u32, u32), label: &str, shade: impl Fn(f32, f32) -> [f32; 3]) -> Texture2D {
+    let px: Vec<f32> = (0..size.0 * size.1)
+        .flat_map(|i| {
+            let [r, g, b] = shade((i % size.0) as f32, (i / size.0) as f32);
+            [r, g, b, 1.0]
+        })
+        .collect();
+    let t = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, label)).unwrap();
+    t.upload_f32(0, &px);
+    t
+}
+
+/// How many values of two read-backs differ.
+fn differing(a: &[f32], b: &[f32]) -> usize {
+    a.iter().zip(b).filter(|(a, b)| a != b).count()
+}
+
 fn settings(tonemap: TonemapSettings) -> PostSettings {
     PostSettings { tonemap, ..PostSettings::default() }.with(ScatteringSettings::MEDIUM)
 }
@@ -41,7 +64,7 @@ impl Chain {
 
     /// Runs the chain on `input` with the sun in view (radiance 1e5) and reads the output.
     fn run(&mut self, ctx: &Context, input: &Texture2D) -> Vec<f32> {
-        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let camera = camera();
         let sun = Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 1e5);
         self.hdr.clear();
         let frame = PostInput {
@@ -187,20 +210,16 @@ fn folded_chain_matches_the_unfolded_composites() {
     use glfx_effects::tonemap::Tonemap;
     with_gl(|ctx| {
         let size = (160, 96);
-        let px: Vec<f32> = (0..size.0 * size.1)
-            .flat_map(|i| {
-                let (x, y) = ((i % size.0) as f32 / size.0 as f32, (i / size.0) as f32 / size.1 as f32);
-                let hot = if ((x * 10.0) as u32).is_multiple_of(4) { 6.0 } else { 0.2 };
-                [hot * x, 0.3 + y, 0.5 * hot * y, 1.0]
-            })
-            .collect();
-        let input = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "in")).unwrap();
-        input.upload_f32(0, &px);
+        let input = rgba32f(ctx, size, "in", |x, y| {
+            let (x, y) = (x / size.0 as f32, y / size.1 as f32);
+            let hot = if ((x * 10.0) as u32).is_multiple_of(4) { 6.0 } else { 0.2 };
+            [hot * x, 0.3 + y, 0.5 * hot * y]
+        });
         let s = settings(TonemapSettings::FILMIC);
         let mut folded = Chain::new(ctx, size, s.tonemap.clone());
         let got = folded.run(ctx, &input);
 
-        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let camera = camera();
         let sun = Sun::new(Vec3::new(0.0, -0.2, 1.0), Vec3::ONE, 1e5);
         let screen = sun_screen(camera.view_projection(), camera.position, sun.direction);
         let color = sun.color * sun.intensity;
@@ -240,29 +259,23 @@ fn an_hdr_stage_feeds_the_layers_and_the_tone_mapper() {
     use glfx_effects::vignette::{tan_half_fov, Vignette, VignetteSettings};
     with_gl(|ctx| {
         let size = (96u32, 64u32);
-        let px: Vec<f32> = (0..size.0 * size.1)
-            .flat_map(|i| {
-                let (x, y) = ((i % size.0) as f32, (i / size.0) as f32);
-                let v = if (x - 70.0).abs() < 3.0 && (y - 20.0).abs() < 3.0 { 400.0 } else { 0.02 * x + 0.01 * y };
-                [v, 0.7 * v, 0.4 * v, 1.0]
-            })
-            .collect();
-        let input =
-            Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "smooth")).unwrap();
-        input.upload_f32(0, &px);
+        let input = rgba32f(ctx, size, "smooth", |x, y| {
+            let v = if (x - 70.0).abs() < 3.0 && (y - 20.0).abs() < 3.0 { 400.0 } else { 0.02 * x + 0.01 * y };
+            [v, 0.7 * v, 0.4 * v]
+        });
         let mut chain = Chain::new(ctx, size, TonemapSettings::FILMIC);
         let both = PostFeatures::NONE.with::<Vignette>().with::<Bloom>();
         chain.post.set_features(both);
         let through_chain = chain.run(ctx, &input);
         // The same vignette by hand, with the camera Chain::run renders with.
-        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let camera = camera();
         let vignetted = float_target(ctx, size, TextureFormat::Rgba16f, "vignetted");
         let mut v = Vignette::new(ctx, size, VignetteSettings::default()).unwrap();
         v.set_lens(tan_half_fov(camera.view_projection()));
         v.apply(&input, &vignetted).unwrap();
         chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
         let by_hand = chain.run(ctx, vignetted.color(0));
-        let differ = through_chain.iter().zip(&by_hand).filter(|(a, b)| a != b).count();
+        let differ = differing(&through_chain, &by_hand);
         assert_eq!(differ, 0, "values that differ between the chain's vignette and the one by hand");
         // And the vignette did something: without it the corners are brighter.
         chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
@@ -281,15 +294,9 @@ fn depth_of_field_runs_before_bloom() {
     use glfx_effects::dof::{Dof, DofInput, DofSettings};
     with_gl(|ctx| {
         let size = (96u32, 64u32);
-        let px: Vec<f32> = (0..size.0 * size.1)
-            .flat_map(|i| {
-                let (x, y) = ((i % size.0) as f32, (i / size.0) as f32);
-                let v = if (x - 30.0).abs() < 2.0 && (y - 30.0).abs() < 2.0 { 2.0 } else { 0.05 };
-                [v, v, v, 1.0]
-            })
-            .collect();
-        let input = Texture2D::new(ctx, &TextureDesc::target(size.0, size.1, TextureFormat::Rgba32f, "spot")).unwrap();
-        input.upload_f32(0, &px);
+        let input = rgba32f(ctx, size, "spot", |x, y| {
+            [if (x - 30.0).abs() < 2.0 && (y - 30.0).abs() < 2.0 { 2.0 } else { 0.05 }; 3]
+        });
         let mut chain = Chain::new(ctx, size, TonemapSettings::FILMIC);
         // Chain::run clears the depth to the far plane: everything is at infinity, blurred by
         // a 50 mm f/1.4 lens focused at 0.5 m into circles about 10 px across.
@@ -298,7 +305,7 @@ fn depth_of_field_runs_before_bloom() {
         chain.post.set_stage_settings(settings.clone()).unwrap();
         chain.post.set_features(PostFeatures::NONE.with::<Dof>().with::<Bloom>());
         let through_chain = chain.run(ctx, &input);
-        let camera = Camera::looking_at(Vec3::new(0.0, 1.0, 5.0), Vec3::new(0.0, 1.5, 0.0), 1.0, 1.0, 0.1, 100.0);
+        let camera = camera();
         let blurred = float_target(ctx, size, TextureFormat::Rgba16f, "blurred");
         let mut dof = Dof::new(ctx, size, settings).unwrap();
         let frame = DofInput {
@@ -309,7 +316,7 @@ fn depth_of_field_runs_before_bloom() {
         dof.apply(&frame, &blurred).unwrap();
         chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
         let by_hand = chain.run(ctx, blurred.color(0));
-        let differ = through_chain.iter().zip(&by_hand).filter(|(a, b)| a != b).count();
+        let differ = differing(&through_chain, &by_hand);
         assert_eq!(differ, 0, "values that differ between the chain's depth of field and the one by hand");
         chain.post.set_features(PostFeatures::NONE.with::<Bloom>());
         let sharp = chain.run(ctx, &input);

@@ -124,8 +124,8 @@ fn error(got: &[Vec3], truth: &[Vec3], pixels: &[usize]) -> f32 {
 #[test]
 fn depth_of_field_is_near_the_accumulated_truth() {
     let (colour, depth) = render(&camera());
+    let coarse = truth(8);
     let truth = truth(12);
-    let coarse = truth_of_64();
     let all: Vec<usize> = (0..(W * H) as usize).collect();
     // Where the in-focus card's right edge meets the blurred background (x = 80 px), and around
     // the blurred bar in front of both (x 85-96 px).
@@ -171,8 +171,4 @@ fn depth_of_field_is_near_the_accumulated_truth() {
             }
         }
     });
-}
-
-fn truth_of_64() -> Vec<Vec3> {
-    truth(8)
 }
