@@ -90,6 +90,7 @@ pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
     let (mut input, mut clock) = (FlyInput::new(), FixedTick::new(args.tick_rate));
     let animated = args.scene == SceneName::Cube && args.model.is_none();
     let (mut frames, mut title_at, mut frame_times, mut spin) = (0u64, Instant::now(), Vec::new(), 0.0f32);
+    let mut shown = Instant::now();
     'frames: while args.frames.is_none_or(|n| frames < n) {
         for event in events.poll_iter() {
             if !handle_event(&event, &ctx, &mut renderer, &mut input, &mut scene)? {
@@ -108,6 +109,11 @@ pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
         }
         ctx.poll_shaders();
         let start = Instant::now();
+        // What adapts over time (auto exposure) follows the frame interval; a scripted run
+        // (`--frames`) is a 60 Hz film, the same on any machine.
+        let interval = if args.frames.is_some() { 1.0 / 60.0 } else { shown.elapsed().as_secs_f32() };
+        shown = start;
+        renderer.post().set_frame_time(interval);
         let camera = scene.camera;
         renderer.render(&scene, &camera)?;
         window(&ctx)?.swap();
@@ -123,6 +129,10 @@ pub fn run(args: &Args, mut scene: glfx_core::Scene) -> Result<()> {
         save_screenshot(&renderer, path)?;
     }
     print_camera(&scene.camera);
+    if let Some(ae) = renderer.post().stage::<glfx_effects::exposure::AutoExposure>() {
+        let r = ae.reading();
+        println!("auto exposure: {:.5} (EV100 {:.2}, metered {:.2})", r.exposure, r.ev, r.metered_ev);
+    }
     Ok(())
 }
 

@@ -2,6 +2,7 @@
 
 use glfx_effects::ao::AoSettings;
 use glfx_effects::dof::DofSettings;
+use glfx_effects::exposure::ExposureSettings;
 use glfx_effects::features::{Environment, SceneSettings};
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::ibl::IblSettings;
@@ -96,7 +97,8 @@ impl Preset {
     /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`
     /// (the sun's and the lights' maps),
     /// `--ao-radius`, `--ao-falloff`, the depth of field's lens (`--focus`, `--f-stop`,
-    /// `--focal-length`), and the benchmark scene's shadow-map size.
+    /// `--focal-length`), auto exposure's `--ev-compensation`, and the benchmark scene's
+    /// shadow-map size.
     pub fn feature_options(&mut self, args: &Args) {
         if let Some(ibl) = self.scene.get_mut::<IblSettings>() {
             ibl.multi_scatter = args.multi_scatter;
@@ -114,6 +116,10 @@ impl Preset {
         if let Some(ao) = self.scene.get_mut::<AoSettings>() {
             ao.radius = args.ao_radius.unwrap_or(ao.radius);
             ao.falloff = args.ao_falloff.unwrap_or(ao.falloff);
+        }
+        if let (Some(ae), Some(ev)) = (self.post.get::<ExposureSettings>(), args.ev_compensation) {
+            let ae = ExposureSettings { ev_compensation: ev, ..ae.clone() };
+            self.post.set(ae);
         }
         if let Some(dof) = self.post.get::<DofSettings>() {
             let dof = DofSettings { lens: glfx::cli::lens(args), ..dof.clone() };

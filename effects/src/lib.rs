@@ -174,6 +174,7 @@ effects! {
         dof::Dof,
         chromatic_aberration::ChromaticAberration,
         vignette::Vignette,
+        exposure::AutoExposure,
         bloom::Bloom,
         scattering::Scattering,
         flare::Flare,

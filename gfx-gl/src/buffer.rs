@@ -120,6 +120,38 @@ impl Buffer {
         }
     }
 
+    /// Sets every 32-bit word to zero on the GPU (`glClearBufferData`; no upload). The size must
+    /// be a multiple of 4 bytes.
+    pub fn clear_zero(&self) {
+        let zero = 0u32;
+        unsafe {
+            gl::BindBuffer(self.target.gl(), self.id);
+            gl::ClearBufferData(
+                self.target.gl(),
+                gl::R32UI,
+                gl::RED_INTEGER,
+                gl::UNSIGNED_INT,
+                &zero as *const u32 as *const _,
+            );
+        }
+    }
+
+    /// Reads the whole buffer back as `T`s (a GPU sync: for tests and read-outs). A size that is
+    /// not a multiple of `T`'s drops the tail.
+    pub fn read<T: Pod + Default>(&self) -> Vec<T> {
+        let mut out = vec![T::default(); self.size / std::mem::size_of::<T>().max(1)];
+        unsafe {
+            gl::BindBuffer(self.target.gl(), self.id);
+            gl::GetBufferSubData(
+                self.target.gl(),
+                0,
+                std::mem::size_of_val(out.as_slice()) as GLsizeiptr,
+                out.as_mut_ptr() as *mut _,
+            );
+        }
+        out
+    }
+
     /// Binds to the buffer's target.
     pub fn bind(&self) {
         unsafe { gl::BindBuffer(self.target.gl(), self.id) };
@@ -159,4 +191,11 @@ fn usage_gl(u: BufferUsage) -> GLenum {
         BufferUsage::Static => gl::STATIC_DRAW,
         BufferUsage::Dynamic => gl::DYNAMIC_DRAW,
     }
+}
+
+/// Makes shader-storage writes of earlier draws and dispatches visible to later ones
+/// (`glMemoryBarrier(GL_SHADER_STORAGE_BARRIER_BIT)`): a compute pass that fills a buffer, then a
+/// pass that reads it.
+pub fn storage_barrier() {
+    unsafe { gl::MemoryBarrier(gl::SHADER_STORAGE_BARRIER_BIT) };
 }

@@ -58,6 +58,7 @@ counted! {
     (BufferSubData, (target: ::gl::types::GLenum, offset: ::gl::types::GLintptr, size: ::gl::types::GLsizeiptr, data: *const std::os::raw::c_void), (), [target, offset, size, data], if data.is_null() { 0 } else { size.max(0) as u64 });
     (CheckFramebufferStatus, (target: ::gl::types::GLenum), ::gl::types::GLenum, [target], 0);
     (Clear, (mask: ::gl::types::GLbitfield), (), [mask], 0);
+    (ClearBufferData, (target: ::gl::types::GLenum, internalformat: ::gl::types::GLenum, format: ::gl::types::GLenum, type_: ::gl::types::GLenum, data: *const std::os::raw::c_void), (), [target, internalformat, format, type_, data], 0);
     (ClearColor, (red: ::gl::types::GLfloat, green: ::gl::types::GLfloat, blue: ::gl::types::GLfloat, alpha: ::gl::types::GLfloat), (), [red, green, blue, alpha], 0);
     (ClearDepth, (depth: ::gl::types::GLdouble), (), [depth], 0);
     (ClipControl, (origin: ::gl::types::GLenum, depth: ::gl::types::GLenum), (), [origin, depth], 0);
@@ -104,6 +105,7 @@ counted! {
     (GenerateMipmap, (target: ::gl::types::GLenum), (), [target], 0);
     (GetBooleanv, (pname: ::gl::types::GLenum, data: *mut ::gl::types::GLboolean), (), [pname, data], 0);
     (GetError, (), ::gl::types::GLenum, [], 0);
+    (GetBufferSubData, (target: ::gl::types::GLenum, offset: ::gl::types::GLintptr, size: ::gl::types::GLsizeiptr, data: *mut std::os::raw::c_void), (), [target, offset, size, data], 0);
     (GetFloatv, (pname: ::gl::types::GLenum, data: *mut ::gl::types::GLfloat), (), [pname, data], 0);
     (GetIntegeri_v, (target: ::gl::types::GLenum, index: ::gl::types::GLuint, data: *mut ::gl::types::GLint), (), [target, index, data], 0);
     (GetIntegerv, (pname: ::gl::types::GLenum, data: *mut ::gl::types::GLint), (), [pname, data], 0);
@@ -124,6 +126,7 @@ counted! {
     (IsTexture, (texture: ::gl::types::GLuint), ::gl::types::GLboolean, [texture], 0);
     (LineWidth, (width: ::gl::types::GLfloat), (), [width], 0);
     (LinkProgram, (program: ::gl::types::GLuint), (), [program], 0);
+    (MemoryBarrier, (barriers: ::gl::types::GLbitfield), (), [barriers], 0);
     (MultiDrawElementsIndirect, (mode: ::gl::types::GLenum, type_: ::gl::types::GLenum, indirect: *const std::os::raw::c_void, drawcount: ::gl::types::GLsizei, stride: ::gl::types::GLsizei), (), [mode, type_, indirect, drawcount, stride], 0);
     (NamedBufferData, (buffer: ::gl::types::GLuint, size: ::gl::types::GLsizeiptr, data: *const std::os::raw::c_void, usage: ::gl::types::GLenum), (), [buffer, size, data, usage], 0);
     (ObjectLabel, (identifier: ::gl::types::GLenum, name: ::gl::types::GLuint, length: ::gl::types::GLsizei, label: *const ::gl::types::GLchar), (), [identifier, name, length, label], 0);

@@ -35,7 +35,7 @@ pub mod vertex_array;
 #[cfg(feature = "sdl")]
 pub mod window;
 
-pub use buffer::{Buffer, BufferTarget, BufferUsage, Pod};
+pub use buffer::{storage_barrier, Buffer, BufferTarget, BufferUsage, Pod};
 pub use context::{AdoptOptions, Context, GlInfo};
 pub use debug::DebugGroup;
 pub use error::{GlError, Result};

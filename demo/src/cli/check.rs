@@ -72,6 +72,11 @@ pub fn f_stop(s: &str) -> Result<f32, UsageError> {
     within("--f-stop", s, 0.5..=64.0, "0.5..=64")
 }
 
+/// `--ev-compensation`: auto exposure's compensation in EV, within its setting's range.
+pub fn ev_compensation(s: &str) -> Result<f32, UsageError> {
+    within("--ev-compensation", s, -8.0..=8.0, "-8..=8 EV")
+}
+
 /// `--focal-length`: millimetres, within `ThinLens`' range.
 pub fn focal_length(s: &str) -> Result<f32, UsageError> {
     within("--focal-length", s, 1.0..=1000.0, "1..=1000 mm")

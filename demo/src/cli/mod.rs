@@ -78,6 +78,8 @@ pub struct Args {
     pub f_stop: Option<f32>,
     /// `--focal-length`: depth of field's focal length in millimetres (None: the lens's default).
     pub focal_length_mm: Option<f32>,
+    /// `--ev-compensation`: auto exposure's compensation in EV (None: the preset's, 0).
+    pub ev_compensation: Option<f32>,
     pub gamma: Gamma,
     pub camera: Option<[f32; 5]>,
     pub headless: bool,
@@ -124,6 +126,7 @@ impl Default for Args {
             focus: None,
             f_stop: None,
             focal_length_mm: None,
+            ev_compensation: None,
             gamma: Gamma::Srgb,
             camera: None,
             headless: false,
@@ -225,6 +228,9 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("focus") => a.focus = Some(check::focus(&text(&mut p, "--focus")?)?),
             Long("f-stop") => a.f_stop = Some(check::f_stop(&text(&mut p, "--f-stop")?)?),
             Long("focal-length") => a.focal_length_mm = Some(check::focal_length(&text(&mut p, "--focal-length")?)?),
+            Long("ev-compensation") => {
+                a.ev_compensation = Some(check::ev_compensation(&text(&mut p, "--ev-compensation")?)?)
+            }
             Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
             Long("headless") => a.headless = true,
             Long("frames") => a.frames = Some(check::frames(&text(&mut p, "--frames")?)?),
@@ -293,6 +299,8 @@ OPTIONS:
         --focal-length <MM>   depth of field's focal length in millimetres, 1..=1000, on a 24 mm
                               sensor; with dof on, the view is framed through it (default: the
                               focal length of the view's 60°, about 21 mm)
+        --ev-compensation <EV> auto exposure's compensation, -8..=8 EV (with --effects auto-exposure,
+                              which replaces --exposure; default 0)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
         --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)

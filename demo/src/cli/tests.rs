@@ -121,6 +121,8 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--environment moon.png", "--environment moon.png: expected sky, none, uniform or a path to a Radiance .hdr"),
         ("--multi-scatter maybe", "--multi-scatter maybe: expected on or off"),
         ("--focus 0", "--focus '0': must be within 0.01..=10000 metres"),
+        ("--ev-compensation 9", "--ev-compensation '9': must be within -8..=8 EV"),
+        ("--ev-compensation x", "--ev-compensation 'x': not a number"),
         ("--focus nan", "--focus 'nan': must be within 0.01..=10000 metres"),
         ("--f-stop 0.2", "--f-stop '0.2': must be within 0.5..=64"),
         ("--focal-length 5000", "--focal-length '5000': must be within 1..=1000 mm"),

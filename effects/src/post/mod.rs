@@ -9,6 +9,11 @@
 //! the chain's two RGBA16F targets; the layer stages and the tone mapper then read the last
 //! one's output as the frame's colour. With none enabled no HDR target exists.
 //!
+//! **A meter, read by the tone mapper.** A meter stage (auto exposure) reads the frame's colour
+//! after the HDR stages and returns a 1×1 texture holding the exposure; the tone-mapping pass
+//! reads it (one texel fetch) in place of its fixed exposure. It writes no image. Adaptation
+//! follows [`PostChain::set_frame_time`].
+//!
 //! **Layer stages, folded.** Bloom renders its reduced-resolution bloom texture, scattering its
 //! reduced-resolution rays, the flare draws its sprites over black into its lens target; then
 //! one full-resolution pass adds all of them to the input and tone maps the sum
@@ -116,6 +121,7 @@ pub struct PostChain {
     /// The HDR ping-pong targets (RGBA16F), made when an HDR stage first runs.
     hdr: Vec<Framebuffer>,
     tonemap: Tonemap,
+    frame_time: f32,
 }
 
 impl PostChain {
@@ -135,6 +141,7 @@ impl PostChain {
             ldr: Vec::new(),
             hdr: Vec::new(),
             tonemap,
+            frame_time: crate::tonemap::DEFAULT_FRAME_TIME,
         })
     }
 
@@ -215,7 +222,15 @@ impl PostChain {
         on.find_map(|i| self.settings.stage_settings(i).jitter(frame)).unwrap_or(Vec2::ZERO)
     }
 
-    /// Drops every stage's history (TAA's): call after a camera cut.
+    /// Seconds since the previous frame, for the stages and the tone mapper that adapt over
+    /// time (auto exposure); 1/60 until set. NaN and negative values count as 0; values are
+    /// capped at 1 s.
+    pub fn set_frame_time(&mut self, seconds: f32) {
+        self.frame_time = if seconds.is_nan() { 0.0 } else { seconds.clamp(0.0, 1.0) };
+        self.tonemap.set_frame_time(self.frame_time);
+    }
+
+    /// Drops every stage's history (TAA's, auto exposure's adaptation): call after a camera cut.
     pub fn reset_history(&mut self) {
         for s in self.stages.iter_mut().flatten() {
             s.idle();
@@ -310,6 +325,7 @@ impl PostChain {
             eye: input.eye,
             sun: sun.map(|s| sun_screen(input.view_projection, input.eye, s.direction)).unwrap_or(SunScreen::HIDDEN),
             sun_color: sun.map(|s| s.color * s.intensity).unwrap_or_default(),
+            frame_time: self.frame_time,
         };
         let mut timer = StageTimer(timer);
         for (i, s) in self.stages.iter_mut().enumerate() {
@@ -328,16 +344,18 @@ impl PostChain {
             frame.color = dst.color(0);
         }
         {
-            let mut layers = Vec::new();
+            let (mut layers, mut exposure) = (Vec::new(), None);
             for (i, s) in self.stages.iter_mut().enumerate() {
-                if let (true, Slot::Layer, Some(s)) = (on[i], STAGES[i].info.slot, s.as_mut()) {
-                    layers.extend(s.layer(&frame, &mut timer)?);
+                match (on[i], STAGES[i].info.slot, s.as_mut()) {
+                    (true, Slot::Layer, Some(s)) => layers.extend(s.layer(&frame, &mut timer)?),
+                    (true, Slot::Meter, Some(s)) => exposure = s.meter(&frame, &mut timer)?.or(exposure),
+                    _ => {}
                 }
             }
             let layers = Layers::new(layers)?;
             let tonemapped = if displays.is_empty() { output } else { &self.ldr[0] };
             let tonemap = &mut self.tonemap;
-            timer.time("tonemap", || tonemap.apply_layers(frame.color, &layers, tonemapped))?;
+            timer.time("tonemap", || tonemap.apply_metered(frame.color, &layers, exposure, tonemapped))?;
         }
         for (n, &i) in displays.iter().enumerate() {
             let src = &self.ldr[n % 2];

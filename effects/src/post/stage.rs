@@ -26,6 +26,11 @@ pub enum Slot {
     /// targets; the layer stages and tone mapping read the result as the frame's colour
     /// ([`StageFrame::color`]).
     Hdr,
+    /// Reads the frame's HDR colour (after the HDR stages) and hands the tone mapper the
+    /// exposure to apply, in place of its fixed one: a 1×1 texture whose `r` is log2 of the
+    /// factor (auto exposure). It writes no image. With more than one enabled, the last
+    /// registered one's exposure is used.
+    Meter,
     /// Renders a texture that is folded into the tone-mapping pass ([`Layer`]): bloom, rays,
     /// the flare. Layer stages run in registration order and their layers apply in that order.
     Layer,
@@ -156,6 +161,9 @@ pub struct StageFrame<'a> {
     pub sun: SunScreen,
     /// The sun's linear colour times its intensity (zero without a sun).
     pub sun_color: Vec3,
+    /// Seconds since the previous frame ([`super::PostChain::set_frame_time`]; 1/60 until set),
+    /// for stages that adapt over time.
+    pub frame_time: f32,
 }
 
 /// Times a stage's passes under their names when the chain runs timed.
@@ -265,6 +273,12 @@ pub trait Stage: AsAny + Reshape + 'static {
     /// size), writing finite values only.
     fn hdr(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {
         Ok(())
+    }
+    /// ([`Slot::Meter`]) Meters this frame's HDR colour ([`StageFrame::color`]) and returns the
+    /// exposure texture the tone mapper reads (1×1, `r` = log2 of the factor, finite); `None`:
+    /// the tone mapper keeps its fixed exposure.
+    fn meter(&mut self, _frame: &StageFrame, _timer: &mut StageTimer) -> Result<Option<&Texture2D>> {
+        Ok(None)
     }
     /// ([`Slot::Display`]) Filters the display-encoded `input` into `output`.
     fn display(&mut self, _frame: &StageFrame, _input: &Texture2D, _output: &Framebuffer) -> Result<()> {

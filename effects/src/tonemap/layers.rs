@@ -103,7 +103,7 @@ impl LayerKey {
     }
 }
 
-/// Texture units: 0 input, 1 adapted luminance, then one per layer.
+/// Texture units: 0 input, 1 the adapted luminance or a meter's exposure, then one per layer.
 const FIRST_UNIT: u32 = 2;
 
 /// Binds the layers' textures and sets their uniforms (`u_layers[i]`, `u_layer_strength[i]`)

@@ -93,6 +93,9 @@ struct Variant {
     gamma: bool,
     view: View,
     auto: bool,
+    /// The exposure comes from a meter's 1×1 texture (`METERED_EXPOSURE`), in place of the
+    /// fixed one and of `auto`.
+    metered: bool,
     layers: layers::LayerKey,
     /// The exact sRGB curve into an `SRGB8_ALPHA8` target: GL encodes (`ENCODE_BY_TARGET`).
     target_encodes: bool,
@@ -105,6 +108,7 @@ impl Variant {
             gamma: matches!(s.encode, Encode::Gamma(_)),
             view: s.view,
             auto: s.auto_exposure.is_some(),
+            metered: false,
             layers: layers::LayerKey::default(),
             target_encodes: false,
         }
@@ -123,7 +127,9 @@ impl Variant {
         if self.view == View::NanInf {
             d.push(("VIEW_NAN_INF", "1".into()));
         }
-        if self.auto {
+        if self.metered {
+            d.push(("METERED_EXPOSURE", "1".into()));
+        } else if self.auto {
             d.push(("AUTO_EXPOSURE", "1".into()));
         }
         if self.target_encodes {
@@ -269,19 +275,38 @@ impl Tonemap {
     /// `input` before the layers. A layer combination's program is compiled on first use; a
     /// compile failure is the error.
     pub fn apply_layers(&mut self, input: &Texture2D, layers: &Layers, output: &Framebuffer) -> Result<()> {
+        self.apply_metered(input, layers, None, output)
+    }
+
+    /// [`Tonemap::apply_layers`] with the exposure read from `exposure`, a meter's 1×1 texture
+    /// whose `r` is log2 of the factor (a [`crate::post::Slot::Meter`] stage's, such as
+    /// [`crate::exposure::AutoExposure::state`]). It replaces the fixed exposure and this tone
+    /// mapper's own auto exposure, which then runs no pass. `None`: [`Tonemap::apply_layers`].
+    pub fn apply_metered(
+        &mut self,
+        input: &Texture2D,
+        layers: &Layers,
+        exposure: Option<&Texture2D>,
+        output: &Framebuffer,
+    ) -> Result<()> {
         let _state = self.ctx.guard();
         if self.size.0 == 0 || self.size.1 == 0 {
             return Ok(());
         }
-        let variant = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) }
-            .for_target(&self.settings, output);
+        let base = Variant { layers: layers::LayerKey::of(layers), ..Variant::of(&self.settings) };
+        let variant = Variant { metered: exposure.is_some(), ..base }.for_target(&self.settings, output);
         if !self.programs.contains_key(&variant) {
             let shader = crate::shader(&self.ctx, "tonemap/tonemap.glsl", &variant.defines())?;
             self.programs.insert(variant, shader);
         }
         let _group = DebugGroup::new("tonemap");
-        self.update_exposure(input);
+        if exposure.is_none() {
+            self.update_exposure(input);
+        }
         output.bind();
+        if let Some(e) = exposure {
+            e.bind(1);
+        }
         self.draw(input, variant, layers);
         Ok(())
     }
@@ -304,7 +329,10 @@ impl Tonemap {
             p.set_f32("u_inv_gamma", 1.0 / g);
         }
         input.bind(0);
-        if let (Some(pass), Some(a)) = (&self.auto, &s.auto_exposure) {
+        if variant.metered {
+            // Bound to unit 1 by `apply_metered`.
+            p.set_i32("u_metered", 1);
+        } else if let (Some(pass), Some(a)) = (&self.auto, &s.auto_exposure) {
             p.set_i32("u_adapted", 1);
             p.set_f32("u_key", a.key);
             pass.adapted().bind(1);

@@ -1,6 +1,7 @@
 // The final pass: linear HDR input -> exposure -> operator -> display encode, into an LDR
 // (UNORM or sRGB) target. Defines: one OP_* (see operators.glsl); the encode's (ENCODE_GAMMA,
-// ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance);
+// ENCODE_BY_TARGET, see display.glsl); AUTO_EXPOSURE (exposure from the adapted luminance) or
+// METERED_EXPOSURE (from a meter stage's 1x1 texture, exposure/meter.glsl);
 // VIEW_NAN_INF (debug view); HDR_OUT (no tone mapping: the layers onto the input, written as
 // sanitised linear HDR with the input's alpha; tonemap/fold.rs, a layer effect's own apply).
 // Folded layers (tonemap/layers.rs; none: no code): LAYER_COUNT of them, LAYER_OPS their ops in
@@ -14,6 +15,9 @@
 in vec2 v_uv;
 out vec4 o_color;
 uniform sampler2D u_input;
+#ifdef METERED_EXPOSURE
+uniform sampler2D u_metered; // 1x1: r = log2 of the exposure (a meter stage's, finite)
+#endif
 #ifdef AUTO_EXPOSURE
 uniform sampler2D u_adapted; // 1x1 R32F: log2 of the adapted luminance
 uniform float u_key;
@@ -37,7 +41,9 @@ vec4 fetch_input_rgba() {
 vec3 fetch_input() { return fetch_input_rgba().rgb; }
 
 float exposure() {
-#ifdef AUTO_EXPOSURE
+#if defined(METERED_EXPOSURE)
+    return exp2(texelFetch(u_metered, ivec2(0), 0).r);
+#elif defined(AUTO_EXPOSURE)
     return u_exposure * u_key / exp2(texelFetch(u_adapted, ivec2(0), 0).r);
 #else
     return u_exposure;
