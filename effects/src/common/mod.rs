@@ -7,6 +7,7 @@
 //! - `linear_depth.glsl`: a scene depth value as linear view depth, either convention (AO, depth
 //!   of field).
 
+pub mod projection;
 pub mod sun;
 
 use glfx_gl::{Buffer, Context, Framebuffer, VertexArray};

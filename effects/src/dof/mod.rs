@@ -29,6 +29,7 @@
 mod settings;
 mod stage;
 
+pub use crate::common::projection::depth_params;
 pub use settings::DofSettings;
 
 use glam::{Mat4, Vec2};
@@ -50,20 +51,6 @@ pub struct DofInput<'a> {
     pub depth: SceneDepth<'a>,
     /// The camera's world → clip matrix.
     pub view_projection: Mat4,
-}
-
-/// The projection's `(P[2][2], P[3][2])` from a perspective world → clip matrix `P V` with a
-/// rigid `V`: its last row is `-V`'s third, and its third `P[2][2]` times that plus
-/// `P[3][2]` in `w`. `None` for a matrix that is not perspective.
-pub fn depth_params(view_projection: Mat4) -> Option<(f32, f32)> {
-    let (r2, r3) = (view_projection.row(2), view_projection.row(3));
-    let n = r3.truncate().length_squared();
-    if !(n > 0.25 && n.is_finite()) {
-        return None;
-    }
-    let p22 = -r2.truncate().dot(r3.truncate()) / n;
-    let p32 = r2.w + p22 * r3.w;
-    (p22.is_finite() && p32.is_finite()).then_some((p22, p32))
 }
 
 /// `taps` offsets on the unit disc, an equal-area (Vogel) spiral: radius `sqrt((i + 0.5) / n)`,
@@ -193,19 +180,7 @@ impl Dof {
 
 #[cfg(test)]
 mod tests {
-    use super::{depth_params, spiral};
-    use glam::{Mat4, Vec3};
-    use glfx_core::camera::Camera;
-
-    #[test]
-    fn the_depth_parameters_come_back_from_any_view() {
-        let cam = Camera::new(Vec3::new(2.0, 1.0, -3.0), 1.1, 0.4, 0.9, 1.5, 0.05, 200.0);
-        let p = cam.projection();
-        let (p22, p32) = depth_params(cam.view_projection()).unwrap();
-        assert!((p22 - p.z_axis.z).abs() < 1e-5 * p.z_axis.z.abs(), "{p22} {}", p.z_axis.z);
-        assert!((p32 - p.w_axis.z).abs() < 1e-4 * p.w_axis.z.abs(), "{p32} {}", p.w_axis.z);
-        assert_eq!(depth_params(Mat4::IDENTITY), None);
-    }
+    use super::spiral;
 
     #[test]
     fn the_spiral_covers_the_disc_with_equal_areas() {

@@ -25,7 +25,7 @@ pub use settings::{halton, TaaSettings};
 
 use std::collections::HashMap;
 
-use glam::{Mat4, Vec2, Vec4};
+use glam::{Mat4, Vec2};
 use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D, TextureFormat};
 
 use crate::common::{DepthConvention, FullscreenTriangle};
@@ -219,16 +219,8 @@ fn jitter_uv(pixels: Vec2, (w, h): (u32, u32)) -> Vec2 {
     pixels / Vec2::new(w.max(1) as f32, h.max(1) as f32)
 }
 
-/// The previous frame's clip position of this frame's (jittered) NDC: `previous ·
-/// (J · view_projection)⁻¹`, where `J` moves NDC by the jitter. Identity without history.
+/// The previous frame's clip position of this frame's (jittered) NDC
+/// ([`crate::common::projection::reprojection`] of the frame's camera and jitter).
 pub fn reprojection(frame: &TaaFrame, size: (u32, u32), previous: Option<Mat4>) -> Mat4 {
-    let Some(previous) = previous else { return Mat4::IDENTITY };
-    let j = 2.0 * jitter_uv(frame.jitter, size);
-    let jitter = Mat4::from_cols(Vec4::X, Vec4::Y, Vec4::Z, Vec4::new(j.x, j.y, 0.0, 1.0));
-    let inverse = (jitter * frame.view_projection).inverse();
-    if inverse.is_finite() {
-        previous * inverse
-    } else {
-        Mat4::IDENTITY
-    }
+    crate::common::projection::reprojection(frame.view_projection, frame.jitter, size, previous)
 }

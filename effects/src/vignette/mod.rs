@@ -23,9 +23,10 @@
 mod settings;
 mod stage;
 
+pub use crate::common::projection::tan_half_fov;
 pub use settings::VignetteSettings;
 
-use glam::{Mat4, Vec2};
+use glam::Vec2;
 use glfx_gl::{Context, DebugGroup, Framebuffer, Shader, Texture2D};
 
 use crate::common::FullscreenTriangle;
@@ -39,21 +40,6 @@ pub(crate) const SHADERS: &[(&str, &str)] = &[("vignette/vignette.glsl", include
 pub fn falloff(ndc: Vec2, tan_half: Vec2, power: f32) -> f32 {
     let t = ndc * tan_half;
     (1.0 + t.dot(t)).powf(-0.5 * power)
-}
-
-/// The tangents of half the horizontal and vertical field of view of a symmetric perspective
-/// camera, from its world → clip matrix: the lengths of the matrix's first two rows (without
-/// their translation) are `1/tan(fov_x/2)` and `1/tan(fov_y/2)`, whatever the view's rotation.
-/// `Vec2::ZERO` (no falloff) for an orthographic or degenerate matrix.
-pub fn tan_half_fov(view_projection: Mat4) -> Vec2 {
-    let row = |i: usize| view_projection.row(i).truncate().length();
-    let (x, y, w) = (row(0), row(1), row(3));
-    // A perspective matrix's last row is the view's -forward: unit length. An orthographic
-    // one's is (0, 0, 0, 1).
-    if !(w > 0.5 && x.is_finite() && y.is_finite() && x > 1e-6 && y > 1e-6) {
-        return Vec2::ZERO;
-    }
-    Vec2::new(w / x, w / y)
 }
 
 /// The vignette pass.
@@ -124,27 +110,8 @@ impl Vignette {
 
 #[cfg(test)]
 mod tests {
-    use super::{falloff, tan_half_fov};
-    use glam::{Mat4, Vec2, Vec3};
-    use glfx_core::camera::Camera;
-
-    #[test]
-    fn the_field_of_view_comes_back_from_any_view_of_a_perspective_camera() {
-        for (fov, aspect) in [(60f32, 16.0 / 9.0), (20.0, 1.0), (120.0, 0.5)] {
-            for (pos, yaw, pitch) in [(Vec3::ZERO, 0.0, 0.0), (Vec3::new(3.0, -2.0, 9.0), 2.4, -1.0)] {
-                let cam = Camera::new(pos, yaw, pitch, fov.to_radians(), aspect, 0.1, 500.0);
-                let t = tan_half_fov(cam.view_projection());
-                let ty = (fov.to_radians() / 2.0).tan();
-                assert!((t.y - ty).abs() < 1e-4 * ty, "fov {fov}: {t}");
-                assert!((t.x - ty * aspect).abs() < 1e-4 * ty * aspect, "fov {fov}: {t}");
-            }
-        }
-        // An orthographic projection of an 8 × 6 box, 0.1 to 100 deep.
-        let ortho = Mat4::from_scale(Vec3::new(0.25, 1.0 / 3.0, -2.0 / 99.9)) * Mat4::from_translation(Vec3::new(0.0, 0.0, 50.05));
-        assert_eq!(tan_half_fov(ortho), Vec2::ZERO);
-        assert_eq!(tan_half_fov(Mat4::ZERO), Vec2::ZERO);
-        assert_eq!(tan_half_fov(Mat4::from_cols_array(&[f32::NAN; 16])), Vec2::ZERO);
-    }
+    use super::falloff;
+    use glam::{Vec2, Vec3};
 
     #[test]
     fn falloff_is_the_cosine_power_of_the_ray_angle() {
