@@ -19,6 +19,8 @@ export SDL_VIDEODRIVER=${SDL_VIDEODRIVER:-offscreen} GLFX_SHADER_DUMP=$dump
 for scene in default spheres cube furnace lights; do
     "$GLFX_BIN" bench --scene "$scene" -w 64 -h 64 --frames 1 >/dev/null 2>"$dump.log" || { cat "$dump.log"; exit 1; }
 done
+# A moving camera, for the variants that run only on a frame with motion (motion blur's passes).
+"$GLFX_BIN" bench --scene spheres -w 64 -h 64 --frames 1 --pan 0.1 >/dev/null 2>"$dump.log" || { cat "$dump.log"; exit 1; }
 "$GLFX_BIN" bench --scene default -w 64 -h 64 --frames 1 --all-presets --plot "$dump/pareto.svg" >/dev/null 2>"$dump.log" \
     || { cat "$dump.log"; exit 1; }
 rm -f "$dump/pareto.svg"

@@ -6,6 +6,7 @@ use glfx_effects::exposure::ExposureSettings;
 use glfx_effects::features::{Environment, SceneSettings};
 use glfx_effects::hdr::HdrFormat;
 use glfx_effects::ibl::IblSettings;
+use glfx_effects::motion_blur::MotionBlurSettings;
 use glfx_effects::scattering::ScatteringSettings;
 use glfx_effects::shadow::ShadowSettings;
 use glfx_effects::tonemap::{Encode, Operator};
@@ -97,8 +98,8 @@ impl Preset {
     /// The command line's options of single features: `--multi-scatter`, `--dynamic-shadows`
     /// (the sun's and the lights' maps),
     /// `--ao-radius`, `--ao-falloff`, the depth of field's lens (`--focus`, `--f-stop`,
-    /// `--focal-length`), auto exposure's `--ev-compensation`, and the benchmark scene's
-    /// shadow-map size.
+    /// `--focal-length`), auto exposure's `--ev-compensation`, motion blur's `--shutter`, and
+    /// the benchmark scene's shadow-map size.
     pub fn feature_options(&mut self, args: &Args) {
         if let Some(ibl) = self.scene.get_mut::<IblSettings>() {
             ibl.multi_scatter = args.multi_scatter;
@@ -120,6 +121,10 @@ impl Preset {
         if let (Some(ae), Some(ev)) = (self.post.get::<ExposureSettings>(), args.ev_compensation) {
             let ae = ExposureSettings { ev_compensation: ev, ..ae.clone() };
             self.post.set(ae);
+        }
+        if let (Some(mb), Some(shutter_angle)) = (self.post.get::<MotionBlurSettings>(), args.shutter) {
+            let mb = MotionBlurSettings { shutter_angle, ..mb.clone() };
+            self.post.set(mb);
         }
         if let Some(dof) = self.post.get::<DofSettings>() {
             let dof = DofSettings { lens: glfx::cli::lens(args), ..dof.clone() };

@@ -350,14 +350,15 @@ impl Renderer {
         Ok(())
     }
 
-    /// The motion of the items that moved since the previous frame, for TAA (a jittered frame):
-    /// true when the motion target holds this frame's. Nothing moved, or no TAA: no pass.
+    /// The motion of the items that moved since the previous frame, for TAA and motion blur:
+    /// true when the motion target holds this frame's. Nothing moved, or no stage reading the
+    /// previous frame: no pass.
     fn motion_pass(&mut self, scene: &Scene, camera: &Camera, jittered: &Camera) -> Result<bool> {
         let models: Vec<glam::Mat4> = scene.items.iter().map(|i| i.transform).collect();
         let current = camera.view_projection();
         let previous = self.previous.replace((models, current));
-        let taa = jittered.jitter != glam::Vec2::ZERO && self.motion_vectors;
-        let Some((models, previous_vp)) = previous.filter(|_| taa) else {
+        let wanted = (jittered.jitter != glam::Vec2::ZERO || self.post.needs_motion()) && self.motion_vectors;
+        let Some((models, previous_vp)) = previous.filter(|_| wanted) else {
             return Ok(false);
         };
         let moved: Vec<(usize, glam::Mat4)> = scene

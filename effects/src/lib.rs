@@ -171,6 +171,7 @@ effects! {
     modules: [common, scene, features, pbr, hdr, tonemap, debug, motion, sky],
     features: [lights::SceneLights, light_shadows::LightShadows, shadow::ShadowMap, ao::Ao, ibl::ImageLighting],
     stages: [
+        motion_blur::MotionBlur,
         dof::Dof,
         chromatic_aberration::ChromaticAberration,
         vignette::Vignette,

@@ -8,6 +8,7 @@
 //!   writes `NAME-actual.png` and `NAME-diff.png` and prints their paths.
 #![warn(missing_docs)]
 
+pub mod accumulate;
 pub mod ao_reference;
 pub mod compare;
 pub mod flat_maps;

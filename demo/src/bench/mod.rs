@@ -122,7 +122,10 @@ pub(crate) fn run_frames(
     let probe = CopyProbe::new(ctx, (args.width, args.height))?;
     let (mut times, mut copies) = (Vec::new(), Vec::new());
     let mut counts = GlCounters::default();
+    let mut camera = scene.camera;
     for i in 0..WARMUP + frames {
+        // `--pan`: a moving frame, for what depends on motion (motion blur).
+        camera.move_local(0.0, args.pan, 0.0);
         if i == WARMUP {
             r.timer.reset();
         }
@@ -132,7 +135,7 @@ pub(crate) fn run_frames(
         unsafe { gl::Finish() };
         counters::reset();
         let t = Instant::now();
-        r.render(scene, &scene.camera)?;
+        r.render(scene, &camera)?;
         unsafe { gl::Finish() };
         if i >= WARMUP {
             times.push(t.elapsed().as_secs_f64() * 1e3);

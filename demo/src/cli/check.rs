@@ -77,6 +77,16 @@ pub fn ev_compensation(s: &str) -> Result<f32, UsageError> {
     within("--ev-compensation", s, -8.0..=8.0, "-8..=8 EV")
 }
 
+/// `--shutter`: motion blur's shutter angle in degrees.
+pub fn shutter(s: &str) -> Result<f32, UsageError> {
+    within("--shutter", s, 0.0..=360.0, "0..=360 degrees")
+}
+
+/// `--pan`: the bench camera's slide per frame in metres.
+pub fn pan(s: &str) -> Result<f32, UsageError> {
+    within("--pan", s, 0.0..=10.0, "0..=10 metres a frame")
+}
+
 /// `--focal-length`: millimetres, within `ThinLens`' range.
 pub fn focal_length(s: &str) -> Result<f32, UsageError> {
     within("--focal-length", s, 1.0..=1000.0, "1..=1000 mm")

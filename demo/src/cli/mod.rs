@@ -80,6 +80,8 @@ pub struct Args {
     pub focal_length_mm: Option<f32>,
     /// `--ev-compensation`: auto exposure's compensation in EV (None: the preset's, 0).
     pub ev_compensation: Option<f32>,
+    /// `--shutter`: motion blur's shutter angle in degrees (None: the preset's, 180).
+    pub shutter: Option<f32>,
     pub gamma: Gamma,
     pub camera: Option<[f32; 5]>,
     pub headless: bool,
@@ -101,6 +103,8 @@ pub struct Args {
     pub effects_given: bool,
     /// (bench) Time only the `--effects` configuration: the like-for-like run against a peer.
     pub only_selected: bool,
+    /// `--pan`: (bench) metres the camera slides to its right each frame (0: still).
+    pub pan: f32,
     pub help: bool,
 }
 
@@ -127,6 +131,7 @@ impl Default for Args {
             f_stop: None,
             focal_length_mm: None,
             ev_compensation: None,
+            shutter: None,
             gamma: Gamma::Srgb,
             camera: None,
             headless: false,
@@ -142,6 +147,7 @@ impl Default for Args {
             static_shadows: true,
             effects_given: false,
             only_selected: false,
+            pan: 0.0,
             help: false,
         }
     }
@@ -231,6 +237,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("ev-compensation") => {
                 a.ev_compensation = Some(check::ev_compensation(&text(&mut p, "--ev-compensation")?)?)
             }
+            Long("shutter") => a.shutter = Some(check::shutter(&text(&mut p, "--shutter")?)?),
             Long("camera") => a.camera = Some(check::camera(&text(&mut p, "--camera")?)?),
             Long("headless") => a.headless = true,
             Long("frames") => a.frames = Some(check::frames(&text(&mut p, "--frames")?)?),
@@ -244,6 +251,7 @@ pub fn parse<I: IntoIterator<Item = OsString>>(argv: I) -> Result<Args, UsageErr
             Long("dynamic-shadows") => a.static_shadows = false,
             Long("static-shadows") => a.static_shadows = true,
             Long("only-selected") => a.only_selected = true,
+            Long("pan") => a.pan = check::pan(&text(&mut p, "--pan")?)?,
             Long("help") | Short('?') => a.help = true,
             other => return Err(usage!("{} (see --help)", other.unexpected())),
         }
@@ -301,6 +309,8 @@ OPTIONS:
                               focal length of the view's 60°, about 21 mm)
         --ev-compensation <EV> auto exposure's compensation, -8..=8 EV (with --effects auto-exposure,
                               which replaces --exposure; default 0)
+        --shutter <DEG>       motion blur's shutter angle, 0..=360 degrees of the frame interval
+                              (with --effects motion-blur; default 180)
         --gamma <G>           srgb (exact curve, default) or a number in 1..=3 for pow(1/G)
         --camera <x,y,z,yaw,pitch>  start pose (degrees)
         --headless            no visible window (SDL's offscreen EGL driver, else a hidden window)
@@ -314,6 +324,8 @@ OPTIONS:
                               against error for every effect's presets and the LOD bounds
         --plot <PATH>         (bench) where --all-presets writes the SVG plot (default pareto.svg)
         --only-selected       (bench) time only the --effects configuration (the peer's run)
+        --pan <M>             (bench) slide the camera M metres to its right each frame, 0..=10
+                              (what motion blur costs on a moving frame; default 0, still)
         --dynamic-shadows     redraw the shadow map every frame (default: keep it while the sun,
                               the casters and the cascade fit are unchanged; --static-shadows)
         --help                this text

@@ -121,6 +121,8 @@ fn bad_values_name_the_input_and_the_cause() {
         ("--environment moon.png", "--environment moon.png: expected sky, none, uniform or a path to a Radiance .hdr"),
         ("--multi-scatter maybe", "--multi-scatter maybe: expected on or off"),
         ("--focus 0", "--focus '0': must be within 0.01..=10000 metres"),
+        ("--shutter 400", "--shutter '400': must be within 0..=360 degrees"),
+        ("--pan -1", "--pan '-1': must be within 0..=10 metres a frame"),
         ("--ev-compensation 9", "--ev-compensation '9': must be within -8..=8 EV"),
         ("--ev-compensation x", "--ev-compensation 'x': not a number"),
         ("--focus nan", "--focus 'nan': must be within 0.01..=10000 metres"),

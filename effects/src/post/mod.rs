@@ -230,6 +230,12 @@ impl PostChain {
         self.tonemap.set_frame_time(self.frame_time);
     }
 
+    /// Whether an enabled stage reads the previous frame (TAA, motion blur): a host then passes
+    /// moving objects' motion in [`PostInput::motion`] when something moved.
+    pub fn needs_motion(&self) -> bool {
+        (0..STAGES.len()).any(|i| self.settings.features.has_index(i) && STAGES[i].info.needs.history)
+    }
+
     /// Drops every stage's history (TAA's, auto exposure's adaptation): call after a camera cut.
     pub fn reset_history(&mut self) {
         for s in self.stages.iter_mut().flatten() {

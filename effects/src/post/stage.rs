@@ -55,7 +55,8 @@ pub struct Needs {
     pub depth: bool,
     /// The scene depth attached to a framebuffer (for an occlusion query against it).
     pub depth_target: bool,
-    /// The previous frame's camera (reprojection).
+    /// The previous frame's camera (reprojection), and moving objects' motion where the host
+    /// has it ([`super::PostInput::motion`], [`super::PostChain::needs_motion`]).
     pub history: bool,
 }
 
