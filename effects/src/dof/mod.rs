@@ -4,9 +4,12 @@
 //! Each pixel's circle of confusion follows from the lens alone ([`glfx_core::lens::ThinLens`]:
 //! `c(d) = A v_s (1/s - 1/d)`, no free strength) and its depth, read back to a linear distance
 //! through the camera's projection. A first pass packs each pixel's colour and linear depth
-//! into one RGBA16F texel; the second gathers `taps` of those on an equal-area spiral over a
-//! disc of [`DofSettings::max_blur_px`] and splits them in two fields, after Jimenez's near/far
-//! separation:
+//! into one RGBA16F texel; two small passes find the largest circle in each
+//! `max_blur_px`-square tile and within a tile of it (Jimenez's tile maximum); the last gathers
+//! up to `taps` packed texels on an equal-area spiral over a disc of
+//! [`DofSettings::max_blur_px`], only the spiral's first taps that the neighbourhood's largest
+//! circle can reach (none where it is under half a pixel: a copy), and splits them in two
+//! fields, after Jimenez's near/far separation:
 //! - the **far field** (texels level with the pixel or behind it) blurs onto the pixel only as
 //!   far as the pixel's own circle reaches: a texel behind an in-focus object cannot show
 //!   through it, so an in-focus silhouette stays sharp over a blurred background;
@@ -77,6 +80,10 @@ pub struct Dof {
     gather: Option<Shader>,
     /// The colour and linear depth (RGBA16F) the gather reads; made on first use.
     packed: Option<Framebuffer>,
+    /// The largest circle in each tile, and within a tile of each tile: the passes and their
+    /// targets (one texel a `max_blur_px` tile), built on first use.
+    tile_passes: Option<[Shader; 2]>,
+    tiles: Option<[Framebuffer; 2]>,
     raw: Sampler,
     tri: FullscreenTriangle,
 }
@@ -87,13 +94,14 @@ impl Dof {
         let _state = ctx.guard();
         settings.validate()?;
         let (raw, tri) = (Sampler::raw(ctx), FullscreenTriangle::new(ctx));
-        Ok(Dof { ctx: ctx.clone(), size, settings, pack: [None, None], gather: None, packed: None, raw, tri })
+        let (pack, tile_passes, tiles) = ([None, None], None, None);
+        Ok(Dof { ctx: ctx.clone(), size, settings, pack, gather: None, packed: None, tile_passes, tiles, raw, tri })
     }
 
     /// Records the new size (the target is made again at it).
     pub fn resize(&mut self, size: (u32, u32)) -> Result<()> {
         self.size = size;
-        self.packed = None;
+        (self.packed, self.tiles) = (None, None);
         Ok(())
     }
 
@@ -106,8 +114,11 @@ impl Dof {
     /// changes).
     pub fn set_settings(&mut self, settings: DofSettings) -> Result<()> {
         settings.validate()?;
-        if settings.taps != self.settings.taps {
+        if settings.taps != self.settings.taps || settings.max_blur_px != self.settings.max_blur_px {
             self.gather = None;
+        }
+        if settings.max_blur_px != self.settings.max_blur_px {
+            (self.tile_passes, self.tiles) = (None, None);
         }
         self.settings = settings;
         Ok(())
@@ -127,14 +138,35 @@ impl Dof {
         if self.gather.is_none() {
             let taps = spiral(self.settings.taps);
             let list: Vec<String> = taps.iter().map(|t| format!("vec2({:.6}, {:.6})", t.x, t.y)).collect();
-            let defines = [("DOF_TAPS", taps.len().to_string()), ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", ")))];
+            let defines = [
+                ("DOF_TAPS", taps.len().to_string()),
+                ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", "))),
+                ("DOF_TILE", self.tile().to_string()),
+            ];
             self.gather = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
         }
+        if self.tile_passes.is_none() {
+            let tile = [("TILE_MAX", "1".to_string()), ("DOF_TILE", self.tile().to_string())];
+            let around = [("NEIGHBOR_MAX", "1".to_string())];
+            let (a, b) = (crate::shader(&self.ctx, "dof/dof.glsl", &tile)?, crate::shader(&self.ctx, "dof/dof.glsl", &around)?);
+            self.tile_passes = Some([a, b]);
+        }
+        let (w, h) = self.size;
         if self.packed.is_none() {
-            let (w, h) = self.size;
             self.packed = Some(Framebuffer::color_target(&self.ctx, w, h, TextureFormat::Rgba16f, "dof-packed")?);
         }
+        if self.tiles.is_none() {
+            let (tw, th) = (w.div_ceil(self.tile()), h.div_ceil(self.tile()));
+            let target = |label: &str| Framebuffer::color_target(&self.ctx, tw, th, TextureFormat::Rgba16f, label);
+            self.tiles = Some([target("dof-tile-max")?, target("dof-neighbor-max")?]);
+        }
         Ok(())
+    }
+
+    /// The tile side in pixels: the gather's reach, so that the 3×3 tiles around a pixel hold
+    /// every circle that can reach it.
+    fn tile(&self) -> u32 {
+        (self.settings.max_blur_px.ceil() as u32).max(1)
     }
 
     /// Blurs `input.color` by the lens into `output` (RGBA16F or wider, its viewport of the
@@ -165,11 +197,23 @@ impl Dof {
             p.set_f32("u_far_cap", 1e7);
             self.tri.draw_to(packed);
         }
+        let (passes, tiles) = (self.tile_passes.as_ref().expect("built by ensure"), self.tiles.as_ref().expect("made"));
+        for (k, src) in [packed, &tiles[0]].into_iter().enumerate() {
+            let p = passes[k].bind();
+            src.color(0).bind(0);
+            p.set_i32("u_input", 0);
+            p.set_f32("u_coc_scale", scale);
+            p.set_f32("u_inv_focus", 1.0 / lens.focus_distance);
+            p.set_f32("u_max_radius", self.settings.max_blur_px);
+            self.tri.draw_to(&tiles[k]);
+        }
         let p = self.gather.as_ref().expect("built by ensure").bind();
         packed.color(0).bind(0);
         input.color.bind(1);
+        tiles[1].color(0).bind(2);
         p.set_i32("u_packed", 0);
         p.set_i32("u_alpha", 1);
+        p.set_i32("u_neighbor", 2);
         p.set_f32("u_coc_scale", scale);
         p.set_f32("u_inv_focus", 1.0 / lens.focus_distance);
         p.set_f32("u_max_radius", self.settings.max_blur_px);
