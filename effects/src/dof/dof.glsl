@@ -10,7 +10,7 @@
 //   coverage. The input's alpha comes through from u_alpha.
 // The gather takes only the spiral's taps the neighbourhood's largest circle can reach, and
 // copies a pixel where that circle is under half a pixel.
-// Defines: DOF_TAPS, DOF_TAP_LIST (vec2[] on the unit disc), DOF_TILE, DEPTH_REVERSED
+// Defines: DOF_TAPS, DOF_TILE, DEPTH_REVERSED
 // (reverse-Z, see common/linear_depth.glsl; the pack pass).
 #VERTEX
 #include "../common/fullscreen.glsl"
@@ -66,10 +66,12 @@ uniform float u_coc_scale;    // the circle's diameter in pixels per unit of (1/
 uniform float u_inv_focus;    // 1/s
 uniform float u_max_radius;   // pixels
 
-// An equal-area (Vogel) spiral on the unit disc, radius sqrt((i + 0.5) / DOF_TAPS): its first n
-// taps are the n-tap spiral over a disc sqrt(n / DOF_TAPS) as wide, at the same density.
-const vec2 TAP[DOF_TAPS] = DOF_TAP_LIST;
 const float PI = 3.14159265;
+// The taps: an equal-area (Vogel) spiral on the unit disc, tap i at radius sqrt((i + 0.5) /
+// DOF_TAPS) and angle i times the golden angle (dof::spiral), made as the loop runs (a constant
+// array would be set up for every pixel, used or not). Its first n taps are the n-tap spiral
+// over a disc sqrt(n / DOF_TAPS) as wide, at the same density.
+const float GOLDEN = PI * (3.0 - 2.2360679775);
 
 // The circle of confusion's radius in pixels at linear depth d, up to the gather's disc.
 float coc_radius(float d) {
@@ -132,7 +134,12 @@ void main() {
     // anything: the spiral's first n. The rest would add zeros.
     float q = min((reach + 1.25) / u_max_radius, 1.0);
     int n = min(DOF_TAPS, int(ceil(float(DOF_TAPS) * q * q)));
-    for (int i = 0; i < n; ++i) tap(TAP[i] * u_max_radius, p, last, d0, r0);
+    mat2 turn = mat2(cos(GOLDEN), sin(GOLDEN), -sin(GOLDEN), cos(GOLDEN));
+    vec2 dir = vec2(1.0, 0.0);
+    for (int i = 0; i < n; ++i) {
+        tap(dir * (sqrt((float(i) + 0.5) / float(DOF_TAPS)) * u_max_radius), p, last, d0, r0);
+        dir = turn * dir;
+    }
     float alpha = min(near_w, 1.0);
     vec3 near_c = near_w > 0.0 ? near / near_w : vec3(0.0);
     vec3 result = mix(far / far_w, near_c, alpha);

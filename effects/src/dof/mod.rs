@@ -57,7 +57,7 @@ pub struct DofInput<'a> {
 }
 
 /// `taps` offsets on the unit disc, an equal-area (Vogel) spiral: radius `sqrt((i + 0.5) / n)`,
-/// angle `i` times the golden angle.
+/// angle `i` times the golden angle; the gather makes the same taps as it loops.
 pub fn spiral(taps: u32) -> Vec<Vec2> {
     let golden = std::f32::consts::PI * (3.0 - 5f32.sqrt());
     (0..taps)
@@ -136,13 +136,7 @@ impl Dof {
             *pack = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
         }
         if self.gather.is_none() {
-            let taps = spiral(self.settings.taps);
-            let list: Vec<String> = taps.iter().map(|t| format!("vec2({:.6}, {:.6})", t.x, t.y)).collect();
-            let defines = [
-                ("DOF_TAPS", taps.len().to_string()),
-                ("DOF_TAP_LIST", format!("vec2[]({})", list.join(", "))),
-                ("DOF_TILE", self.tile().to_string()),
-            ];
+            let defines = [("DOF_TAPS", self.settings.taps.to_string()), ("DOF_TILE", self.tile().to_string())];
             self.gather = Some(crate::shader(&self.ctx, "dof/dof.glsl", &defines)?);
         }
         if self.tile_passes.is_none() {
