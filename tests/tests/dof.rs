@@ -19,10 +19,10 @@ const H: u32 = 120;
 /// Each preset's error (all pixels, the in-focus card's edge, around the blurred bar), as
 /// docs/effects/dof.md quotes it; the test allows 20% more.
 const QUOTED: [(&str, [f32; 3]); 4] = [
-    ("low", [0.1035, 0.0450, 0.1103]),
-    ("medium", [0.0621, 0.0385, 0.0940]),
-    ("high", [0.0511, 0.0481, 0.0915]),
-    ("ultra", [0.0525, 0.0356, 0.0898]),
+    ("low", [0.1042, 0.0471, 0.1121]),
+    ("medium", [0.0621, 0.0400, 0.0939]),
+    ("high", [0.0511, 0.0482, 0.0915]),
+    ("ultra", [0.0515, 0.0357, 0.0895]),
 ];
 const LENS: ThinLens = ThinLens { focal_length: 0.05, f_number: 1.4, focus_distance: 1.0, sensor_height: 0.024 };
 

@@ -28,6 +28,24 @@ fn camera() -> Camera {
     Camera::looking_at(eye, eye - Vec3::new(0.0, 0.15, 2.0), LENS.fov_y(), W as f32 / H as f32, 0.05, 50.0)
 }
 
+/// The accumulation over `n × n` points of `lens`'s aperture.
+fn accumulated(r: &mut LitFrames, s: &Scene, lens: &ThinLens, n: u32) -> Vec<Vec3> {
+    let cameras: Vec<Camera> = aperture_samples(n, lens.aperture())
+        .into_iter()
+        .map(|o| s.camera.through_lens(o, lens.focus_distance))
+        .collect();
+    r.average(cameras.into_iter().map(|c| (s, c)))
+}
+
+/// Depth of field at `settings` on the frame `r` holds (its colour and depth).
+fn blurred(ctx: &glfx_gl::Context, r: &LitFrames, s: &Scene, settings: DofSettings) -> Vec<Vec3> {
+    let out = target(ctx, W, H, TextureFormat::Rgba32f);
+    let mut dof = Dof::new(ctx, (W, H), settings).unwrap();
+    let depth = SceneDepth::standard(r.fb.depth().unwrap());
+    dof.apply(&DofInput { color: r.fb.color(0), depth, view_projection: s.camera.view_projection() }, &out).unwrap();
+    out.read_rgba_f32(0).chunks(4).map(|c| Vec3::new(c[0], c[1], c[2])).collect()
+}
+
 fn scene() -> Scene {
     let mut s = Scene::new(camera());
     let (plane, cube) = (s.add_mesh(primitives::plane(20.0, 20.0, 1, 1.0)), s.add_mesh(primitives::cube(1.0)));
@@ -53,10 +71,10 @@ fn scene() -> Scene {
 /// Each preset and its error (all pixels, the blurred ones, the in-focus cube's silhouette) as
 /// docs/effects/dof.md quotes it; the test allows 15% more.
 const PRESETS: [(&str, DofSettings, [f32; 3]); 4] = [
-    ("low", DofSettings::LOW, [0.0246, 0.2618, 0.0759]),
-    ("medium", DofSettings::MEDIUM, [0.0201, 0.2119, 0.0639]),
-    ("high", DofSettings::HIGH, [0.0176, 0.1824, 0.0553]),
-    ("ultra", DofSettings::ULTRA, [0.0135, 0.1355, 0.0614]),
+    ("low", DofSettings::LOW, [0.0208, 0.2188, 0.0624]),
+    ("medium", DofSettings::MEDIUM, [0.0169, 0.1767, 0.0675]),
+    ("high", DofSettings::HIGH, [0.0127, 0.1291, 0.0600]),
+    ("ultra", DofSettings::ULTRA, [0.0112, 0.1149, 0.0632]),
 ];
 
 #[test]
@@ -129,5 +147,24 @@ fn depth_of_field_on_a_rendered_scene_is_near_its_accumulated_lens() {
                 );
             }
         }
+    });
+}
+
+#[test]
+fn circles_of_one_pixel_blur_too() {
+    with_gl(|ctx| {
+        // At f/3.2 the boxes' circles are 0.8 px in radius and the pillar's 1.5 px: under the
+        // gather's tile bound they are blurred, not copied as in focus.
+        let lens = ThinLens { f_number: 3.2, ..LENS };
+        let s = scene();
+        let mut r = LitFrames::new(ctx, &s, W, H);
+        let truth = accumulated(&mut r, &s, &lens, 12);
+        let pinhole = r.render(&s, &s.camera);
+        let blurred_px: Vec<usize> =
+            (0..pinhole.len()).filter(|&i| (truth[i] - pinhole[i]).abs().max_element() > 0.02).collect();
+        let got = blurred(ctx, &r, &s, DofSettings { lens, ..DofSettings::HIGH });
+        let (none, high) = (relative_error(&pinhole, &truth, &blurred_px), relative_error(&got, &truth, &blurred_px));
+        println!("f/3.2: {} blurred pixels; pinhole {none:.4}, high {high:.4}", blurred_px.len());
+        assert!(blurred_px.len() > 300 && high < 0.8 * none, "{high} against the pinhole's {none}");
     });
 }

@@ -8,8 +8,9 @@
 //   most the pixel's own circle) and a near field (in front, spread by its own circle, with the
 //   share of its disc each tap stands for as coverage); the near field over the far one by that
 //   coverage. The input's alpha comes through from u_alpha.
-// The gather takes only the spiral's taps the neighbourhood's largest circle can reach, and
-// copies a pixel where that circle is under half a pixel.
+// The gather spreads its taps over the disc the neighbourhood's largest circle can reach (at the
+// whole disc's density or more, at least a quarter of DOF_TAPS), and copies a pixel where that
+// circle is under half a pixel.
 // Defines: DOF_TAPS, DOF_TILE, DEPTH_REVERSED
 // (reverse-Z, see common/linear_depth.glsl; the pack pass).
 #VERTEX
@@ -67,10 +68,9 @@ uniform float u_inv_focus;    // 1/s
 uniform float u_max_radius;   // pixels
 
 const float PI = 3.14159265;
-// The taps: an equal-area (Vogel) spiral on the unit disc, tap i at radius sqrt((i + 0.5) /
-// DOF_TAPS) and angle i times the golden angle (dof::spiral), made as the loop runs (a constant
-// array would be set up for every pixel, used or not). Its first n taps are the n-tap spiral
-// over a disc sqrt(n / DOF_TAPS) as wide, at the same density.
+// The taps: an equal-area (Vogel) spiral of n taps on a disc, tap i at radius sqrt((i + 0.5) / n)
+// and angle i times the golden angle (dof::spiral), made as the loop runs (a constant array
+// would be set up for every pixel, used or not).
 const float GOLDEN = PI * (3.0 - 2.2360679775);
 
 // The circle of confusion's radius in pixels at linear depth d, up to the gather's disc.
@@ -83,11 +83,8 @@ float covers(float r, float rho) {
     return clamp(r - rho + 0.5, 0.0, 1.0);
 }
 
-// The share of the gather's disc one tap stands for (the same at every level).
-float tap_area() {
-    return PI * u_max_radius * u_max_radius / float(DOF_TAPS);
-}
-
+// The share of the gather's disc one tap stands for, in pixels (set per pixel by main).
+float tap_area;
 vec3 far, near;
 float far_w, near_w;
 
@@ -102,7 +99,7 @@ void tap(vec2 offset, ivec2 p, ivec2 last, float d0, float r0) {
     vec4 t = texelFetch(u_packed, clamp(p + o, ivec2(0), last), 0);
     float r = coc_radius(t.a);
     if (t.a < 0.98 * d0) {
-        float w = covers(r, rho) * min(tap_area() / (PI * max(r * r, 0.25)), 1.0);
+        float w = covers(r, rho) * min(tap_area / (PI * max(r * r, 0.25)), 1.0);
         near += w * t.rgb;
         near_w += w;
     } else {
@@ -130,14 +127,17 @@ void main() {
     near = vec3(0.0);
     far_w = 1.0;
     near_w = 0.0;
-    // Only the taps within the reach, its soft edge and a rounding (0.71 px) can weigh
-    // anything: the spiral's first n. The rest would add zeros.
+    // Only texels within the reach, its soft edge and a rounding (0.71 px) can weigh anything:
+    // the taps go there, as many as keep the whole disc's density, and at least a quarter of
+    // DOF_TAPS so that a circle of a pixel or two is not one tap.
     float q = min((reach + 1.25) / u_max_radius, 1.0);
-    int n = min(DOF_TAPS, int(ceil(float(DOF_TAPS) * q * q)));
+    int n = min(DOF_TAPS, max(int(ceil(float(DOF_TAPS) * q * q)), max(DOF_TAPS / 4, 4)));
+    float radius = q * u_max_radius;
+    tap_area = PI * radius * radius / float(n);
     mat2 turn = mat2(cos(GOLDEN), sin(GOLDEN), -sin(GOLDEN), cos(GOLDEN));
     vec2 dir = vec2(1.0, 0.0);
     for (int i = 0; i < n; ++i) {
-        tap(dir * (sqrt((float(i) + 0.5) / float(DOF_TAPS)) * u_max_radius), p, last, d0, r0);
+        tap(dir * (sqrt((float(i) + 0.5) / float(n)) * radius), p, last, d0, r0);
         dir = turn * dir;
     }
     float alpha = min(near_w, 1.0);

@@ -6,10 +6,10 @@
 //! through the camera's projection. A first pass packs each pixel's colour and linear depth
 //! into one RGBA16F texel; two small passes find the largest circle in each
 //! `max_blur_px`-square tile and within a tile of it (Jimenez's tile maximum); the last gathers
-//! up to `taps` packed texels on an equal-area spiral over a disc of
-//! [`DofSettings::max_blur_px`], only the spiral's first taps that the neighbourhood's largest
-//! circle can reach (none where it is under half a pixel: a copy), and splits them in two
-//! fields, after Jimenez's near/far separation:
+//! up to `taps` packed texels on an equal-area spiral over the disc the neighbourhood's largest
+//! circle can reach (at most [`DofSettings::max_blur_px`]; a copy where it is under half a
+//! pixel), at least a quarter of `taps` however small the disc, and splits them in two fields,
+//! after Jimenez's near/far separation:
 //! - the **far field** (texels level with the pixel or behind it) blurs onto the pixel only as
 //!   far as the pixel's own circle reaches: a texel behind an in-focus object cannot show
 //!   through it, so an in-focus silhouette stays sharp over a blurred background;
