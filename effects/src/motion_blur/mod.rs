@@ -163,11 +163,11 @@ impl MotionBlur {
             self.tri.draw_to(output);
             return Ok(());
         }
-        self.ensure(input.motion.is_some(), input.depth.convention == DepthConvention::Reversed)?;
+        let (object_motion, reversed) = (input.motion.is_some(), input.depth.convention == DepthConvention::Reversed);
+        self.ensure(object_motion, reversed)?;
         let [velocity, tiles, neighbors] = self.targets.as_ref().expect("made by ensure");
-        let reversed = usize::from(input.depth.convention == DepthConvention::Reversed);
         {
-            let p = self.velocity[usize::from(input.motion.is_some())][reversed].as_ref().expect("built").bind();
+            let p = self.velocity[usize::from(object_motion)][usize::from(reversed)].as_ref().expect("built").bind();
             input.depth.texture.bind(0);
             p.set_i32("u_depth", 0);
             if let Some(m) = input.motion {
